@@ -1,0 +1,224 @@
+//! Signal analysis (MODEL.md §7): named component amplitudes by one joint least-squares fit,
+//! the single-sided amplitude spectrum, and orbit statistics.
+
+use nalgebra::DMatrix;
+use num_complex::Complex64;
+use realfft::RealFftPlanner;
+use serde::Serialize;
+use std::f64::consts::PI;
+
+use crate::config::Window;
+
+/// A named spectral line to fit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct NamedFrequency {
+    pub name: &'static str,
+    pub hz: f64,
+}
+
+/// The named components of §7, in their list order (which decides merging).
+pub fn named_frequencies(rotor_hz: f64, supply_hz: f64, cage_hz: f64, ball_pass_hz: f64, pole_pairs: u32) -> Vec<NamedFrequency> {
+    let mut list = vec![
+        NamedFrequency { name: "fr", hz: rotor_hz },
+        NamedFrequency { name: "2fr", hz: 2.0 * rotor_hz },
+        NamedFrequency { name: "2fs", hz: 2.0 * supply_hz },
+    ];
+    if pole_pairs == 1 {
+        list.push(NamedFrequency { name: "2fs-fr", hz: 2.0 * supply_hz - rotor_hz });
+        list.push(NamedFrequency { name: "3fr-2fs", hz: 3.0 * rotor_hz - 2.0 * supply_hz });
+    }
+    list.extend([
+        NamedFrequency { name: "fc", hz: cage_hz },
+        NamedFrequency { name: "fvc", hz: ball_pass_hz },
+        NamedFrequency { name: "fvc-fr", hz: ball_pass_hz - rotor_hz },
+        NamedFrequency { name: "fvc+fr", hz: ball_pass_hz + rotor_hz },
+        NamedFrequency { name: "2fvc", hz: 2.0 * ball_pass_hz },
+    ]);
+    list
+}
+
+/// How a named line entered the fit.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FitStatus {
+    Fitted,
+    /// Closer than 1/(4 T_record) to an earlier name: it shares that name's column.
+    MergedInto(&'static str),
+    /// At or beyond the Nyquist frequency, or at DC: not resolvable from this record.
+    Excluded(String),
+}
+
+/// One line of the fit. Phasors X give the signal part Re(X e^{i 2π f t}), t the absolute time.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ComponentFit {
+    pub name: &'static str,
+    pub hz: f64,
+    pub status: FitStatus,
+    /// One phasor per fitted signal (x, y), in the signals' unit; `None` when excluded.
+    pub phasors: Option<Vec<Complex64>>,
+}
+
+/// The joint fit of a constant plus a cosine and a sine at every named frequency, solved by
+/// Householder QR (better conditioned than normal equations when lines are 0.13 Hz apart).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct JointFit {
+    pub constants: Vec<f64>,
+    pub components: Vec<ComponentFit>,
+    /// RMS of what the fit leaves, per signal.
+    pub residual_rms: Vec<f64>,
+}
+
+pub fn joint_fit(signals: &[&[f64]], sample_rate: f64, start_time: f64, names: &[NamedFrequency]) -> JointFit {
+    let n = signals.first().map_or(0, |s| s.len());
+    let record_s = n as f64 / sample_rate;
+    let merge_hz = 1.0 / (4.0 * record_s);
+    let nyquist = sample_rate / 2.0;
+    // Assign each name a column or a status.
+    let mut columns: Vec<f64> = Vec::new();
+    let mut column_of: Vec<Option<usize>> = Vec::with_capacity(names.len());
+    let mut statuses = Vec::with_capacity(names.len());
+    for (i, nf) in names.iter().enumerate() {
+        if nf.hz <= merge_hz || nf.hz >= nyquist - merge_hz {
+            statuses.push(FitStatus::Excluded(format!(
+                "{:.4} Hz is outside ({:.4}, {:.4}) Hz, the band this record resolves",
+                nf.hz,
+                merge_hz,
+                nyquist - merge_hz
+            )));
+            column_of.push(None);
+            continue;
+        }
+        let earlier = (0..i).find(|&j| column_of[j].is_some() && (names[j].hz - nf.hz).abs() < merge_hz);
+        match earlier {
+            Some(j) if matches!(statuses[j], FitStatus::Fitted) => {
+                statuses.push(FitStatus::MergedInto(names[j].name));
+                column_of.push(column_of[j]);
+            }
+            Some(j) => {
+                let FitStatus::MergedInto(target) = statuses[j] else { unreachable!("only fitted or merged have columns") };
+                statuses.push(FitStatus::MergedInto(target));
+                column_of.push(column_of[j]);
+            }
+            None => {
+                statuses.push(FitStatus::Fitted);
+                column_of.push(Some(columns.len()));
+                columns.push(nf.hz);
+            }
+        }
+    }
+    let m = 1 + 2 * columns.len();
+    let basis = |row: usize, col: usize| {
+        if col == 0 {
+            return 1.0;
+        }
+        let f = columns[(col - 1) / 2];
+        let phase = 2.0 * PI * f * (start_time + row as f64 / sample_rate);
+        if col % 2 == 1 {
+            phase.cos()
+        } else {
+            phase.sin()
+        }
+    };
+    let mut rhs = DMatrix::from_fn(n, signals.len(), |row, col| signals[col][row]);
+    let qr = DMatrix::from_fn(n, m, basis).qr();
+    qr.q_tr_mul(&mut rhs);
+    let top = rhs.rows(0, m).into_owned();
+    drop(rhs);
+    let coef = qr.r().solve_upper_triangular(&top).unwrap_or_else(|| DMatrix::from_element(m, signals.len(), f64::NAN));
+    drop(qr);
+    let residual_rms = (0..signals.len())
+        .map(|s| {
+            let sum: f64 = (0..n)
+                .map(|row| {
+                    let fit: f64 = (0..m).map(|col| coef[(col, s)] * basis(row, col)).sum();
+                    (signals[s][row] - fit).powi(2)
+                })
+                .sum();
+            (sum / n.max(1) as f64).sqrt()
+        })
+        .collect();
+    let components = names
+        .iter()
+        .zip(statuses)
+        .zip(&column_of)
+        .map(|((nf, status), col)| ComponentFit {
+            name: nf.name,
+            hz: nf.hz,
+            status,
+            phasors: col.map(|k| {
+                (0..signals.len())
+                    .map(|s| Complex64::new(coef[(1 + 2 * k, s)], -coef[(2 + 2 * k, s)]))
+                    .collect()
+            }),
+        })
+        .collect();
+    JointFit { constants: (0..signals.len()).map(|s| coef[(0, s)]).collect(), components, residual_rms }
+}
+
+/// Single-sided amplitude spectrum of one or more signals of equal length.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Spectrum {
+    pub frequency_hz: Vec<f64>,
+    /// One amplitude vector per signal, in the signals' unit.
+    pub amplitudes: Vec<Vec<f64>>,
+}
+
+/// |X_k| 2/N of the mean-removed signal (rectangular), or with a Hann window divided by its
+/// coherent gain 1/2; bins up to `max_hz`.
+pub fn amplitude_spectrum(signals: &[&[f64]], sample_rate: f64, window: Window, max_hz: f64) -> Spectrum {
+    let n = signals.first().map_or(0, |s| s.len());
+    let mut planner = RealFftPlanner::<f64>::new();
+    let fft = planner.plan_fft_forward(n);
+    let weights: Vec<f64> = match window {
+        Window::Rectangular => vec![1.0; n],
+        Window::Hann => (0..n).map(|i| 0.5 - 0.5 * (2.0 * PI * i as f64 / n as f64).cos()).collect(),
+    };
+    let gain = weights.iter().sum::<f64>() / n as f64;
+    let bins = (n / 2 + 1).min(((max_hz * n as f64 / sample_rate).floor() as usize) + 1);
+    let mut input = fft.make_input_vec();
+    let mut output = fft.make_output_vec();
+    let amplitudes = signals
+        .iter()
+        .map(|s| {
+            let mean = s.iter().sum::<f64>() / n as f64;
+            for ((dst, &v), &w) in input.iter_mut().zip(s.iter()).zip(&weights) {
+                *dst = (v - mean) * w;
+            }
+            fft.process(&mut input, &mut output).expect("buffers come from the plan");
+            output[..bins]
+                .iter()
+                .enumerate()
+                .map(|(k, c)| {
+                    let one_sided = if k == 0 || (n % 2 == 0 && k == n / 2) { 1.0 } else { 2.0 };
+                    c.norm() * one_sided / (n as f64 * gain)
+                })
+                .collect()
+        })
+        .collect();
+    Spectrum { frequency_hz: (0..bins).map(|k| k as f64 * sample_rate / n as f64).collect(), amplitudes }
+}
+
+/// Mean, peak-to-peak, and the extremes of one signal.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SignalStats {
+    pub mean: f64,
+    pub min: f64,
+    pub max: f64,
+}
+
+impl SignalStats {
+    pub fn of(signal: &[f64]) -> Self {
+        let (min, max) = signal.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+        SignalStats { mean: signal.iter().sum::<f64>() / signal.len().max(1) as f64, min, max }
+    }
+    pub fn peak_to_peak(&self) -> f64 {
+        self.max - self.min
+    }
+    pub fn max_abs(&self) -> f64 {
+        self.max.abs().max(self.min.abs())
+    }
+    /// (max - min)/2, the oscillating amplitude.
+    pub fn amplitude(&self) -> f64 {
+        0.5 * self.peak_to_peak()
+    }
+}

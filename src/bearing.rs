@@ -1,0 +1,269 @@
+//! Deep-groove ball bearing (MODEL.md §3): geometry and kinematics, the discrete-ball nonlinear
+//! bearing force (NBB) with its analytic tangent stiffness, the cage-averaged law and the
+//! equivalent linear springs of §5, and the static calculator of §9.
+
+use gauss_quad::GaussLegendre;
+use roots::{find_root_brent, SimpleConvergency};
+use serde::Serialize;
+use std::f64::consts::PI;
+use std::num::NonZeroUsize;
+
+use crate::config::BearingConfig;
+use crate::error::{Error, SolverError};
+use crate::hertz::{combined_stiffness, Race, RaceContact};
+
+/// Bearing geometry at the reference temperature, with its Hertz contacts.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BearingGeometry {
+    pub count: u32,
+    pub balls: u32,
+    /// D_b0, m.
+    pub ball_diameter: f64,
+    /// d_m, m.
+    pub pitch_diameter: f64,
+    /// α, rad.
+    pub contact_angle: f64,
+    pub inner: RaceContact,
+    pub outer: RaceContact,
+    /// K_n from geometry, N/m^1.5.
+    pub hertz_constant: f64,
+    /// K_n used by the model: the override if given, else [`Self::hertz_constant`].
+    pub contact_stiffness: f64,
+}
+
+impl BearingGeometry {
+    pub fn from_config(b: &BearingConfig) -> Result<Self, Error> {
+        let ball_diameter = b.ball_diameter_mm * 1e-3;
+        let pitch_diameter = b.pitch_diameter_mm * 1e-3;
+        let contact_angle = b.contact_angle_deg.to_radians();
+        // Kinematics and K_n use D_b0 (§2.4): thermal growth enters the clearance only.
+        let gamma = ball_diameter * contact_angle.cos() / pitch_diameter;
+        let e = b.youngs_modulus_gpa * 1e9;
+        let inner = RaceContact::new(Race::Inner, ball_diameter, gamma, b.inner_conformity, e, b.poisson_ratio)?;
+        let outer = RaceContact::new(Race::Outer, ball_diameter, gamma, b.outer_conformity, e, b.poisson_ratio)?;
+        let hertz_constant = combined_stiffness(&inner, &outer);
+        Ok(BearingGeometry {
+            count: b.count,
+            balls: b.balls,
+            ball_diameter,
+            pitch_diameter,
+            contact_angle,
+            inner,
+            outer,
+            hertz_constant,
+            contact_stiffness: b.contact_stiffness_n_per_m1_5.unwrap_or(hertz_constant),
+        })
+    }
+
+    /// f_c / f_r = ½ (1 - D_b0 cos α / d_m).
+    pub fn cage_ratio(&self) -> f64 {
+        0.5 * (1.0 - self.ball_diameter * self.contact_angle.cos() / self.pitch_diameter)
+    }
+
+    /// f_vc / f_r = N f_c / f_r (varying-compliance, ball-pass frequency).
+    pub fn ball_pass_ratio(&self) -> f64 {
+        self.balls as f64 * self.cage_ratio()
+    }
+
+    /// ω_R / ω_r = (d_m / 2D_b0)(1 - (D_b0/d_m)²), the ball's spin about its own axis (§2.3).
+    pub fn ball_spin_ratio(&self) -> f64 {
+        let r = self.ball_diameter / self.pitch_diameter;
+        (1.0 - r * r) / (2.0 * r)
+    }
+}
+
+/// The discrete-ball bearing law of all `count` bearings together.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NbbBearing {
+    /// n_brg.
+    pub count: f64,
+    /// K_n, N/m^1.5.
+    pub contact_stiffness: f64,
+    /// γ0, per-side clearance at the current temperature, m (negative = preload).
+    pub clearance: f64,
+    /// ω_c, rad/s.
+    pub cage_angular_speed: f64,
+    /// (cos, sin) of each ball's angle at t = 0: 2π(j-1)/N + θ0.
+    ball_directions: Vec<[f64; 2]>,
+}
+
+/// Force the rotor exerts on the bearings and its tangent stiffness ∂F/∂q.
+pub type ForceAndStiffness = ([f64; 2], [[f64; 2]; 2]);
+
+impl NbbBearing {
+    pub fn new(
+        count: u32,
+        balls: u32,
+        contact_stiffness: f64,
+        clearance: f64,
+        cage_angular_speed: f64,
+        initial_cage_angle: f64,
+    ) -> Self {
+        let ball_directions = (0..balls)
+            .map(|j| {
+                let a = 2.0 * PI * j as f64 / balls as f64 + initial_cage_angle;
+                [a.cos(), a.sin()]
+            })
+            .collect();
+        NbbBearing { count: count as f64, contact_stiffness, clearance, cage_angular_speed, ball_directions }
+    }
+
+    pub fn balls(&self) -> usize {
+        self.ball_directions.len()
+    }
+
+    /// (cos ω_c t, sin ω_c t): the cage rotation at time t, shared by all balls.
+    pub fn cage_direction(&self, t: f64) -> [f64; 2] {
+        let (s, c) = (self.cage_angular_speed * t).sin_cos();
+        [c, s]
+    }
+
+    /// Unit vector of each ball at the given cage rotation.
+    fn ball_unit_vectors(&self, cage: [f64; 2]) -> impl Iterator<Item = [f64; 2]> + '_ {
+        self.ball_directions
+            .iter()
+            .map(move |d| [cage[0] * d[0] - cage[1] * d[1], cage[1] * d[0] + cage[0] * d[1]])
+    }
+
+    /// F_b = n_brg Σ K_n δ_j^(3/2) (cos θ_j, sin θ_j) and ∂F_b/∂q = n_brg (3/2) K_n Σ δ_j^(1/2) n nᵀ,
+    /// δ_j = x cos θ_j + y sin θ_j - γ0 (§3).
+    #[inline]
+    pub fn force_and_stiffness(&self, q: [f64; 2], cage: [f64; 2]) -> ForceAndStiffness {
+        let (mut fx, mut fy) = (0.0, 0.0);
+        let (mut kxx, mut kxy, mut kyy) = (0.0, 0.0, 0.0);
+        for [c, s] in self.ball_unit_vectors(cage) {
+            let delta = q[0] * c + q[1] * s - self.clearance;
+            if delta > 0.0 {
+                let root = delta.sqrt();
+                let load = delta * root;
+                fx += load * c;
+                fy += load * s;
+                kxx += root * c * c;
+                kxy += root * c * s;
+                kyy += root * s * s;
+            }
+        }
+        let f = self.count * self.contact_stiffness;
+        let k = 1.5 * f;
+        ([f * fx, f * fy], [[k * kxx, k * kxy], [k * kxy, k * kyy]])
+    }
+
+    /// Largest ball load of one bearing, N.
+    pub fn max_ball_load(&self, q: [f64; 2], cage: [f64; 2]) -> f64 {
+        self.ball_unit_vectors(cage)
+            .map(|[c, s]| (q[0] * c + q[1] * s - self.clearance).max(0.0).powf(1.5))
+            .fold(0.0, f64::max)
+            * self.contact_stiffness
+    }
+
+    /// The cage-averaged radial law F̄(e) and dF̄/de (§5):
+    /// F̄(e) = n_brg K_n (N/π) ∫₀^θc (e cos θ - γ0)^(3/2) cos θ dθ, θc = acos(γ0/e).
+    ///
+    /// Gauss-Legendre on θ = θc (1 - t²), which removes the (θc - θ)^(3/2) endpoint behaviour so
+    /// the rule converges exponentially.
+    pub fn averaged_radial_force(&self, e: f64) -> (f64, f64) {
+        let g = self.clearance;
+        if e <= 0.0 || g >= e {
+            // No ball in contact; with preload at e = 0 the law is smooth and odd: F̄(0) = 0.
+            return if g < 0.0 { (0.0, self.averaged_radial_force(1e-12 * g.abs()).1) } else { (0.0, 0.0) };
+        }
+        let theta_c = if g <= -e { PI } else { (g / e).acos() };
+        let rule = GaussLegendre::new(NonZeroUsize::new(64).expect("64 > 0"));
+        let (mut force, mut stiffness) = (0.0, 0.0);
+        for (t, w) in rule.iter().map(|(t, w)| (0.5 * (t + 1.0), 0.5 * w)) {
+            let theta = theta_c * (1.0 - t * t);
+            let jac = 2.0 * theta_c * t;
+            let c = theta.cos();
+            let delta = (e * c - g).max(0.0);
+            force += w * jac * delta.powf(1.5) * c;
+            stiffness += w * jac * 1.5 * delta.sqrt() * c * c;
+        }
+        let scale = self.count * self.contact_stiffness * self.balls() as f64 / PI;
+        (scale * force, scale * stiffness)
+    }
+
+    /// Solve F̄(e_s) = `load` (gravity alone) and take k_y = dF̄/de, k_x = F̄/e_s there (§5).
+    pub fn equivalent_springs(&self, load: f64) -> Result<EquivalentSprings, SolverError> {
+        let lo = self.clearance.max(0.0);
+        if load <= 0.0 {
+            let (_, k) = self.averaged_radial_force(lo);
+            return Ok(EquivalentSprings { gravity_sag: lo, stiffness_x: k, stiffness_y: k });
+        }
+        let mut hi = lo + (load / (self.count * self.contact_stiffness)).powf(2.0 / 3.0) + 1e-9;
+        while self.averaged_radial_force(hi).0 < load {
+            hi *= 2.0;
+            if hi > 1.0 {
+                return Err(SolverError::Static {
+                    what: "gravity sag of the cage-averaged bearing law".into(),
+                    detail: format!("no sag below 1 m carries {load} N"),
+                });
+            }
+        }
+        let mut conv = SimpleConvergency { eps: 1e-16, max_iter: 200 };
+        let sag = find_root_brent(lo, hi, |e| self.averaged_radial_force(e).0 - load, &mut conv).map_err(|e| {
+            SolverError::Static { what: "gravity sag of the cage-averaged bearing law".into(), detail: format!("{e:?}") }
+        })?;
+        let (force, stiffness_y) = self.averaged_radial_force(sag);
+        let stiffness_x = if sag > 0.0 { force / sag } else { stiffness_y };
+        Ok(EquivalentSprings { gravity_sag: sag, stiffness_x, stiffness_y })
+    }
+}
+
+/// The linear springs equivalent to the cage-averaged law at the gravity sag (§5), all bearings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EquivalentSprings {
+    /// e_s, m (a magnitude).
+    pub gravity_sag: f64,
+    /// k_x = F̄(e_s)/e_s (tangential), N/m.
+    pub stiffness_x: f64,
+    /// k_y = dF̄/de at e_s (radial), N/m.
+    pub stiffness_y: f64,
+}
+
+/// The bearing calculator (§9): one bearing under a radial load along ball 1 (θ0 = 0).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StaticDeflection {
+    pub load_n: f64,
+    pub deflection_m: f64,
+    /// dF/dδ, N/m.
+    pub stiffness_n_per_m: f64,
+}
+
+pub fn static_deflection(
+    balls: u32,
+    contact_stiffness: f64,
+    clearance: f64,
+    load: f64,
+) -> Result<StaticDeflection, SolverError> {
+    let one = NbbBearing::new(1, balls, contact_stiffness, clearance, 0.0, 0.0);
+    let cage = [1.0, 0.0];
+    let force = |d: f64| one.force_and_stiffness([d, 0.0], cage).0[0];
+    let lo = clearance.max(0.0);
+    let mut hi = lo + 2.0 * (load / contact_stiffness).powf(2.0 / 3.0) + 1e-12;
+    while force(hi) < load {
+        hi *= 2.0;
+    }
+    let mut conv = SimpleConvergency { eps: 1e-17, max_iter: 200 };
+    let deflection = find_root_brent(lo, hi, |d| force(d) - load, &mut conv)
+        .map_err(|e| SolverError::Static { what: "static bearing deflection".into(), detail: format!("{e:?}") })?;
+    let stiffness = one.force_and_stiffness([deflection, 0.0], cage).1[0][0];
+    Ok(StaticDeflection { load_n: load, deflection_m: deflection, stiffness_n_per_m: stiffness })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Zero clearance: F̄(e) = n K (N/π) e^(3/2) ∫_{-π/2}^{π/2}/2 cos^(5/2) = n K N e^(3/2) Γ(7/4)/(√π Γ(9/4)).
+    #[test]
+    fn averaged_law_at_zero_clearance_is_the_beta_function_closed_form() {
+        let b = NbbBearing::new(2, 9, 9.3e9, 0.0, 0.0, 0.0);
+        let e = 7e-6;
+        // ∫₀^{π/2} cos^{5/2} θ dθ = √π Γ(7/4) / (2 Γ(9/4)) (Gradshteyn 3.621.5)
+        let integral = 0.718_884_140_841_355_4;
+        let expect = 2.0 * 9.3e9 * 9.0 / PI * e.powf(1.5) * integral;
+        let (f, k) = b.averaged_radial_force(e);
+        assert!((f / expect - 1.0).abs() < 1e-10, "{f} vs {expect}");
+        assert!((k / (1.5 * expect / e) - 1.0).abs() < 1e-10);
+    }
+}

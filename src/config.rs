@@ -1,0 +1,707 @@
+//! Input configuration (MODEL.md §8-§9): TOML groups whose keys carry their unit.
+//!
+//! The embedded default motor is the commented TOML file that `motordyn init` prints, so the defaults
+//! live in one place. A user file and `--set` overrides are layered over it, unknown keys are
+//! rejected by name, and [`Config::validate`] checks every value against its physical range.
+
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+use toml::{Table, Value};
+
+use crate::error::ConfigError;
+
+/// The full default configuration file, with a comment (unit and range) per key.
+pub const DEFAULT_TOML: &str = include_str!("default_motor.toml");
+
+/// Keys that exist but have no default value (commented out in [`DEFAULT_TOML`]).
+const OPTIONAL_KEYS: &[(&str, &str)] = &[
+    ("bearing", "contact_stiffness_n_per_m1_5"),
+    ("bearing", "linear_stiffness_n_per_m"),
+    ("motor", "mmf_a"),
+    ("operating", "supply_frequency_hz"),
+    ("operating", "slip"),
+    ("analysis", "spectrum_max_hz"),
+];
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Config {
+    pub rotor: RotorConfig,
+    pub bearing: BearingConfig,
+    pub lubricant: LubricantConfig,
+    pub motor: MotorConfig,
+    pub thermal: ThermalConfig,
+    pub air: AirConfig,
+    pub operating: OperatingConfig,
+    pub solver: SolverConfig,
+    pub analysis: AnalysisConfig,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RotorConfig {
+    pub mass_kg: f64,
+    pub damping_ns_per_m: f64,
+    pub unbalance_eccentricity_um: f64,
+    pub unbalance_phase_deg: f64,
+    pub gravity_m_s2: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BearingConfig {
+    pub designation: String,
+    pub count: u32,
+    pub balls: u32,
+    pub ball_diameter_mm: f64,
+    pub pitch_diameter_mm: f64,
+    pub radial_clearance_um: f64,
+    pub contact_angle_deg: f64,
+    pub inner_conformity: f64,
+    pub outer_conformity: f64,
+    pub youngs_modulus_gpa: f64,
+    pub poisson_ratio: f64,
+    pub ball_density_kg_m3: f64,
+    pub ball_expansion_per_k: f64,
+    pub static_rating_n: f64,
+    pub bore_diameter_mm: f64,
+    pub friction_coefficient: f64,
+    pub initial_cage_angle_deg: f64,
+    pub housing_diameter_mm: f64,
+    pub housing_width_mm: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contact_stiffness_n_per_m1_5: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub linear_stiffness_n_per_m: Option<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LubricantConfig {
+    pub f0: f64,
+    pub nu40_cst: f64,
+    pub nu100_cst: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum UmpModelKind {
+    Exact,
+    Guo4,
+    Linear,
+    Off,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotorConfig {
+    pub pole_pairs: u32,
+    pub rotor_radius_mm: f64,
+    pub core_length_mm: f64,
+    pub air_gap_mm: f64,
+    /// `None` only when `mmf_a` is set (constant-MMF mode).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub airgap_flux_density_t: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mmf_a: Option<f64>,
+    pub max_eccentricity_ratio: f64,
+    pub core_expansion_per_k: f64,
+    pub ump_model: UmpModelKind,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ThermalMode {
+    Prescribed,
+    Computed,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ThermalConfig {
+    pub mode: ThermalMode,
+    pub reference_temperature_c: f64,
+    pub bearing_temperature_c: f64,
+    pub core_temperature_c: f64,
+    pub winding_loss_w: f64,
+    pub core_loss_w: f64,
+    pub r_winding_k_per_w: f64,
+    pub r_core_k_per_w: f64,
+    pub r_winding_core_k_per_w: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AirConfig {
+    pub conductivity_w_mk: f64,
+    pub kinematic_viscosity_m2_s: f64,
+}
+
+/// The study cases of MODEL.md §5.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Case {
+    Coupled,
+    UmpOnly,
+    NbbOnly,
+    Linear,
+}
+
+impl Case {
+    pub const ALL: [Case; 4] = [Case::Coupled, Case::UmpOnly, Case::NbbOnly, Case::Linear];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Case::Coupled => "coupled",
+            Case::UmpOnly => "ump-only",
+            Case::NbbOnly => "nbb-only",
+            Case::Linear => "linear",
+        }
+    }
+
+    /// Whether the rotor is carried by the discrete-ball (NBB) law rather than linear springs.
+    pub fn has_nbb(self) -> bool {
+        matches!(self, Case::Coupled | Case::NbbOnly)
+    }
+
+    /// Whether the magnetic pull acts.
+    pub fn has_ump(self) -> bool {
+        matches!(self, Case::Coupled | Case::UmpOnly)
+    }
+}
+
+impl std::str::FromStr for Case {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Case::ALL
+            .into_iter()
+            .find(|c| c.name() == s)
+            .ok_or_else(|| format!("unknown case `{s}`; allowed: coupled | ump-only | nbb-only | linear"))
+    }
+}
+
+impl std::fmt::Display for Case {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OperatingConfig {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_rpm: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub supply_frequency_hz: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub slip: Option<f64>,
+    pub case: Case,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverConfig {
+    pub sample_rate_hz: f64,
+    pub samples: u64,
+    pub transient_s: f64,
+    pub substeps: u32,
+    pub newton_tolerance_m: f64,
+    pub max_newton_iterations: u32,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Window {
+    Rectangular,
+    Hann,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AnalysisConfig {
+    pub window: Window,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spectrum_max_hz: Option<f64>,
+}
+
+/// The operating-point flags of `run`, which replace all three operating keys of the file (§1).
+#[derive(Debug, Clone, Default)]
+pub struct OperatingOverride {
+    pub speed_rpm: Option<f64>,
+    pub supply_frequency_hz: Option<f64>,
+    pub slip: Option<f64>,
+}
+
+/// Builds a [`Config`] from layers: the embedded defaults, an optional file, `--set` overrides and
+/// command-line flags, in that order.
+#[derive(Debug, Clone, Default)]
+pub struct ConfigBuilder {
+    user: Table,
+    source: Option<String>,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        ConfigBuilder::new().build().expect("the embedded default motor is valid")
+    }
+}
+
+impl Config {
+    /// Parse a complete or partial TOML document over the defaults and validate it.
+    pub fn from_toml_str(text: &str) -> Result<Config, ConfigError> {
+        ConfigBuilder::new().with_toml_str(text, "<string>")?.build()
+    }
+
+    /// Serialise to TOML (every resolved key).
+    pub fn to_toml_string(&self) -> String {
+        toml::to_string(self).expect("config serialises")
+    }
+
+    /// Check every value against its physical range and the consistency rules (§9).
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let r = &self.rotor;
+        check("rotor.mass_kg", r.mass_kg, Range::open_closed(0.0, 1e4))?;
+        check("rotor.damping_ns_per_m", r.damping_ns_per_m, Range::closed(0.0, 1e7))?;
+        check("rotor.unbalance_eccentricity_um", r.unbalance_eccentricity_um, Range::closed(0.0, 1e4))?;
+        check("rotor.unbalance_phase_deg", r.unbalance_phase_deg, Range::closed(-360.0, 360.0))?;
+        check("rotor.gravity_m_s2", r.gravity_m_s2, Range::closed(0.0, 100.0))?;
+
+        let b = &self.bearing;
+        check("bearing.count", b.count as f64, Range::closed(1.0, 8.0))?;
+        check("bearing.balls", b.balls as f64, Range::closed(3.0, 64.0))?;
+        check("bearing.ball_diameter_mm", b.ball_diameter_mm, Range::open_closed(0.0, 200.0))?;
+        check("bearing.pitch_diameter_mm", b.pitch_diameter_mm, Range::open_closed(0.0, 2000.0))?;
+        if b.ball_diameter_mm >= b.pitch_diameter_mm {
+            return Err(ConfigError::Inconsistent {
+                keys: "bearing.ball_diameter_mm, bearing.pitch_diameter_mm".into(),
+                message: format!(
+                    "ball diameter {} mm must be smaller than the pitch diameter {} mm",
+                    b.ball_diameter_mm, b.pitch_diameter_mm
+                ),
+            });
+        }
+        check("bearing.radial_clearance_um", b.radial_clearance_um, Range::closed(-50.0, 500.0))?;
+        check("bearing.contact_angle_deg", b.contact_angle_deg, Range::closed(0.0, 40.0))?;
+        check("bearing.inner_conformity", b.inner_conformity, Range::open_closed(0.5, 0.6))?;
+        check("bearing.outer_conformity", b.outer_conformity, Range::open_closed(0.5, 0.6))?;
+        check("bearing.youngs_modulus_gpa", b.youngs_modulus_gpa, Range::open_closed(1.0, 1000.0))?;
+        check("bearing.poisson_ratio", b.poisson_ratio, Range::closed_open(0.0, 0.5))?;
+        check("bearing.ball_density_kg_m3", b.ball_density_kg_m3, Range::open_closed(0.0, 3e4))?;
+        check("bearing.ball_expansion_per_k", b.ball_expansion_per_k, Range::closed(0.0, 1e-4))?;
+        check("bearing.static_rating_n", b.static_rating_n, Range::open_closed(0.0, 1e8))?;
+        check("bearing.bore_diameter_mm", b.bore_diameter_mm, Range::open_closed(0.0, 5000.0))?;
+        check("bearing.friction_coefficient", b.friction_coefficient, Range::closed(0.0, 1.0))?;
+        check("bearing.initial_cage_angle_deg", b.initial_cage_angle_deg, Range::closed(-360.0, 360.0))?;
+        check("bearing.housing_diameter_mm", b.housing_diameter_mm, Range::open_closed(0.0, 5000.0))?;
+        check("bearing.housing_width_mm", b.housing_width_mm, Range::open_closed(0.0, 1000.0))?;
+        if b.bore_diameter_mm >= b.housing_diameter_mm {
+            return Err(ConfigError::Inconsistent {
+                keys: "bearing.bore_diameter_mm, bearing.housing_diameter_mm".into(),
+                message: format!(
+                    "bore {} mm must be smaller than the housing diameter {} mm",
+                    b.bore_diameter_mm, b.housing_diameter_mm
+                ),
+            });
+        }
+        if let Some(k) = b.contact_stiffness_n_per_m1_5 {
+            check("bearing.contact_stiffness_n_per_m1_5", k, Range::open_closed(0.0, 1e13))?;
+        }
+        if let Some(k) = b.linear_stiffness_n_per_m {
+            check("bearing.linear_stiffness_n_per_m", k, Range::open_closed(0.0, 1e12))?;
+        }
+
+        let l = &self.lubricant;
+        check("lubricant.f0", l.f0, Range::open_closed(0.0, 10.0))?;
+        check("lubricant.nu40_cst", l.nu40_cst, Range::open_closed(0.0, 1e5))?;
+        check("lubricant.nu100_cst", l.nu100_cst, Range::open(0.0, l.nu40_cst))?;
+
+        let m = &self.motor;
+        check("motor.pole_pairs", m.pole_pairs as f64, Range::closed(1.0, 12.0))?;
+        check("motor.rotor_radius_mm", m.rotor_radius_mm, Range::open_closed(0.0, 2000.0))?;
+        check("motor.core_length_mm", m.core_length_mm, Range::open_closed(0.0, 5000.0))?;
+        check("motor.air_gap_mm", m.air_gap_mm, Range::open_closed(0.0, 50.0))?;
+        match (m.airgap_flux_density_t, m.mmf_a) {
+            (Some(b0), None) => check("motor.airgap_flux_density_t", b0, Range::open_closed(0.0, 3.0))?,
+            (None, Some(f)) => check("motor.mmf_a", f, Range::open_closed(0.0, 1e6))?,
+            _ => {
+                return Err(ConfigError::Inconsistent {
+                    keys: "motor.airgap_flux_density_t, motor.mmf_a".into(),
+                    message: "set exactly one: the flux density (constant flux) or the MMF (constant MMF)"
+                        .into(),
+                })
+            }
+        }
+        check("motor.max_eccentricity_ratio", m.max_eccentricity_ratio, Range::open(0.0, 1.0))?;
+        check("motor.core_expansion_per_k", m.core_expansion_per_k, Range::closed(0.0, 1e-4))?;
+
+        let t = &self.thermal;
+        check("thermal.reference_temperature_c", t.reference_temperature_c, Range::closed(-60.0, 200.0))?;
+        check("thermal.bearing_temperature_c", t.bearing_temperature_c, Range::closed(-60.0, 250.0))?;
+        check("thermal.core_temperature_c", t.core_temperature_c, Range::closed(-60.0, 250.0))?;
+        check("thermal.winding_loss_w", t.winding_loss_w, Range::closed(0.0, 1e6))?;
+        check("thermal.core_loss_w", t.core_loss_w, Range::closed(0.0, 1e6))?;
+        check("thermal.r_winding_k_per_w", t.r_winding_k_per_w, Range::open_closed(0.0, 1e3))?;
+        check("thermal.r_core_k_per_w", t.r_core_k_per_w, Range::open_closed(0.0, 1e3))?;
+        check("thermal.r_winding_core_k_per_w", t.r_winding_core_k_per_w, Range::open_closed(0.0, 1e3))?;
+
+        let a = &self.air;
+        check("air.conductivity_w_mk", a.conductivity_w_mk, Range::open_closed(0.0, 1.0))?;
+        check("air.kinematic_viscosity_m2_s", a.kinematic_viscosity_m2_s, Range::open_closed(0.0, 1e-2))?;
+
+        let o = &self.operating;
+        if let Some(n) = o.speed_rpm {
+            check("operating.speed_rpm", n, Range::open_closed(0.0, 1e5))?;
+        }
+        if let Some(f) = o.supply_frequency_hz {
+            check("operating.supply_frequency_hz", f, Range::open_closed(0.0, 5000.0))?;
+        }
+        if let Some(s) = o.slip {
+            check("operating.slip", s, Range::closed_open(0.0, 1.0))?;
+        }
+
+        let s = &self.solver;
+        check("solver.sample_rate_hz", s.sample_rate_hz, Range::open_closed(0.0, 1e7))?;
+        check("solver.samples", s.samples as f64, Range::closed(64.0, 1e8))?;
+        check("solver.transient_s", s.transient_s, Range::closed(0.0, 1e4))?;
+        check("solver.substeps", s.substeps as f64, Range::closed(1.0, 1e4))?;
+        check("solver.newton_tolerance_m", s.newton_tolerance_m, Range::open_closed(0.0, 1e-3))?;
+        check("solver.max_newton_iterations", s.max_newton_iterations as f64, Range::closed(1.0, 1000.0))?;
+
+        if let Some(f) = self.analysis.spectrum_max_hz {
+            check("analysis.spectrum_max_hz", f, Range::open_closed(0.0, 1e7))?;
+        }
+        Ok(())
+    }
+}
+
+/// An allowed interval; each end open or closed.
+#[derive(Debug, Clone, Copy)]
+struct Range {
+    lo: f64,
+    hi: f64,
+    lo_closed: bool,
+    hi_closed: bool,
+}
+
+impl Range {
+    fn closed(lo: f64, hi: f64) -> Self {
+        Range { lo, hi, lo_closed: true, hi_closed: true }
+    }
+    fn open(lo: f64, hi: f64) -> Self {
+        Range { lo, hi, lo_closed: false, hi_closed: false }
+    }
+    fn open_closed(lo: f64, hi: f64) -> Self {
+        Range { lo, hi, lo_closed: false, hi_closed: true }
+    }
+    fn closed_open(lo: f64, hi: f64) -> Self {
+        Range { lo, hi, lo_closed: true, hi_closed: false }
+    }
+    fn contains(&self, v: f64) -> bool {
+        let above = if self.lo_closed { v >= self.lo } else { v > self.lo };
+        let below = if self.hi_closed { v <= self.hi } else { v < self.hi };
+        above && below
+    }
+}
+
+impl std::fmt::Display for Range {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}{}, {}{}",
+            if self.lo_closed { '[' } else { '(' },
+            self.lo,
+            self.hi,
+            if self.hi_closed { ']' } else { ')' }
+        )
+    }
+}
+
+fn check(key: &str, value: f64, range: Range) -> Result<(), ConfigError> {
+    if !value.is_finite() {
+        return Err(ConfigError::NotFinite { key: key.into(), value });
+    }
+    if !range.contains(value) {
+        return Err(ConfigError::OutOfRange { key: key.into(), value, allowed: range.to_string() });
+    }
+    Ok(())
+}
+
+fn default_table() -> Table {
+    DEFAULT_TOML.parse::<Table>().expect("embedded default TOML parses")
+}
+
+impl ConfigBuilder {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Layer a TOML document (a user's file) over the defaults.
+    pub fn with_toml_str(mut self, text: &str, source: &str) -> Result<Self, ConfigError> {
+        let table: Table = text
+            .parse()
+            .map_err(|e: toml::de::Error| ConfigError::Parse { origin: source.into(), message: e.to_string() })?;
+        check_known_keys(&table, source)?;
+        deep_merge(&mut self.user, table);
+        self.source = Some(source.into());
+        Ok(self)
+    }
+
+    /// Layer a TOML file over the defaults.
+    pub fn with_file(self, path: &Path) -> Result<Self, ConfigError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ConfigError::Io { path: path.display().to_string(), message: e.to_string() })?;
+        self.with_toml_str(&text, &path.display().to_string())
+    }
+
+    /// Apply one `group.key=value` override. The value is read as a TOML value (number, boolean,
+    /// quoted or bare string).
+    pub fn with_set(mut self, assignment: &str) -> Result<Self, ConfigError> {
+        let bad = |reason: &str| ConfigError::BadOverride { text: assignment.into(), reason: reason.into() };
+        let (path, raw) = assignment.split_once('=').ok_or_else(|| bad("expected group.key=value"))?;
+        let (group, key) = path.trim().split_once('.').ok_or_else(|| bad("expected group.key=value"))?;
+        let raw = raw.trim();
+        let value = format!("v = {raw}")
+            .parse::<Table>()
+            .ok()
+            .and_then(|mut t| t.remove("v"))
+            .unwrap_or_else(|| Value::String(raw.to_string()));
+        let mut table = Table::new();
+        let mut inner = Table::new();
+        inner.insert(key.trim().to_string(), value);
+        table.insert(group.trim().to_string(), Value::Table(inner));
+        check_known_keys(&table, "--set")?;
+        deep_merge(&mut self.user, table);
+        Ok(self)
+    }
+
+    /// `--speed-rpm`, `--supply-hz`, `--slip`: replace all three operating keys when a speed or a
+    /// supply frequency is given (MODEL.md §1).
+    pub fn with_operating(mut self, op: &OperatingOverride) -> Self {
+        if op.speed_rpm.is_none() && op.supply_frequency_hz.is_none() {
+            if let Some(s) = op.slip {
+                self.set("operating", "slip", Value::Float(s));
+            }
+            return self;
+        }
+        if let Some(Value::Table(t)) = self.user.get_mut("operating") {
+            for k in ["speed_rpm", "supply_frequency_hz", "slip"] {
+                t.remove(k);
+            }
+        }
+        if let Some(n) = op.speed_rpm {
+            self.set("operating", "speed_rpm", Value::Float(n));
+        }
+        if let Some(f) = op.supply_frequency_hz {
+            self.set("operating", "supply_frequency_hz", Value::Float(f));
+        }
+        if let Some(s) = op.slip {
+            self.set("operating", "slip", Value::Float(s));
+        }
+        self
+    }
+
+    /// `--temperature-c T`: prescribe T for both the bearing balls and the rotor core.
+    pub fn with_temperature(mut self, t_c: f64) -> Self {
+        self.set("thermal", "mode", Value::String("prescribed".into()));
+        self.set("thermal", "bearing_temperature_c", Value::Float(t_c));
+        self.set("thermal", "core_temperature_c", Value::Float(t_c));
+        self
+    }
+
+    /// `--case`.
+    pub fn with_case(mut self, case: Case) -> Self {
+        self.set("operating", "case", Value::String(case.name().into()));
+        self
+    }
+
+    fn set(&mut self, group: &str, key: &str, value: Value) {
+        let g = self.user.entry(group.to_string()).or_insert_with(|| Value::Table(Table::new()));
+        if let Value::Table(t) = g {
+            t.insert(key.to_string(), value);
+        }
+    }
+
+    /// Merge the layers over the defaults, deserialise and validate.
+    pub fn build(self) -> Result<Config, ConfigError> {
+        let mut merged = default_table();
+        let user_has = |group: &str, key: &str| {
+            matches!(self.user.get(group), Some(Value::Table(t)) if t.contains_key(key))
+        };
+        // §1: the default speed applies only when neither speed nor supply frequency is given.
+        if user_has("operating", "supply_frequency_hz") && !user_has("operating", "speed_rpm") {
+            remove_key(&mut merged, "operating", "speed_rpm");
+        }
+        // §4: setting mmf_a holds the MMF instead of the flux; setting both is an error.
+        if user_has("motor", "mmf_a") {
+            if user_has("motor", "airgap_flux_density_t") {
+                return Err(ConfigError::Inconsistent {
+                    keys: "motor.airgap_flux_density_t, motor.mmf_a".into(),
+                    message: "set exactly one: the flux density (constant flux) or the MMF (constant MMF)"
+                        .into(),
+                });
+            }
+            remove_key(&mut merged, "motor", "airgap_flux_density_t");
+        }
+        deep_merge(&mut merged, self.user);
+        // Round-trip through text so that type errors quote the offending line.
+        let text = toml::to_string(&merged).expect("a TOML table serialises");
+        let config: Config = toml::from_str(&text).map_err(|e| ConfigError::Parse {
+            origin: self.source.unwrap_or_else(|| "<defaults>".into()),
+            message: e.to_string(),
+        })?;
+        config.validate()?;
+        Ok(config)
+    }
+}
+
+fn remove_key(table: &mut Table, group: &str, key: &str) {
+    if let Some(Value::Table(t)) = table.get_mut(group) {
+        t.remove(key);
+    }
+}
+
+fn deep_merge(base: &mut Table, over: Table) {
+    for (k, v) in over {
+        match (base.get_mut(&k), v) {
+            (Some(Value::Table(b)), Value::Table(o)) => deep_merge(b, o),
+            (_, v) => {
+                base.insert(k, v);
+            }
+        }
+    }
+}
+
+/// Reject unknown groups and keys by name, listing the known ones.
+fn check_known_keys(table: &Table, source: &str) -> Result<(), ConfigError> {
+    let defaults = default_table();
+    for (group, value) in table {
+        let Some(Value::Table(known)) = defaults.get(group) else {
+            let groups: Vec<&str> = defaults.keys().map(String::as_str).collect();
+            return Err(ConfigError::UnknownKey {
+                key: group.clone(),
+                origin: source.into(),
+                known: groups.join(", "),
+            });
+        };
+        let Value::Table(keys) = value else {
+            return Err(ConfigError::Parse {
+                origin: source.into(),
+                message: format!("`{group}` must be a table ([{group}])"),
+            });
+        };
+        for key in keys.keys() {
+            let optional = OPTIONAL_KEYS.iter().any(|(g, k)| g == group && k == key);
+            if !known.contains_key(key) && !optional {
+                let mut names: Vec<&str> = known.keys().map(String::as_str).collect();
+                names.extend(OPTIONAL_KEYS.iter().filter(|(g, _)| g == group).map(|(_, k)| *k));
+                return Err(ConfigError::UnknownKey {
+                    key: format!("{group}.{key}"),
+                    origin: source.into(),
+                    known: names.join(", "),
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn embedded_default_is_the_section_8_motor() {
+        let c = Config::default();
+        assert_eq!(c.rotor.mass_kg, 5.0);
+        assert_eq!(c.bearing.balls, 9);
+        assert_eq!(c.motor.airgap_flux_density_t, Some(0.55));
+        assert_eq!(c.operating.speed_rpm, Some(1196.0));
+        assert_eq!(c.operating.slip, None);
+        assert_eq!(c.solver.samples, 40000);
+    }
+
+    #[test]
+    fn init_text_round_trips_to_the_defaults() {
+        assert_eq!(Config::from_toml_str(DEFAULT_TOML).unwrap(), Config::default());
+        let again = Config::from_toml_str(&Config::default().to_toml_string()).unwrap();
+        assert_eq!(again, Config::default());
+    }
+
+    #[test]
+    fn every_optional_key_is_documented_in_the_default_file() {
+        for (g, k) in OPTIONAL_KEYS {
+            assert!(DEFAULT_TOML.contains(&format!("# {k} = ")), "{g}.{k} is not documented");
+        }
+    }
+
+    #[test]
+    fn supply_frequency_in_a_file_drops_the_default_speed() {
+        let c = Config::from_toml_str("[operating]\nsupply_frequency_hz = 30.0\n").unwrap();
+        assert_eq!(c.operating.speed_rpm, None);
+        assert_eq!(c.operating.supply_frequency_hz, Some(30.0));
+    }
+
+    #[test]
+    fn set_overrides_a_key() {
+        let c = ConfigBuilder::new().with_set("bearing.radial_clearance_um=20").unwrap().build().unwrap();
+        assert_eq!(c.bearing.radial_clearance_um, 20.0);
+        let c = ConfigBuilder::new().with_set("motor.ump_model=guo4").unwrap().build().unwrap();
+        assert_eq!(c.motor.ump_model, UmpModelKind::Guo4);
+    }
+
+    #[test]
+    fn operating_flags_replace_the_file_keys() {
+        let c = ConfigBuilder::new()
+            .with_toml_str("[operating]\nspeed_rpm = 600.0\nslip = 0.01\n", "f")
+            .unwrap()
+            .with_operating(&OperatingOverride { supply_frequency_hz: Some(40.0), ..Default::default() })
+            .build()
+            .unwrap();
+        assert_eq!(c.operating.speed_rpm, None);
+        assert_eq!(c.operating.slip, None);
+        assert_eq!(c.operating.supply_frequency_hz, Some(40.0));
+    }
+
+    #[test]
+    fn mmf_replaces_flux_and_both_is_an_error() {
+        let c = Config::from_toml_str("[motor]\nmmf_a = 153.2\n").unwrap();
+        assert_eq!(c.motor.airgap_flux_density_t, None);
+        let e = Config::from_toml_str("[motor]\nmmf_a = 153.2\nairgap_flux_density_t = 0.5\n").unwrap_err();
+        assert!(e.to_string().contains("mmf_a"), "{e}");
+    }
+
+    #[test]
+    fn unknown_key_is_named() {
+        let e = Config::from_toml_str("[rotor]\nmass_kgs = 5.0\n").unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.contains("rotor.mass_kgs") && msg.contains("mass_kg"), "{msg}");
+        let e = Config::from_toml_str("[rotr]\nmass_kg = 5.0\n").unwrap_err();
+        assert!(e.to_string().contains("rotr"), "{e}");
+    }
+
+    #[test]
+    fn out_of_range_names_key_value_and_range() {
+        let e = Config::from_toml_str("[rotor]\nmass_kg = -1.0\n").unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.contains("rotor.mass_kg") && msg.contains("-1") && msg.contains("(0, 10000]"), "{msg}");
+    }
+
+    #[test]
+    fn nan_is_rejected_by_name() {
+        let e = Config::from_toml_str("[motor]\nair_gap_mm = nan\n").unwrap_err();
+        assert!(matches!(e, ConfigError::NotFinite { ref key, .. } if key == "motor.air_gap_mm"), "{e}");
+    }
+
+    #[test]
+    fn wrong_type_quotes_the_key() {
+        let e = Config::from_toml_str("[rotor]\nmass_kg = \"heavy\"\n").unwrap_err();
+        assert!(e.to_string().contains("mass_kg"), "{e}");
+    }
+
+    #[test]
+    fn ball_larger_than_pitch_is_inconsistent() {
+        let e = Config::from_toml_str("[bearing]\nball_diameter_mm = 40.0\n").unwrap_err();
+        assert!(matches!(e, ConfigError::Inconsistent { .. }), "{e}");
+        assert!(e.to_string().contains("ball_diameter_mm"), "{e}");
+    }
+}

@@ -1,0 +1,81 @@
+//! Error types. Each variant carries what a user needs to fix the input or debug a run: the key,
+//! the value and the allowed range; or the time and the state of a failed solve.
+
+use serde::Serialize;
+use thiserror::Error;
+
+/// Bad input.
+#[derive(Debug, Clone, Error, PartialEq)]
+pub enum ConfigError {
+    #[error("{origin}: {message}")]
+    Parse { origin: String, message: String },
+    #[error("cannot read config {path}: {message}")]
+    Io { path: String, message: String },
+    #[error("{origin}: unknown key `{key}`; known here: {known}")]
+    UnknownKey { key: String, origin: String, known: String },
+    #[error("`{key}` = {value} is not a finite number")]
+    NotFinite { key: String, value: f64 },
+    #[error("`{key}` = {value} is outside the allowed range {allowed}")]
+    OutOfRange { key: String, value: f64, allowed: String },
+    #[error("inconsistent {keys}: {message}")]
+    Inconsistent { keys: String, message: String },
+    #[error("bad override `{text}`: {reason}")]
+    BadOverride { text: String, reason: String },
+}
+
+/// Rotor position and velocity at a failure, in the units a user reads.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StateSnapshot {
+    pub x_um: f64,
+    pub y_um: f64,
+    pub vx_mm_s: f64,
+    pub vy_mm_s: f64,
+}
+
+impl StateSnapshot {
+    pub fn new(q: [f64; 2], v: [f64; 2]) -> Self {
+        StateSnapshot { x_um: q[0] * 1e6, y_um: q[1] * 1e6, vx_mm_s: v[0] * 1e3, vy_mm_s: v[1] * 1e3 }
+    }
+}
+
+impl std::fmt::Display for StateSnapshot {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "x = {:.4} µm, y = {:.4} µm, vx = {:.4} mm/s, vy = {:.4} mm/s",
+            self.x_um, self.y_um, self.vx_mm_s, self.vy_mm_s
+        )
+    }
+}
+
+/// A failed solve: never a silent result.
+#[derive(Debug, Clone, Error, PartialEq)]
+pub enum SolverError {
+    #[error(
+        "Newton did not converge at t = {time_s:.6} s after {iterations} iterations \
+         (last increment {increment_m:.3e} m, residual {residual_n:.3e} N); state: {state}"
+    )]
+    NotConverged { time_s: f64, iterations: u32, increment_m: f64, residual_n: f64, state: StateSnapshot },
+    #[error("the solution diverged (non-finite state) at t = {time_s:.6} s; last finite state: {state}")]
+    Diverged { time_s: f64, state: StateSnapshot },
+    #[error(
+        "rotor-stator rub at t = {time_s:.6} s: eccentricity ratio e/δ0 = {eccentricity_ratio:.4} ≥ \
+         motor.max_eccentricity_ratio = {limit} toward {angle_deg:.1}°; state: {state}"
+    )]
+    Rub { time_s: f64, eccentricity_ratio: f64, limit: f64, angle_deg: f64, state: StateSnapshot },
+    #[error("{what} did not converge: {detail}")]
+    Static { what: String, detail: String },
+}
+
+/// Everything a run can fail with.
+#[derive(Debug, Error)]
+pub enum Error {
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    #[error(transparent)]
+    Solver(#[from] SolverError),
+    #[error("{0}")]
+    Physics(String),
+    #[error("cannot write {path}: {message}")]
+    Output { path: String, message: String },
+}

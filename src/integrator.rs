@@ -1,0 +1,150 @@
+//! Newmark average-acceleration integration (β = 1/4, γ = 1/2) with Newton-Raphson on the full
+//! nonlinear residual (MODEL.md §6). No crate offers a second-order implicit integrator (see
+//! shared/CRATES.md), so it is written here: fixed-size 2-DOF arithmetic, no allocation per step.
+//!
+//! With a = (4/Δt²)(q₊ - q - Δt v) - a_n and v₊ = (2/Δt)(q₊ - q) - v_n the residual is
+//! R(q₊) = m a₊ + c v₊ + F_int(q₊, t₊), with Jacobian (4m/Δt² + 2c/Δt) I + ∂F_int/∂q.
+
+use serde::Serialize;
+
+use crate::bearing::ForceAndStiffness;
+use crate::error::{SolverError, StateSnapshot};
+
+/// A two-degree-of-freedom system m q̈ + c q̇ + F_int(q, t) = 0 with isotropic mass and damping.
+pub trait DynamicSystem {
+    /// Everything that depends on time only, computed once per step.
+    type Context;
+    fn mass(&self) -> f64;
+    fn damping(&self) -> f64;
+    fn context(&self, t: f64) -> Self::Context;
+    /// F_int = (everything but inertia and damping on the left-hand side) and ∂F_int/∂q.
+    fn internal_force(&self, q: [f64; 2], ctx: &Self::Context) -> ForceAndStiffness;
+    /// Called on every accepted step (e.g. the rub check); never inside a Newton trial.
+    fn check_accepted(&self, _t: f64, _state: &State) -> Result<(), SolverError> {
+        Ok(())
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct State {
+    pub q: [f64; 2],
+    pub v: [f64; 2],
+    pub a: [f64; 2],
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct NewmarkSettings {
+    pub time_step: f64,
+    /// Convergence on |Δq|, m.
+    pub tolerance: f64,
+    pub max_iterations: u32,
+}
+
+/// What a user debugging a slow or diverging run needs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+pub struct SolverStats {
+    pub steps: u64,
+    /// Residual and Jacobian evaluations.
+    pub newton_iterations: u64,
+    pub newton_iterations_max: u32,
+    /// Largest |R| (N) at the last evaluated iterate of any step, i.e. before its final
+    /// increment of size < tolerance was applied.
+    pub worst_residual_n: f64,
+}
+
+impl SolverStats {
+    pub fn newton_iterations_mean(&self) -> f64 {
+        if self.steps == 0 {
+            0.0
+        } else {
+            self.newton_iterations as f64 / self.steps as f64
+        }
+    }
+}
+
+/// The consistent initial acceleration a₀ = -(c v₀ + F_int(q₀, t₀))/m.
+pub fn initial_state<S: DynamicSystem>(system: &S, q: [f64; 2], v: [f64; 2], t: f64) -> State {
+    let (f, _) = system.internal_force(q, &system.context(t));
+    let (m, c) = (system.mass(), system.damping());
+    State { q, v, a: [-(c * v[0] + f[0]) / m, -(c * v[1] + f[1]) / m] }
+}
+
+/// Advance `steps` steps from `state` at `t = start_step · Δt`. `observe(k, t, state, ctx)` sees every
+/// accepted step k (1-based from the start). Times are k·Δt, never accumulated sums.
+pub fn integrate<S, F>(
+    system: &S,
+    mut state: State,
+    start_step: u64,
+    steps: u64,
+    settings: &NewmarkSettings,
+    stats: &mut SolverStats,
+    mut observe: F,
+) -> Result<State, SolverError>
+where
+    S: DynamicSystem,
+    F: FnMut(u64, f64, &State, &S::Context),
+{
+    let dt = settings.time_step;
+    let (m, c) = (system.mass(), system.damping());
+    let a0 = 4.0 / (dt * dt);
+    let v0 = 2.0 / dt;
+    let dynamic_stiffness = m * a0 + c * v0;
+    for k in 1..=steps {
+        let t = (start_step + k) as f64 * dt;
+        let ctx = system.context(t);
+        // Predictor: constant acceleration.
+        let mut q = [
+            state.q[0] + dt * state.v[0] + dt * dt * 0.5 * state.a[0],
+            state.q[1] + dt * state.v[1] + dt * dt * 0.5 * state.a[1],
+        ];
+        let mut iterations = 0u32;
+        loop {
+            iterations += 1;
+            let acc = [
+                a0 * (q[0] - state.q[0] - dt * state.v[0]) - state.a[0],
+                a0 * (q[1] - state.q[1] - dt * state.v[1]) - state.a[1],
+            ];
+            let vel = [v0 * (q[0] - state.q[0]) - state.v[0], v0 * (q[1] - state.q[1]) - state.v[1]];
+            let (f, jac) = system.internal_force(q, &ctx);
+            let r = [m * acc[0] + c * vel[0] + f[0], m * acc[1] + c * vel[1] + f[1]];
+            let j00 = dynamic_stiffness + jac[0][0];
+            let j11 = dynamic_stiffness + jac[1][1];
+            let det = j00 * j11 - jac[0][1] * jac[1][0];
+            let dq = [(r[0] * j11 - r[1] * jac[0][1]) / det, (r[1] * j00 - r[0] * jac[1][0]) / det];
+            q[0] -= dq[0];
+            q[1] -= dq[1];
+            let increment = dq[0].hypot(dq[1]);
+            if !increment.is_finite() {
+                return Err(SolverError::Diverged { time_s: t, state: StateSnapshot::new(state.q, state.v) });
+            }
+            if increment < settings.tolerance {
+                stats.worst_residual_n = stats.worst_residual_n.max(r[0].hypot(r[1]));
+                break;
+            }
+            if iterations >= settings.max_iterations {
+                return Err(SolverError::NotConverged {
+                    time_s: t,
+                    iterations,
+                    increment_m: increment,
+                    residual_n: r[0].hypot(r[1]),
+                    state: StateSnapshot::new(q, state.v),
+                });
+            }
+        }
+        stats.steps += 1;
+        stats.newton_iterations += iterations as u64;
+        stats.newton_iterations_max = stats.newton_iterations_max.max(iterations);
+        let next = State {
+            q,
+            v: [v0 * (q[0] - state.q[0]) - state.v[0], v0 * (q[1] - state.q[1]) - state.v[1]],
+            a: [
+                a0 * (q[0] - state.q[0] - dt * state.v[0]) - state.a[0],
+                a0 * (q[1] - state.q[1] - dt * state.v[1]) - state.a[1],
+            ],
+        };
+        system.check_accepted(t, &next)?;
+        state = next;
+        observe(start_step + k, t, &state, &ctx);
+    }
+    Ok(state)
+}

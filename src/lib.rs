@@ -1,0 +1,29 @@
+//! motordyn: magnetic-solid-thermal coupled rotordynamics of an induction motor rotor on two
+//! deep-groove ball bearings. The physics follows `shared/MODEL.md`; each module cites its section.
+//!
+//! ```no_run
+//! let config = motordyn::Config::default();           // the embedded default motor
+//! let result = motordyn::run(&config).unwrap();
+//! println!("fr amplitude in y: {:?} µm", result.summary.component("fr").unwrap().y_um);
+//! ```
+
+pub mod analysis;
+pub mod bearing;
+pub mod config;
+pub mod error;
+pub mod hertz;
+pub mod integrator;
+pub mod magnetic;
+pub mod operating;
+pub mod output;
+pub mod plots;
+pub mod reference;
+pub mod rotor;
+pub mod run;
+pub mod summary;
+pub mod thermal;
+
+pub use config::{Case, Config, ConfigBuilder};
+pub use error::{ConfigError, Error, SolverError};
+pub use run::{run, Model, RunResult};
+pub use summary::Summary;

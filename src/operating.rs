@@ -1,0 +1,102 @@
+//! Operating point (MODEL.md §1): rotor speed, supply frequency, slip and pole pairs.
+
+use serde::Serialize;
+use std::f64::consts::PI;
+
+use crate::config::OperatingConfig;
+use crate::error::ConfigError;
+
+/// No-load slip used when only one of speed and supply frequency is given (§1).
+pub const DEFAULT_SLIP: f64 = 0.0033;
+/// Speed used when neither speed nor supply frequency is given (§1).
+pub const DEFAULT_SPEED_RPM: f64 = 1196.0;
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct OperatingPoint {
+    pub speed_rpm: f64,
+    pub rotor_hz: f64,
+    pub supply_hz: f64,
+    pub slip: f64,
+    pub pole_pairs: u32,
+}
+
+impl OperatingPoint {
+    /// Apply exactly one rule of §1: speed alone, supply (with slip), or both (slip follows).
+    pub fn from_config(op: &OperatingConfig, pole_pairs: u32) -> Result<Self, ConfigError> {
+        let p = pole_pairs as f64;
+        let (rotor_hz, supply_hz, slip) = match (op.speed_rpm, op.supply_frequency_hz) {
+            (Some(_), Some(_)) if op.slip.is_some() => {
+                return Err(ConfigError::Inconsistent {
+                    keys: "operating.speed_rpm, operating.supply_frequency_hz, operating.slip".into(),
+                    message: "with both speed and supply frequency the slip follows from them; remove slip".into(),
+                })
+            }
+            (Some(n), Some(fs)) => {
+                let fr = n / 60.0;
+                (fr, fs, 1.0 - p * fr / fs)
+            }
+            (Some(n), None) => {
+                let s = op.slip.unwrap_or(DEFAULT_SLIP);
+                let fr = n / 60.0;
+                (fr, p * fr / (1.0 - s), s)
+            }
+            (None, Some(fs)) => {
+                let s = op.slip.unwrap_or(DEFAULT_SLIP);
+                (fs * (1.0 - s) / p, fs, s)
+            }
+            (None, None) => {
+                let s = op.slip.unwrap_or(DEFAULT_SLIP);
+                let fr = DEFAULT_SPEED_RPM / 60.0;
+                (fr, p * fr / (1.0 - s), s)
+            }
+        };
+        if !(0.0..1.0).contains(&slip) {
+            return Err(ConfigError::OutOfRange {
+                key: "operating.slip (from speed_rpm and supply_frequency_hz)".into(),
+                value: slip,
+                allowed: "[0, 1): the rotor cannot run at or above synchronous speed".into(),
+            });
+        }
+        Ok(OperatingPoint { speed_rpm: rotor_hz * 60.0, rotor_hz, supply_hz, slip, pole_pairs })
+    }
+
+    /// ω_r = 2π f_r, rad/s.
+    pub fn rotor_angular_speed(&self) -> f64 {
+        2.0 * PI * self.rotor_hz
+    }
+
+    /// ω = 2π f_s, rad/s (the MMF fundamental rotates at ω/p).
+    pub fn supply_angular_speed(&self) -> f64 {
+        2.0 * PI * self.supply_hz
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Case;
+
+    fn op(speed: Option<f64>, supply: Option<f64>, slip: Option<f64>) -> OperatingConfig {
+        OperatingConfig { speed_rpm: speed, supply_frequency_hz: supply, slip, case: Case::Coupled }
+    }
+
+    #[test]
+    fn the_three_rules() {
+        let a = OperatingPoint::from_config(&op(Some(1196.0), None, None), 1).unwrap();
+        assert!((a.supply_hz - 1196.0 / 60.0 / (1.0 - 0.0033)).abs() < 1e-12);
+        let b = OperatingPoint::from_config(&op(None, Some(20.0), Some(0.01)), 1).unwrap();
+        assert!((b.rotor_hz - 19.8).abs() < 1e-12);
+        // The study's table point 20 Hz -> 1196 rpm gives its measured slip.
+        let c = OperatingPoint::from_config(&op(Some(1196.0), Some(20.0), None), 1).unwrap();
+        assert!((c.slip - (1.0 - 1196.0 / 1200.0)).abs() < 1e-12);
+        assert!(OperatingPoint::from_config(&op(Some(1196.0), Some(20.0), Some(0.0)), 1).is_err());
+        let d = OperatingPoint::from_config(&op(None, None, None), 2).unwrap();
+        assert!((d.speed_rpm - 1196.0).abs() < 1e-9 && (d.supply_hz - 2.0 * d.rotor_hz / 0.9967).abs() < 1e-9);
+    }
+
+    #[test]
+    fn supersynchronous_speed_is_an_error() {
+        let e = OperatingPoint::from_config(&op(Some(1300.0), Some(20.0), None), 1).unwrap_err();
+        assert!(e.to_string().contains("slip"), "{e}");
+    }
+}

@@ -1,0 +1,73 @@
+//! Output files (MODEL.md §9): `summary.json`, `response.csv`, `spectrum.csv` and the plots.
+//! Every file is written whole or not at all: a temporary file in the same folder, then a rename.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use crate::error::Error;
+use crate::plots;
+use crate::run::RunResult;
+
+fn output_error(path: &Path, e: impl std::fmt::Display) -> Error {
+    Error::Output { path: path.display().to_string(), message: e.to_string() }
+}
+
+/// Write `bytes` to `path` atomically.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(|e| output_error(path, e))?;
+    tmp.write_all(bytes).map_err(|e| output_error(path, e))?;
+    tmp.as_file().sync_all().map_err(|e| output_error(path, e))?;
+    tmp.persist(path).map_err(|e| output_error(path, e.error))?;
+    Ok(())
+}
+
+fn csv_bytes(header: &[&str], rows: impl Iterator<Item = Vec<f64>>) -> Result<Vec<u8>, csv::Error> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(header)?;
+    for row in rows {
+        w.write_record(row.iter().map(|v| format!("{v:.9e}")))?;
+    }
+    w.into_inner().map_err(|e| e.into_error().into())
+}
+
+/// `t_s,x_um,y_um,fbx_n,fby_n,fux_n,fuy_n` at the sample rate.
+pub fn response_csv(result: &RunResult) -> Result<Vec<u8>, csv::Error> {
+    let r = &result.record;
+    csv_bytes(
+        &["t_s", "x_um", "y_um", "fbx_n", "fby_n", "fux_n", "fuy_n"],
+        (0..r.t.len()).map(|i| {
+            vec![r.t[i], r.x[i] * 1e6, r.y[i] * 1e6, r.bearing_x[i], r.bearing_y[i], r.ump_x[i], r.ump_y[i]]
+        }),
+    )
+}
+
+/// `f_hz,x_um,y_um`.
+pub fn spectrum_csv(result: &RunResult) -> Result<Vec<u8>, csv::Error> {
+    let s = &result.spectrum;
+    csv_bytes(
+        &["f_hz", "x_um", "y_um"],
+        (0..s.frequency_hz.len()).map(|k| vec![s.frequency_hz[k], s.amplitudes[0][k] * 1e6, s.amplitudes[1][k] * 1e6]),
+    )
+}
+
+/// Write every output of one run into `dir` (created if missing); returns the paths written.
+pub fn write_run(dir: &Path, result: &RunResult) -> Result<Vec<PathBuf>, Error> {
+    std::fs::create_dir_all(dir).map_err(|e| output_error(dir, e))?;
+    let summary = serde_json::to_vec_pretty(&result.summary).map_err(|e| output_error(dir, e))?;
+    let files: Vec<(&str, Vec<u8>)> = vec![
+        ("summary.json", summary),
+        ("response.csv", response_csv(result).map_err(|e| output_error(dir, e))?),
+        ("spectrum.csv", spectrum_csv(result).map_err(|e| output_error(dir, e))?),
+        ("time_y.svg", plots::time_history_svg(result).map_err(|e| output_error(dir, e))?.into_bytes()),
+        ("orbit.svg", plots::orbit_svg(result).map_err(|e| output_error(dir, e))?.into_bytes()),
+        ("spectrum.svg", plots::spectrum_svg(result).map_err(|e| output_error(dir, e))?.into_bytes()),
+    ];
+    let mut written = Vec::with_capacity(files.len());
+    for (name, bytes) in files {
+        let path = dir.join(name);
+        write_atomic(&path, &bytes)?;
+        written.push(path);
+    }
+    Ok(written)
+}

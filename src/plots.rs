@@ -1,0 +1,124 @@
+//! SVG plots of one run (MODEL.md §9): the time history of y, the x-y orbit, and the spectrum to
+//! 5 f_s with the named components marked. Axes carry units.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::analysis::FitStatus;
+use crate::run::RunResult;
+
+type PlotResult = Result<String, Box<dyn std::error::Error>>;
+
+const SIZE: (u32, u32) = (900, 600);
+
+fn padded(lo: f64, hi: f64) -> (f64, f64) {
+    let span = (hi - lo).abs().max(1e-9);
+    (lo - 0.05 * span, hi + 0.05 * span)
+}
+
+fn min_max(v: impl Iterator<Item = f64>) -> (f64, f64) {
+    v.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x), hi.max(x)))
+}
+
+fn title(result: &RunResult, what: &str) -> String {
+    let s = &result.summary;
+    format!(
+        "{what} — {} case, {:.0} rpm, bearing {:.1} °C",
+        s.case, s.operating_point.speed_rpm, s.thermal.bearing_temperature_c
+    )
+}
+
+fn render(draw: impl FnOnce(&DrawingArea<SVGBackend, Shift>) -> Result<(), Box<dyn std::error::Error>>) -> PlotResult {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        root.fill(&WHITE)?;
+        draw(&root)?;
+        root.present()?;
+    }
+    Ok(svg)
+}
+
+/// y over the first second of the record (or all of it if shorter).
+pub fn time_history_svg(result: &RunResult) -> PlotResult {
+    let r = &result.record;
+    let t0 = r.t[0];
+    let n = r.t.iter().take_while(|&&t| t - t0 <= 1.0).count().max(2).min(r.t.len());
+    let (lo, hi) = padded(min_max(r.y[..n].iter().map(|v| v * 1e6)).0, min_max(r.y[..n].iter().map(|v| v * 1e6)).1);
+    render(|root| {
+        let mut chart = ChartBuilder::on(root)
+            .caption(title(result, "Vertical displacement y"), ("sans-serif", 20))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(70)
+            .build_cartesian_2d(r.t[0]..r.t[n - 1], lo..hi)?;
+        chart.configure_mesh().x_desc("time t (s)").y_desc("y (µm)").draw()?;
+        chart.draw_series(LineSeries::new((0..n).map(|i| (r.t[i], r.y[i] * 1e6)), &BLUE))?;
+        Ok(())
+    })
+}
+
+/// The x-y orbit over the last 8,192 samples (or all), with equal axis scales.
+pub fn orbit_svg(result: &RunResult) -> PlotResult {
+    let r = &result.record;
+    let start = r.x.len().saturating_sub(8192);
+    let (x0, x1) = min_max(r.x[start..].iter().map(|v| v * 1e6));
+    let (y0, y1) = min_max(r.y[start..].iter().map(|v| v * 1e6));
+    let half = 0.55 * (x1 - x0).max(y1 - y0).max(1e-6);
+    let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+    render(|root| {
+        let mut chart = ChartBuilder::on(root)
+            .caption(title(result, "Orbit"), ("sans-serif", 20))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(70)
+            .build_cartesian_2d((cx - 1.5 * half)..(cx + 1.5 * half), (cy - half)..(cy + half))?;
+        chart.configure_mesh().x_desc("x (µm)").y_desc("y (µm)").draw()?;
+        chart.draw_series(LineSeries::new(
+            (start..r.x.len()).map(|i| (r.x[i] * 1e6, r.y[i] * 1e6)),
+            &BLUE.mix(0.8),
+        ))?;
+        Ok(())
+    })
+}
+
+/// Amplitude spectra of x and y with the named components marked.
+pub fn spectrum_svg(result: &RunResult) -> PlotResult {
+    let s = &result.spectrum;
+    let f_max = s.frequency_hz.last().copied().unwrap_or(1.0).max(1e-3);
+    let peak = s.amplitudes.iter().flatten().fold(0.0_f64, |m, &a| m.max(a * 1e6)).max(1e-9);
+    render(|root| {
+        let mut chart = ChartBuilder::on(root)
+            .caption(title(result, "Amplitude spectrum"), ("sans-serif", 20))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..f_max, 0.0..1.15 * peak)?;
+        chart.configure_mesh().x_desc("frequency f (Hz)").y_desc("amplitude (µm)").draw()?;
+        for (i, (label, color)) in [("y", BLUE), ("x", RED)].into_iter().enumerate() {
+            let idx = if label == "y" { 1 } else { 0 };
+            chart
+                .draw_series(LineSeries::new(
+                    s.frequency_hz.iter().zip(&s.amplitudes[idx]).map(|(&f, &a)| (f, a * 1e6)),
+                    color.mix(if i == 0 { 1.0 } else { 0.6 }),
+                ))?
+                .label(format!("{label} (µm)"))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+        }
+        for c in result.fit.components.iter().filter(|c| c.status == FitStatus::Fitted && c.hz < f_max) {
+            chart.draw_series(DashedLineSeries::new(
+                vec![(c.hz, 0.0), (c.hz, 1.08 * peak)],
+                4,
+                4,
+                BLACK.mix(0.4).stroke_width(1),
+            ))?;
+            chart.draw_series(std::iter::once(Text::new(
+                c.name.to_string(),
+                (c.hz, 1.1 * peak),
+                ("sans-serif", 13).into_font().color(&BLACK),
+            )))?;
+        }
+        chart.configure_series_labels().border_style(BLACK).background_style(WHITE.mix(0.9)).draw()?;
+        Ok(())
+    })
+}

@@ -1,0 +1,71 @@
+//! Reference problems with independent answers (closed forms, direct quadrature, published worked
+//! examples), shared by the tests and the benchmarks. Nothing here calls the model code.
+
+use num_complex::Complex64;
+use std::f64::consts::PI;
+
+use crate::magnetic::VACUUM_PERMEABILITY;
+
+/// Steady unbalance response of the linear Jeffcott rotor (MODEL.md §5):
+/// m q̈ + c q̇ + k q = m e ω² (cos, sin)(ω t + φ). Returns the complex amplitudes (X_x, X_y) such that
+/// x(t) = Re(X_x e^{iωt}), y(t) = Re(X_y e^{iωt}); |X| = m e ω² / |k - mω² + icω|.
+pub fn jeffcott_response(mass: f64, damping: f64, stiffness: f64, eccentricity: f64, omega: f64, phase: f64) -> (Complex64, Complex64) {
+    let receptance = Complex64::new(stiffness - mass * omega * omega, damping * omega).inv();
+    let force = mass * eccentricity * omega * omega;
+    let fx = Complex64::from_polar(force, phase);
+    let fy = Complex64::from_polar(force, phase - PI / 2.0);
+    (fx * receptance, fy * receptance)
+}
+
+/// The UMP by direct quadrature of the Maxwell stress (MODEL.md §4), the trapezoidal rule on
+/// `points` gap angles (spectrally accurate for this periodic integrand):
+/// F = R L ∮ B²/(2μ0) (cos α, sin α) dα, B = μ0 F_j cos(ωt - pα) / (δ0 - x cos α - y sin α).
+#[allow(clippy::too_many_arguments)]
+pub fn maxwell_stress_pull(
+    rotor_radius: f64,
+    core_length: f64,
+    air_gap: f64,
+    mmf: f64,
+    pole_pairs: u32,
+    omega_t: f64,
+    q: [f64; 2],
+    points: usize,
+) -> [f64; 2] {
+    let h = 2.0 * PI / points as f64;
+    let (mut fx, mut fy) = (0.0, 0.0);
+    for i in 0..points {
+        let alpha = i as f64 * h;
+        let (s, c) = alpha.sin_cos();
+        let gap = air_gap - q[0] * c - q[1] * s;
+        let b = VACUUM_PERMEABILITY * mmf * (omega_t - pole_pairs as f64 * alpha).cos() / gap;
+        let stress = b * b / (2.0 * VACUUM_PERMEABILITY);
+        fx += stress * c;
+        fy += stress * s;
+    }
+    [rotor_radius * core_length * fx * h, rotor_radius * core_length * fy * h]
+}
+
+/// MODEL.md §2.1 worked example: P_w = 20 W, P_fe = 15 W, R_w = 1.2, R_fe = 0.9, R_ic = 0.3 K/W
+/// gives θ_w = 18.75 K and θ_fe = 17.44 K.
+pub const NETWORK_EXAMPLE: ([f64; 5], [f64; 2]) = ([20.0, 15.0, 1.2, 0.9, 0.3], [18.75, 17.44]);
+
+/// Static radial deflection of one 6205 (K_n = 9.30e9 N/m^1.5, one ball on the load line):
+/// (G_r µm, [(F N, δ µm)]), from the worked table.
+pub const DEFLECTION_TABLE: [(f64, [(f64, f64); 3]); 3] = [
+    (0.0, [(100.0, 3.02), (500.0, 8.82), (1000.0, 14.00)]),
+    (10.0, [(100.0, 8.77), (500.0, 14.65), (1000.0, 19.88)]),
+    (20.0, [(100.0, 14.38), (500.0, 20.37), (1000.0, 25.62)]),
+];
+
+/// Stribeck's approximation of the maximum ball deflection (Harris), µm:
+/// δ = 4.36e-4 Q_max^(2/3) / D^(1/3) mm with Q_max = 4.37 F / Z (N, mm).
+pub fn stribeck_deflection_um(load_n: f64, balls: u32, ball_diameter_mm: f64) -> f64 {
+    let q_max = 4.37 * load_n / balls as f64;
+    4.36e-4 * q_max.powf(2.0 / 3.0) / ball_diameter_mm.cbrt() * 1e3
+}
+
+/// Undamped linear free vibration from rest at q0: q(t) = q0 cos(ω_n t), energy ½ k |q0|².
+pub fn free_vibration(q0: [f64; 2], natural_frequency: f64, t: f64) -> [f64; 2] {
+    let c = (natural_frequency * t).cos();
+    [q0[0] * c, q0[1] * c]
+}

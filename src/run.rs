@@ -1,0 +1,343 @@
+//! One operating point from config to analysed record: config → operating point and thermal
+//! state → force models → integrator → record → analysis. [`Model::prepare`] does everything up to
+//! the integration, so benches and callers can time or inspect the pieces.
+
+use serde::Serialize;
+use std::time::Instant;
+
+use crate::analysis::{amplitude_spectrum, joint_fit, named_frequencies, JointFit, NamedFrequency, Spectrum};
+use crate::bearing::{BearingGeometry, EquivalentSprings, NbbBearing};
+use crate::config::{Case, Config, ThermalMode, UmpModelKind};
+use crate::error::{ConfigError, Error};
+use crate::integrator::{initial_state, integrate, NewmarkSettings, SolverStats};
+use crate::magnetic::MagneticPull;
+use crate::operating::OperatingPoint;
+use crate::rotor::{RotorSystem, Support};
+use crate::summary::Summary;
+use crate::thermal::{self, BearingHeat, BearingHeatInputs, Expansion, Walther};
+
+/// The thermal state of one run (§2).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ThermalState {
+    pub mode: ThermalMode,
+    pub bearing_temperature_c: f64,
+    pub core_temperature_c: f64,
+    /// Computed mode only.
+    pub winding_temperature_c: Option<f64>,
+    pub expansion: Expansion,
+    /// P0 per bearing at the reference-geometry static equilibrium, N.
+    pub radial_load_per_bearing_n: f64,
+    /// Computed mode only.
+    pub bearing_heat: Option<BearingHeat>,
+    /// Most-loaded ball, inner contact, N·m (heat Σ M_s ω_s = 0: ω_s = 0 for α ≈ 0).
+    pub spin_moment_nm: f64,
+    /// N·m (β = 0 for a radially loaded deep-groove bearing).
+    pub gyroscopic_moment_nm: f64,
+}
+
+/// Everything prepared for the integration of one operating point.
+#[derive(Debug, Clone)]
+pub struct Model {
+    pub config: Config,
+    pub case: Case,
+    pub operating: OperatingPoint,
+    pub geometry: BearingGeometry,
+    pub thermal: ThermalState,
+    pub springs: EquivalentSprings,
+    /// k_b of the linear cases, N/m.
+    pub linear_stiffness: f64,
+    /// The motor's pull at the current gap, reported in every case.
+    pub magnetic: MagneticPull,
+    pub system: RotorSystem,
+    pub static_position: [f64; 2],
+    pub settings: NewmarkSettings,
+    /// Steps before the first sample.
+    pub transient_steps: u64,
+    pub substeps: u64,
+    pub samples: usize,
+}
+
+/// The sampled record, SI: s, m, N. Forces are those the rotor exerts on the bearings (F_b) and
+/// the pull on the rotor (F_u).
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct Record {
+    pub t: Vec<f64>,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub bearing_x: Vec<f64>,
+    pub bearing_y: Vec<f64>,
+    pub ump_x: Vec<f64>,
+    pub ump_y: Vec<f64>,
+}
+
+impl Record {
+    fn with_capacity(n: usize) -> Self {
+        let v = || Vec::with_capacity(n);
+        Record { t: v(), x: v(), y: v(), bearing_x: v(), bearing_y: v(), ump_x: v(), ump_y: v() }
+    }
+}
+
+/// A finished run: its summary, the whole record and its analysis, as plain data.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunResult {
+    pub summary: Summary,
+    pub record: Record,
+    pub fit: JointFit,
+    pub spectrum: Spectrum,
+    pub stats: SolverStats,
+}
+
+/// Run one operating point.
+pub fn run(config: &Config) -> Result<RunResult, Error> {
+    Model::prepare(config)?.simulate()
+}
+
+fn magnetic_pull(config: &Config, op: &OperatingPoint, rotor_radius: f64, air_gap: f64) -> MagneticPull {
+    let m = &config.motor;
+    // Constant flux (V/f): F_j = B0 δ0(T)/μ0 at the current mean gap; or a held MMF.
+    let mmf = match (m.airgap_flux_density_t, m.mmf_a) {
+        (_, Some(f)) => f,
+        (Some(b0), None) => MagneticPull::mmf_for_flux(b0, air_gap),
+        (None, None) => unreachable!("validated: one of flux and MMF is set"),
+    };
+    MagneticPull::new(
+        m.ump_model,
+        m.pole_pairs,
+        rotor_radius,
+        m.core_length_mm * 1e-3,
+        air_gap,
+        mmf,
+        op.supply_angular_speed(),
+    )
+}
+
+impl Model {
+    pub fn prepare(config: &Config) -> Result<Model, Error> {
+        config.validate()?;
+        let case = config.operating.case;
+        let op = OperatingPoint::from_config(&config.operating, config.motor.pole_pairs)?;
+        let geometry = BearingGeometry::from_config(&config.bearing)?;
+        let b = &config.bearing;
+        let r = &config.rotor;
+        let t = &config.thermal;
+        let cage_speed = op.rotor_angular_speed() * geometry.cage_ratio();
+        let nbb = |clearance: f64| {
+            NbbBearing::new(
+                b.count,
+                b.balls,
+                geometry.contact_stiffness,
+                clearance,
+                cage_speed,
+                b.initial_cage_angle_deg.to_radians(),
+            )
+        };
+        let system = |support: Support, ump: Option<MagneticPull>, air_gap: f64| RotorSystem {
+            mass: r.mass_kg,
+            damping: r.damping_ns_per_m,
+            gravity: r.gravity_m_s2,
+            unbalance_eccentricity: r.unbalance_eccentricity_um * 1e-6,
+            unbalance_phase: r.unbalance_phase_deg.to_radians(),
+            rotor_angular_speed: op.rotor_angular_speed(),
+            support,
+            ump,
+            air_gap,
+            max_eccentricity_ratio: config.motor.max_eccentricity_ratio,
+        };
+        let active_ump = |pull: MagneticPull| (config.motor.ump_model != UmpModelKind::Off).then_some(pull);
+
+        // P0 (§2.3): the bearing reaction at the static equilibrium of the reference geometry, with
+        // the discrete balls and the motor's pull whatever the case, so every case of one operating
+        // point shares one thermal state.
+        let radius0 = config.motor.rotor_radius_mm * 1e-3;
+        let gap0 = config.motor.air_gap_mm * 1e-3;
+        let reference = system(Support::Nbb(nbb(b.radial_clearance_um * 1e-6 / 2.0)), active_ump(magnetic_pull(config, &op, radius0, gap0)), gap0);
+        let q_ref = reference.static_equilibrium()?;
+        let ctx0 = crate::integrator::DynamicSystem::context(&reference, 0.0);
+        let reaction = reference.bearing_force(q_ref, &ctx0).0;
+        let radial_load = reaction[0].hypot(reaction[1]) / b.count as f64;
+        let Support::Nbb(reference_bearing) = &reference.support else { unreachable!("built with NBB") };
+        let max_ball_load = reference_bearing.max_ball_load(q_ref, ctx0.cage);
+
+        let (bearing_rise, core_rise, winding_temperature_c, bearing_heat) = match t.mode {
+            ThermalMode::Prescribed => {
+                (t.bearing_temperature_c - t.reference_temperature_c, t.core_temperature_c - t.reference_temperature_c, None, None)
+            }
+            ThermalMode::Computed => {
+                let (theta_w, theta_fe) = thermal::rotor_network(
+                    t.winding_loss_w,
+                    t.core_loss_w,
+                    t.r_winding_k_per_w,
+                    t.r_core_k_per_w,
+                    t.r_winding_core_k_per_w,
+                );
+                let heat = BearingHeatInputs {
+                    speed_rpm: op.speed_rpm,
+                    lubricant: Walther::fit(config.lubricant.nu40_cst, config.lubricant.nu100_cst),
+                    f0: config.lubricant.f0,
+                    pitch_diameter_mm: b.pitch_diameter_mm,
+                    ball_diameter: geometry.ball_diameter,
+                    balls: b.balls,
+                    ball_spin_ratio: geometry.ball_spin_ratio(),
+                    radial_load_n: radial_load,
+                    static_rating_n: b.static_rating_n,
+                    spin_heat_w: 0.0,
+                    housing_diameter: b.housing_diameter_mm * 1e-3,
+                    housing_width: b.housing_width_mm * 1e-3,
+                    bore_diameter: b.bore_diameter_mm * 1e-3,
+                    air_conductivity: config.air.conductivity_w_mk,
+                    air_kinematic_viscosity: config.air.kinematic_viscosity_m2_s,
+                    reference_temperature_c: t.reference_temperature_c,
+                }
+                .solve()?;
+                (heat.temperature_rise_k, theta_fe, Some(t.reference_temperature_c + theta_w), Some(heat))
+            }
+        };
+        let expansion = thermal::expansion(
+            geometry.ball_diameter,
+            b.radial_clearance_um * 1e-6,
+            b.ball_expansion_per_k,
+            bearing_rise,
+            radius0,
+            gap0,
+            config.motor.core_expansion_per_k,
+            core_rise,
+        );
+        if expansion.air_gap <= 0.0 {
+            return Err(ConfigError::Inconsistent {
+                keys: "motor.air_gap_mm, motor.core_expansion_per_k, core temperature".into(),
+                message: format!(
+                    "the air gap {} mm closes to {:.4} mm at a core temperature of {:.2} °C: the rotor touches the stator",
+                    config.motor.air_gap_mm,
+                    expansion.air_gap * 1e3,
+                    t.reference_temperature_c + core_rise
+                ),
+            }
+            .into());
+        }
+        let spin_moment_nm = thermal::spin_moment(
+            b.friction_coefficient,
+            max_ball_load,
+            geometry.inner.semi_major_axis(max_ball_load),
+            geometry.inner.elliptic_e,
+        );
+        let gyroscopic_moment_nm = thermal::gyroscopic_moment(
+            b.ball_density_kg_m3,
+            geometry.ball_diameter,
+            geometry.ball_spin_ratio() * op.rotor_angular_speed(),
+            cage_speed,
+            0.0,
+        );
+        let thermal_state = ThermalState {
+            mode: t.mode,
+            bearing_temperature_c: t.reference_temperature_c + bearing_rise,
+            core_temperature_c: t.reference_temperature_c + core_rise,
+            winding_temperature_c,
+            expansion,
+            radial_load_per_bearing_n: radial_load,
+            bearing_heat,
+            spin_moment_nm,
+            gyroscopic_moment_nm,
+        };
+
+        let bearing = nbb(expansion.clearance_per_side);
+        let springs = bearing.equivalent_springs(r.mass_kg * r.gravity_m_s2)?;
+        let linear_stiffness = b.linear_stiffness_n_per_m.unwrap_or(springs.stiffness_y);
+        if !case.has_nbb() && linear_stiffness <= 0.0 {
+            return Err(ConfigError::Inconsistent {
+                keys: "bearing.linear_stiffness_n_per_m, rotor.gravity_m_s2, bearing.radial_clearance_um".into(),
+                message: format!(
+                    "the {case} case needs a positive linear bearing stiffness; the cage-averaged law gives \
+                     {linear_stiffness} N/m (no ball in contact without gravity): set bearing.linear_stiffness_n_per_m"
+                ),
+            }
+            .into());
+        }
+        let magnetic = magnetic_pull(config, &op, expansion.rotor_radius, expansion.air_gap);
+        let support = if case.has_nbb() { Support::Nbb(bearing) } else { Support::Linear { stiffness: linear_stiffness } };
+        let ump = if case.has_ump() { active_ump(magnetic) } else { None };
+        let system = system(support, ump, expansion.air_gap);
+        let static_position = system.static_equilibrium()?;
+
+        let s = &config.solver;
+        let substeps = s.substeps as u64;
+        let time_step = 1.0 / (s.sample_rate_hz * s.substeps as f64);
+        Ok(Model {
+            config: config.clone(),
+            case,
+            operating: op,
+            geometry,
+            thermal: thermal_state,
+            springs,
+            linear_stiffness,
+            magnetic,
+            system,
+            static_position,
+            settings: NewmarkSettings {
+                time_step,
+                tolerance: s.newton_tolerance_m,
+                max_iterations: s.max_newton_iterations,
+            },
+            // The first sample lands on the step nearest to transient_s.
+            transient_steps: (s.transient_s / time_step).round() as u64,
+            substeps,
+            samples: s.samples as usize,
+        })
+    }
+
+    pub fn cage_hz(&self) -> f64 {
+        self.operating.rotor_hz * self.geometry.cage_ratio()
+    }
+
+    pub fn ball_pass_hz(&self) -> f64 {
+        self.operating.rotor_hz * self.geometry.ball_pass_ratio()
+    }
+
+    /// The named lines of §7 at this operating point.
+    pub fn named_frequencies(&self) -> Vec<NamedFrequency> {
+        let op = &self.operating;
+        named_frequencies(op.rotor_hz, op.supply_hz, self.cage_hz(), self.ball_pass_hz(), op.pole_pairs)
+    }
+
+    /// Integrate from the static equilibrium and record every `substeps`-th step after the transient.
+    pub fn integrate_record(&self) -> Result<(Record, SolverStats), Error> {
+        let sys = &self.system;
+        let state = initial_state(sys, self.static_position, [0.0, 0.0], 0.0);
+        let mut record = Record::with_capacity(self.samples);
+        let mut stats = SolverStats::default();
+        let first = self.transient_steps;
+        let mut push = |t: f64, q: [f64; 2], ctx: &crate::rotor::StepContext| {
+            let fb = sys.bearing_force(q, ctx).0;
+            let fu = sys.ump_force(q, ctx).0;
+            record.t.push(t);
+            record.x.push(q[0]);
+            record.y.push(q[1]);
+            record.bearing_x.push(fb[0]);
+            record.bearing_y.push(fb[1]);
+            record.ump_x.push(fu[0]);
+            record.ump_y.push(fu[1]);
+        };
+        if first == 0 {
+            push(0.0, state.q, &crate::integrator::DynamicSystem::context(sys, 0.0));
+        }
+        let last = first + (self.samples as u64 - 1) * self.substeps;
+        integrate(sys, state, 0, last, &self.settings, &mut stats, |k, t, st, ctx| {
+            if k >= first && (k - first) % self.substeps == 0 {
+                push(t, st.q, ctx);
+            }
+        })?;
+        Ok((record, stats))
+    }
+
+    /// Integrate, then analyse (§7).
+    pub fn simulate(&self) -> Result<RunResult, Error> {
+        let started = Instant::now();
+        let (record, stats) = self.integrate_record()?;
+        let fs = self.config.solver.sample_rate_hz;
+        let fit = joint_fit(&[&record.x, &record.y], fs, record.t[0], &self.named_frequencies());
+        let max_hz = self.config.analysis.spectrum_max_hz.unwrap_or(5.0 * self.operating.supply_hz);
+        let spectrum = amplitude_spectrum(&[&record.x, &record.y], fs, self.config.analysis.window, max_hz);
+        let wall_s = started.elapsed().as_secs_f64();
+        let summary = Summary::new(self, &record, &fit, &stats, wall_s);
+        Ok(RunResult { summary, record, fit, spectrum, stats })
+    }
+}

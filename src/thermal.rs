@@ -1,0 +1,245 @@
+//! Thermal model (MODEL.md §2): the rotor's two-node network, bearing friction heat (Walther
+//! viscosity, Palmgren torques, spin and gyroscopic moments), the bearing heat balance, and the
+//! thermal expansion of the balls and the rotor core.
+
+use roots::{find_root_brent, SimpleConvergency};
+use serde::Serialize;
+use std::f64::consts::PI;
+
+use crate::error::SolverError;
+
+/// Steady temperature rises (K) of the rotor windings and core (§2.1):
+/// P_w = θ_w/R_w + (θ_w - θ_fe)/R_ic, P_fe = θ_fe/R_fe + (θ_fe - θ_w)/R_ic, in closed form.
+pub fn rotor_network(p_w: f64, p_fe: f64, r_w: f64, r_fe: f64, r_ic: f64) -> (f64, f64) {
+    let sum = r_w + r_fe + r_ic;
+    let theta_w = (p_w * r_w * (r_fe + r_ic) + p_fe * r_w * r_fe) / sum;
+    let theta_fe = (p_fe * r_fe * (r_w + r_ic) + p_w * r_w * r_fe) / sum;
+    (theta_w, theta_fe)
+}
+
+/// Walther / ASTM D341 viscosity-temperature law: log10 log10(ν + 0.7) = A - B log10(T_K).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Walther {
+    pub a: f64,
+    pub b: f64,
+}
+
+impl Walther {
+    /// Fit through ν40 and ν100 (cSt).
+    pub fn fit(nu40_cst: f64, nu100_cst: f64) -> Self {
+        let w = |nu: f64| (nu + 0.7).log10().log10();
+        let (t40, t100) = (313.15_f64.log10(), 373.15_f64.log10());
+        let b = (w(nu40_cst) - w(nu100_cst)) / (t100 - t40);
+        Walther { a: w(nu40_cst) + b * t40, b }
+    }
+
+    /// ν at `t_c` °C, cSt.
+    pub fn viscosity_cst(&self, t_c: f64) -> f64 {
+        10f64.powf(10f64.powf(self.a - self.b * (t_c + 273.15).log10())) - 0.7
+    }
+}
+
+/// Palmgren viscous friction torque (N·mm; ν cSt, n rpm, d_m mm), Harris eq. 14.x:
+/// M_v = 1e-7 f0 (ν n)^(2/3) d_m³ for ν n ≥ 2000, else 160e-7 f0 d_m³.
+pub fn viscous_torque_nmm(f0: f64, nu_cst: f64, speed_rpm: f64, pitch_diameter_mm: f64) -> f64 {
+    let dm3 = pitch_diameter_mm.powi(3);
+    let nu_n = nu_cst * speed_rpm;
+    if nu_n >= 2000.0 {
+        1e-7 * f0 * nu_n.powf(2.0 / 3.0) * dm3
+    } else {
+        160e-7 * f0 * dm3
+    }
+}
+
+/// Palmgren load torque (N·mm): M_l = f1 P1 d_m with f1 = 0.0007 (P0/C0)^0.5 (deep groove).
+pub fn load_torque_nmm(radial_load_n: f64, static_rating_n: f64, pitch_diameter_mm: f64) -> f64 {
+    0.0007 * (radial_load_n / static_rating_n).sqrt() * radial_load_n * pitch_diameter_mm
+}
+
+/// Everything the bearing heat balance needs, SI unless the name says otherwise.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BearingHeatInputs {
+    pub speed_rpm: f64,
+    pub lubricant: Walther,
+    pub f0: f64,
+    pub pitch_diameter_mm: f64,
+    pub ball_diameter: f64,
+    pub balls: u32,
+    /// ω_R/ω_r.
+    pub ball_spin_ratio: f64,
+    /// P0 = P1, radial load per bearing, N.
+    pub radial_load_n: f64,
+    pub static_rating_n: f64,
+    /// Σ M_s ω_s, W: zero for a radially loaded deep-groove bearing (ω_s = 0).
+    pub spin_heat_w: f64,
+    pub housing_diameter: f64,
+    pub housing_width: f64,
+    pub bore_diameter: f64,
+    pub air_conductivity: f64,
+    pub air_kinematic_viscosity: f64,
+    pub reference_temperature_c: f64,
+}
+
+/// The solved bearing heat balance of one bearing (§2.3).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct BearingHeat {
+    pub temperature_rise_k: f64,
+    pub heat_w: f64,
+    pub heat_removed_w: f64,
+    pub viscous_torque_nmm: f64,
+    pub load_torque_nmm: f64,
+    pub viscosity_cst: f64,
+    pub housing_film_w_m2k: f64,
+    pub ball_film_w_m2k: f64,
+    pub iterations: u32,
+}
+
+impl BearingHeatInputs {
+    fn rotor_angular_speed(&self) -> f64 {
+        2.0 * PI * self.speed_rpm / 60.0
+    }
+
+    /// A_h = 2(π/4)(D_h² - d²) + π D_h B_h.
+    pub fn housing_area(&self) -> f64 {
+        let (dh, d) = (self.housing_diameter, self.bore_diameter);
+        2.0 * PI / 4.0 * (dh * dh - d * d) + PI * dh * self.housing_width
+    }
+
+    /// A_b = N π D_b0².
+    pub fn ball_area(&self) -> f64 {
+        self.balls as f64 * PI * self.ball_diameter * self.ball_diameter
+    }
+
+    /// h_a = Nu k_air / D_b0, Nu = 0.37 Re^0.6, Re = u D_b0/ν_air, u = ω_R D_b0/2 (Jeng & Huang 2000).
+    pub fn ball_film_coefficient(&self) -> f64 {
+        let u = self.ball_spin_ratio * self.rotor_angular_speed() * self.ball_diameter / 2.0;
+        let re = u * self.ball_diameter / self.air_kinematic_viscosity;
+        0.37 * re.powf(0.6) * self.air_conductivity / self.ball_diameter
+    }
+
+    /// h_o = 1.32 (ΔT/D_h)^(1/4): laminar free convection from a horizontal cylinder.
+    pub fn housing_film_coefficient(&self, rise_k: f64) -> f64 {
+        1.32 * (rise_k.max(0.0) / self.housing_diameter).powf(0.25)
+    }
+
+    /// Friction heat at the temperature rise `rise_k`: (M_v + M_l) ω_r + Σ M_s ω_s, W; also the torques.
+    pub fn heat_generated(&self, rise_k: f64) -> (f64, f64, f64, f64) {
+        let nu = self.lubricant.viscosity_cst(self.reference_temperature_c + rise_k);
+        let m_v = viscous_torque_nmm(self.f0, nu, self.speed_rpm, self.pitch_diameter_mm);
+        let m_l = load_torque_nmm(self.radial_load_n, self.static_rating_n, self.pitch_diameter_mm);
+        let heat = (m_v + m_l) * 1e-3 * self.rotor_angular_speed() + self.spin_heat_w;
+        (heat, m_v, m_l, nu)
+    }
+
+    /// (h_o A_h + h_a A_b) ΔT, W.
+    pub fn heat_removed(&self, rise_k: f64) -> f64 {
+        (self.housing_film_coefficient(rise_k) * self.housing_area() + self.ball_film_coefficient() * self.ball_area())
+            * rise_k
+    }
+
+    /// Solve g(ΔT) = H(ΔT) - removal(ΔT) = 0 with Brent's bracketed method to 1e-6 K or better.
+    pub fn solve(&self) -> Result<BearingHeat, SolverError> {
+        let g = |dt: f64| self.heat_generated(dt).0 - self.heat_removed(dt);
+        let fail = |detail: String| SolverError::Static { what: "bearing heat balance (§2.3)".into(), detail };
+        // g(0) = H(0) > 0; the removal grows as ΔT^1.25 while the heat falls with viscosity.
+        let mut hi = 1.0;
+        while g(hi) > 0.0 {
+            hi *= 2.0;
+            if hi > 1e4 {
+                return Err(fail("no temperature rise below 10,000 K balances the friction heat".into()));
+            }
+        }
+        let mut calls = 0u32;
+        let mut conv = SimpleConvergency { eps: 1e-9, max_iter: 200 };
+        let rise = find_root_brent(
+            0.0,
+            hi,
+            |dt| {
+                calls += 1;
+                g(dt)
+            },
+            &mut conv,
+        )
+        .map_err(|e| fail(format!("{e:?} within [0, {hi}] K")))?;
+        let (heat, m_v, m_l, nu) = self.heat_generated(rise);
+        Ok(BearingHeat {
+            temperature_rise_k: rise,
+            heat_w: heat,
+            heat_removed_w: self.heat_removed(rise),
+            viscous_torque_nmm: m_v,
+            load_torque_nmm: m_l,
+            viscosity_cst: nu,
+            housing_film_w_m2k: self.housing_film_coefficient(rise),
+            ball_film_w_m2k: self.ball_film_coefficient(),
+            iterations: calls,
+        })
+    }
+}
+
+/// Spinning moment of one ball contact, N·m: M_s = (3/8) μ Q a E(κ) (§2.2).
+pub fn spin_moment(friction_coefficient: f64, ball_load_n: f64, semi_major_axis: f64, elliptic_e: f64) -> f64 {
+    3.0 / 8.0 * friction_coefficient * ball_load_n * semi_major_axis * elliptic_e
+}
+
+/// Gyroscopic moment of one ball, N·m: M_g = J ω_R ω_m sin β with J = ρ π D⁵/60 (§2.2).
+pub fn gyroscopic_moment(density: f64, ball_diameter: f64, spin_speed: f64, orbit_speed: f64, attitude: f64) -> f64 {
+    density * PI * ball_diameter.powi(5) / 60.0 * spin_speed * orbit_speed * attitude.sin()
+}
+
+/// Thermal expansion (§2.4): only the balls and the rotor core grow; rings, housing and stator hold.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Expansion {
+    /// D_b = D_b0 (1 + α_b ΔT_b), m.
+    pub ball_diameter: f64,
+    /// γ0 = G_r/2 - α_b D_b0 ΔT_b, m.
+    pub clearance_per_side: f64,
+    /// R_r = R_r0 (1 + α_r ΔT_fe), m.
+    pub rotor_radius: f64,
+    /// δ0 = δ00 - α_r R_r0 ΔT_fe, m (may be ≤ 0: the caller must reject it).
+    pub air_gap: f64,
+}
+
+#[allow(clippy::too_many_arguments)]
+pub fn expansion(
+    ball_diameter0: f64,
+    radial_clearance: f64,
+    ball_expansion_per_k: f64,
+    bearing_rise_k: f64,
+    rotor_radius0: f64,
+    air_gap0: f64,
+    core_expansion_per_k: f64,
+    core_rise_k: f64,
+) -> Expansion {
+    let ball_growth = ball_expansion_per_k * ball_diameter0 * bearing_rise_k;
+    let core_growth = core_expansion_per_k * rotor_radius0 * core_rise_k;
+    Expansion {
+        ball_diameter: ball_diameter0 + ball_growth,
+        clearance_per_side: radial_clearance / 2.0 - ball_growth,
+        rotor_radius: rotor_radius0 + core_growth,
+        air_gap: air_gap0 - core_growth,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn walther_fit_passes_through_both_points() {
+        let w = Walther::fit(110.0, 11.0);
+        assert!((w.viscosity_cst(40.0) - 110.0).abs() < 1e-9);
+        assert!((w.viscosity_cst(100.0) - 11.0).abs() < 1e-9);
+        let mid = w.viscosity_cst(70.0);
+        assert!(mid < 110.0 && mid > 11.0);
+    }
+
+    #[test]
+    fn palmgren_branches() {
+        // ν n = 2000 is the switch: the two branches meet there (2000^(2/3) = 158.7 ≈ 160).
+        let hi = viscous_torque_nmm(1.0, 100.0, 20.0, 38.5);
+        let lo = viscous_torque_nmm(1.0, 100.0, 19.99, 38.5);
+        assert!((hi - 1e-7 * 2000f64.powf(2.0 / 3.0) * 38.5f64.powi(3)).abs() < 1e-12);
+        assert!((lo - 160e-7 * 38.5f64.powi(3)).abs() < 1e-12);
+        assert!((hi / lo - 1.0).abs() < 0.01);
+    }
+}

@@ -17,22 +17,58 @@ pub struct NamedFrequency {
 }
 
 /// The named components of §7, in their list order (which decides merging).
-pub fn named_frequencies(rotor_hz: f64, supply_hz: f64, cage_hz: f64, ball_pass_hz: f64, pole_pairs: u32) -> Vec<NamedFrequency> {
+pub fn named_frequencies(
+    rotor_hz: f64,
+    supply_hz: f64,
+    cage_hz: f64,
+    ball_pass_hz: f64,
+    pole_pairs: u32,
+) -> Vec<NamedFrequency> {
     let mut list = vec![
-        NamedFrequency { name: "fr", hz: rotor_hz },
-        NamedFrequency { name: "2fr", hz: 2.0 * rotor_hz },
-        NamedFrequency { name: "2fs", hz: 2.0 * supply_hz },
+        NamedFrequency {
+            name: "fr",
+            hz: rotor_hz,
+        },
+        NamedFrequency {
+            name: "2fr",
+            hz: 2.0 * rotor_hz,
+        },
+        NamedFrequency {
+            name: "2fs",
+            hz: 2.0 * supply_hz,
+        },
     ];
     if pole_pairs == 1 {
-        list.push(NamedFrequency { name: "2fs-fr", hz: 2.0 * supply_hz - rotor_hz });
-        list.push(NamedFrequency { name: "3fr-2fs", hz: 3.0 * rotor_hz - 2.0 * supply_hz });
+        list.push(NamedFrequency {
+            name: "2fs-fr",
+            hz: 2.0 * supply_hz - rotor_hz,
+        });
+        list.push(NamedFrequency {
+            name: "3fr-2fs",
+            hz: 3.0 * rotor_hz - 2.0 * supply_hz,
+        });
     }
     list.extend([
-        NamedFrequency { name: "fc", hz: cage_hz },
-        NamedFrequency { name: "fvc", hz: ball_pass_hz },
-        NamedFrequency { name: "fvc-fr", hz: ball_pass_hz - rotor_hz },
-        NamedFrequency { name: "fvc+fr", hz: ball_pass_hz + rotor_hz },
-        NamedFrequency { name: "2fvc", hz: 2.0 * ball_pass_hz },
+        NamedFrequency {
+            name: "fc",
+            hz: cage_hz,
+        },
+        NamedFrequency {
+            name: "fvc",
+            hz: ball_pass_hz,
+        },
+        NamedFrequency {
+            name: "fvc-fr",
+            hz: ball_pass_hz - rotor_hz,
+        },
+        NamedFrequency {
+            name: "fvc+fr",
+            hz: ball_pass_hz + rotor_hz,
+        },
+        NamedFrequency {
+            name: "2fvc",
+            hz: 2.0 * ball_pass_hz,
+        },
     ]);
     list
 }
@@ -68,7 +104,12 @@ pub struct JointFit {
     pub residual_rms: Vec<f64>,
 }
 
-pub fn joint_fit(signals: &[&[f64]], sample_rate: f64, start_time: f64, names: &[NamedFrequency]) -> JointFit {
+pub fn joint_fit(
+    signals: &[&[f64]],
+    sample_rate: f64,
+    start_time: f64,
+    names: &[NamedFrequency],
+) -> JointFit {
     let n = signals.first().map_or(0, |s| s.len());
     let record_s = n as f64 / sample_rate;
     let merge_hz = 1.0 / (4.0 * record_s);
@@ -88,14 +129,17 @@ pub fn joint_fit(signals: &[&[f64]], sample_rate: f64, start_time: f64, names: &
             column_of.push(None);
             continue;
         }
-        let earlier = (0..i).find(|&j| column_of[j].is_some() && (names[j].hz - nf.hz).abs() < merge_hz);
+        let earlier =
+            (0..i).find(|&j| column_of[j].is_some() && (names[j].hz - nf.hz).abs() < merge_hz);
         match earlier {
             Some(j) if matches!(statuses[j], FitStatus::Fitted) => {
                 statuses.push(FitStatus::MergedInto(names[j].name));
                 column_of.push(column_of[j]);
             }
             Some(j) => {
-                let FitStatus::MergedInto(target) = statuses[j] else { unreachable!("only fitted or merged have columns") };
+                let FitStatus::MergedInto(target) = statuses[j] else {
+                    unreachable!("only fitted or merged have columns")
+                };
                 statuses.push(FitStatus::MergedInto(target));
                 column_of.push(column_of[j]);
             }
@@ -124,7 +168,10 @@ pub fn joint_fit(signals: &[&[f64]], sample_rate: f64, start_time: f64, names: &
     qr.q_tr_mul(&mut rhs);
     let top = rhs.rows(0, m).into_owned();
     drop(rhs);
-    let coef = qr.r().solve_upper_triangular(&top).unwrap_or_else(|| DMatrix::from_element(m, signals.len(), f64::NAN));
+    let coef = qr
+        .r()
+        .solve_upper_triangular(&top)
+        .unwrap_or_else(|| DMatrix::from_element(m, signals.len(), f64::NAN));
     drop(qr);
     let residual_rms = (0..signals.len())
         .map(|s| {
@@ -152,7 +199,11 @@ pub fn joint_fit(signals: &[&[f64]], sample_rate: f64, start_time: f64, names: &
             }),
         })
         .collect();
-    JointFit { constants: (0..signals.len()).map(|s| coef[(0, s)]).collect(), components, residual_rms }
+    JointFit {
+        constants: (0..signals.len()).map(|s| coef[(0, s)]).collect(),
+        components,
+        residual_rms,
+    }
 }
 
 /// Single-sided amplitude spectrum of one or more signals of equal length.
@@ -165,13 +216,20 @@ pub struct Spectrum {
 
 /// |X_k| 2/N of the mean-removed signal (rectangular), or with a Hann window divided by its
 /// coherent gain 1/2; bins up to `max_hz`.
-pub fn amplitude_spectrum(signals: &[&[f64]], sample_rate: f64, window: Window, max_hz: f64) -> Spectrum {
+pub fn amplitude_spectrum(
+    signals: &[&[f64]],
+    sample_rate: f64,
+    window: Window,
+    max_hz: f64,
+) -> Spectrum {
     let n = signals.first().map_or(0, |s| s.len());
     let mut planner = RealFftPlanner::<f64>::new();
     let fft = planner.plan_fft_forward(n);
     let weights: Vec<f64> = match window {
         Window::Rectangular => vec![1.0; n],
-        Window::Hann => (0..n).map(|i| 0.5 - 0.5 * (2.0 * PI * i as f64 / n as f64).cos()).collect(),
+        Window::Hann => (0..n)
+            .map(|i| 0.5 - 0.5 * (2.0 * PI * i as f64 / n as f64).cos())
+            .collect(),
     };
     let gain = weights.iter().sum::<f64>() / n as f64;
     let bins = (n / 2 + 1).min(((max_hz * n as f64 / sample_rate).floor() as usize) + 1);
@@ -184,18 +242,28 @@ pub fn amplitude_spectrum(signals: &[&[f64]], sample_rate: f64, window: Window, 
             for ((dst, &v), &w) in input.iter_mut().zip(s.iter()).zip(&weights) {
                 *dst = (v - mean) * w;
             }
-            fft.process(&mut input, &mut output).expect("buffers come from the plan");
+            fft.process(&mut input, &mut output)
+                .expect("buffers come from the plan");
             output[..bins]
                 .iter()
                 .enumerate()
                 .map(|(k, c)| {
-                    let one_sided = if k == 0 || (n % 2 == 0 && k == n / 2) { 1.0 } else { 2.0 };
+                    let one_sided = if k == 0 || (n % 2 == 0 && k == n / 2) {
+                        1.0
+                    } else {
+                        2.0
+                    };
                     c.norm() * one_sided / (n as f64 * gain)
                 })
                 .collect()
         })
         .collect();
-    Spectrum { frequency_hz: (0..bins).map(|k| k as f64 * sample_rate / n as f64).collect(), amplitudes }
+    Spectrum {
+        frequency_hz: (0..bins)
+            .map(|k| k as f64 * sample_rate / n as f64)
+            .collect(),
+        amplitudes,
+    }
 }
 
 /// Mean, peak-to-peak, and the extremes of one signal.
@@ -208,8 +276,16 @@ pub struct SignalStats {
 
 impl SignalStats {
     pub fn of(signal: &[f64]) -> Self {
-        let (min, max) = signal.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
-        SignalStats { mean: signal.iter().sum::<f64>() / signal.len().max(1) as f64, min, max }
+        let (min, max) = signal
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+                (lo.min(v), hi.max(v))
+            });
+        SignalStats {
+            mean: signal.iter().sum::<f64>() / signal.len().max(1) as f64,
+            min,
+            max,
+        }
     }
     pub fn peak_to_peak(&self) -> f64 {
         self.max - self.min

@@ -39,8 +39,22 @@ impl BearingGeometry {
         // Kinematics and K_n use D_b0 (§2.4): thermal growth enters the clearance only.
         let gamma = ball_diameter * contact_angle.cos() / pitch_diameter;
         let e = b.youngs_modulus_gpa * 1e9;
-        let inner = RaceContact::new(Race::Inner, ball_diameter, gamma, b.inner_conformity, e, b.poisson_ratio)?;
-        let outer = RaceContact::new(Race::Outer, ball_diameter, gamma, b.outer_conformity, e, b.poisson_ratio)?;
+        let inner = RaceContact::new(
+            Race::Inner,
+            ball_diameter,
+            gamma,
+            b.inner_conformity,
+            e,
+            b.poisson_ratio,
+        )?;
+        let outer = RaceContact::new(
+            Race::Outer,
+            ball_diameter,
+            gamma,
+            b.outer_conformity,
+            e,
+            b.poisson_ratio,
+        )?;
         let hertz_constant = combined_stiffness(&inner, &outer);
         Ok(BearingGeometry {
             count: b.count,
@@ -105,7 +119,13 @@ impl NbbBearing {
                 [a.cos(), a.sin()]
             })
             .collect();
-        NbbBearing { count: count as f64, contact_stiffness, clearance, cage_angular_speed, ball_directions }
+        NbbBearing {
+            count: count as f64,
+            contact_stiffness,
+            clearance,
+            cage_angular_speed,
+            ball_directions,
+        }
     }
 
     pub fn balls(&self) -> usize {
@@ -120,9 +140,12 @@ impl NbbBearing {
 
     /// Unit vector of each ball at the given cage rotation.
     fn ball_unit_vectors(&self, cage: [f64; 2]) -> impl Iterator<Item = [f64; 2]> + '_ {
-        self.ball_directions
-            .iter()
-            .map(move |d| [cage[0] * d[0] - cage[1] * d[1], cage[1] * d[0] + cage[0] * d[1]])
+        self.ball_directions.iter().map(move |d| {
+            [
+                cage[0] * d[0] - cage[1] * d[1],
+                cage[1] * d[0] + cage[0] * d[1],
+            ]
+        })
     }
 
     /// F_b = n_brg Σ K_n δ_j^(3/2) (cos θ_j, sin θ_j) and ∂F_b/∂q = n_brg (3/2) K_n Σ δ_j^(1/2) n nᵀ,
@@ -165,7 +188,11 @@ impl NbbBearing {
         let g = self.clearance;
         if e <= 0.0 || g >= e {
             // No ball in contact; with preload at e = 0 the law is smooth and odd: F̄(0) = 0.
-            return if g < 0.0 { (0.0, self.averaged_radial_force(1e-12 * g.abs()).1) } else { (0.0, 0.0) };
+            return if g < 0.0 {
+                (0.0, self.averaged_radial_force(1e-12 * g.abs()).1)
+            } else {
+                (0.0, 0.0)
+            };
         }
         let theta_c = if g <= -e { PI } else { (g / e).acos() };
         let rule = GaussLegendre::new(NonZeroUsize::new(64).expect("64 > 0"));
@@ -187,7 +214,11 @@ impl NbbBearing {
         let lo = self.clearance.max(0.0);
         if load <= 0.0 {
             let (_, k) = self.averaged_radial_force(lo);
-            return Ok(EquivalentSprings { gravity_sag: lo, stiffness_x: k, stiffness_y: k });
+            return Ok(EquivalentSprings {
+                gravity_sag: lo,
+                stiffness_x: k,
+                stiffness_y: k,
+            });
         }
         let mut hi = lo + (load / (self.count * self.contact_stiffness)).powf(2.0 / 3.0) + 1e-9;
         while self.averaged_radial_force(hi).0 < load {
@@ -199,13 +230,27 @@ impl NbbBearing {
                 });
             }
         }
-        let mut conv = SimpleConvergency { eps: 1e-16, max_iter: 200 };
-        let sag = find_root_brent(lo, hi, |e| self.averaged_radial_force(e).0 - load, &mut conv).map_err(|e| {
-            SolverError::Static { what: "gravity sag of the cage-averaged bearing law".into(), detail: format!("{e:?}") }
+        let mut conv = SimpleConvergency {
+            eps: 1e-16,
+            max_iter: 200,
+        };
+        let sag = find_root_brent(
+            lo,
+            hi,
+            |e| self.averaged_radial_force(e).0 - load,
+            &mut conv,
+        )
+        .map_err(|e| SolverError::Static {
+            what: "gravity sag of the cage-averaged bearing law".into(),
+            detail: format!("{e:?}"),
         })?;
         let (force, stiffness_y) = self.averaged_radial_force(sag);
         let stiffness_x = if sag > 0.0 { force / sag } else { stiffness_y };
-        Ok(EquivalentSprings { gravity_sag: sag, stiffness_x, stiffness_y })
+        Ok(EquivalentSprings {
+            gravity_sag: sag,
+            stiffness_x,
+            stiffness_y,
+        })
     }
 }
 
@@ -243,11 +288,22 @@ pub fn static_deflection(
     while force(hi) < load {
         hi *= 2.0;
     }
-    let mut conv = SimpleConvergency { eps: 1e-17, max_iter: 200 };
-    let deflection = find_root_brent(lo, hi, |d| force(d) - load, &mut conv)
-        .map_err(|e| SolverError::Static { what: "static bearing deflection".into(), detail: format!("{e:?}") })?;
+    let mut conv = SimpleConvergency {
+        eps: 1e-17,
+        max_iter: 200,
+    };
+    let deflection = find_root_brent(lo, hi, |d| force(d) - load, &mut conv).map_err(|e| {
+        SolverError::Static {
+            what: "static bearing deflection".into(),
+            detail: format!("{e:?}"),
+        }
+    })?;
     let stiffness = one.force_and_stiffness([deflection, 0.0], cage).1[0][0];
-    Ok(StaticDeflection { load_n: load, deflection_m: deflection, stiffness_n_per_m: stiffness })
+    Ok(StaticDeflection {
+        load_n: load,
+        deflection_m: deflection,
+        stiffness_n_per_m: stiffness,
+    })
 }
 
 #[cfg(test)]
@@ -258,7 +314,7 @@ mod tests {
     #[test]
     fn averaged_law_at_zero_clearance_is_the_beta_function_closed_form() {
         let b = NbbBearing::new(2, 9, 9.3e9, 0.0, 0.0, 0.0);
-        let e = 7e-6;
+        let e = 7e-6_f64;
         // ∫₀^{π/2} cos^{5/2} θ dθ = √π Γ(7/4) / (2 Γ(9/4)) (Gradshteyn 3.621.5)
         let integral = 0.718_884_140_841_355_4;
         let expect = 2.0 * 9.3e9 * 9.0 / PI * e.powf(1.5) * integral;

@@ -176,7 +176,9 @@ impl std::str::FromStr for Case {
         Case::ALL
             .into_iter()
             .find(|c| c.name() == s)
-            .ok_or_else(|| format!("unknown case `{s}`; allowed: coupled | ump-only | nbb-only | linear"))
+            .ok_or_else(|| {
+                format!("unknown case `{s}`; allowed: coupled | ump-only | nbb-only | linear")
+            })
     }
 }
 
@@ -242,14 +244,18 @@ pub struct ConfigBuilder {
 
 impl Default for Config {
     fn default() -> Self {
-        ConfigBuilder::new().build().expect("the embedded default motor is valid")
+        ConfigBuilder::new()
+            .build()
+            .expect("the embedded default motor is valid")
     }
 }
 
 impl Config {
     /// Parse a complete or partial TOML document over the defaults and validate it.
     pub fn from_toml_str(text: &str) -> Result<Config, ConfigError> {
-        ConfigBuilder::new().with_toml_str(text, "<string>")?.build()
+        ConfigBuilder::new()
+            .with_toml_str(text, "<string>")?
+            .build()
     }
 
     /// Serialise to TOML (every resolved key).
@@ -261,16 +267,40 @@ impl Config {
     pub fn validate(&self) -> Result<(), ConfigError> {
         let r = &self.rotor;
         check("rotor.mass_kg", r.mass_kg, Range::open_closed(0.0, 1e4))?;
-        check("rotor.damping_ns_per_m", r.damping_ns_per_m, Range::closed(0.0, 1e7))?;
-        check("rotor.unbalance_eccentricity_um", r.unbalance_eccentricity_um, Range::closed(0.0, 1e4))?;
-        check("rotor.unbalance_phase_deg", r.unbalance_phase_deg, Range::closed(-360.0, 360.0))?;
-        check("rotor.gravity_m_s2", r.gravity_m_s2, Range::closed(0.0, 100.0))?;
+        check(
+            "rotor.damping_ns_per_m",
+            r.damping_ns_per_m,
+            Range::closed(0.0, 1e7),
+        )?;
+        check(
+            "rotor.unbalance_eccentricity_um",
+            r.unbalance_eccentricity_um,
+            Range::closed(0.0, 1e4),
+        )?;
+        check(
+            "rotor.unbalance_phase_deg",
+            r.unbalance_phase_deg,
+            Range::closed(-360.0, 360.0),
+        )?;
+        check(
+            "rotor.gravity_m_s2",
+            r.gravity_m_s2,
+            Range::closed(0.0, 100.0),
+        )?;
 
         let b = &self.bearing;
         check("bearing.count", b.count as f64, Range::closed(1.0, 8.0))?;
         check("bearing.balls", b.balls as f64, Range::closed(3.0, 64.0))?;
-        check("bearing.ball_diameter_mm", b.ball_diameter_mm, Range::open_closed(0.0, 200.0))?;
-        check("bearing.pitch_diameter_mm", b.pitch_diameter_mm, Range::open_closed(0.0, 2000.0))?;
+        check(
+            "bearing.ball_diameter_mm",
+            b.ball_diameter_mm,
+            Range::open_closed(0.0, 200.0),
+        )?;
+        check(
+            "bearing.pitch_diameter_mm",
+            b.pitch_diameter_mm,
+            Range::open_closed(0.0, 2000.0),
+        )?;
         if b.ball_diameter_mm >= b.pitch_diameter_mm {
             return Err(ConfigError::Inconsistent {
                 keys: "bearing.ball_diameter_mm, bearing.pitch_diameter_mm".into(),
@@ -280,20 +310,76 @@ impl Config {
                 ),
             });
         }
-        check("bearing.radial_clearance_um", b.radial_clearance_um, Range::closed(-50.0, 500.0))?;
-        check("bearing.contact_angle_deg", b.contact_angle_deg, Range::closed(0.0, 40.0))?;
-        check("bearing.inner_conformity", b.inner_conformity, Range::open_closed(0.5, 0.6))?;
-        check("bearing.outer_conformity", b.outer_conformity, Range::open_closed(0.5, 0.6))?;
-        check("bearing.youngs_modulus_gpa", b.youngs_modulus_gpa, Range::open_closed(1.0, 1000.0))?;
-        check("bearing.poisson_ratio", b.poisson_ratio, Range::closed_open(0.0, 0.5))?;
-        check("bearing.ball_density_kg_m3", b.ball_density_kg_m3, Range::open_closed(0.0, 3e4))?;
-        check("bearing.ball_expansion_per_k", b.ball_expansion_per_k, Range::closed(0.0, 1e-4))?;
-        check("bearing.static_rating_n", b.static_rating_n, Range::open_closed(0.0, 1e8))?;
-        check("bearing.bore_diameter_mm", b.bore_diameter_mm, Range::open_closed(0.0, 5000.0))?;
-        check("bearing.friction_coefficient", b.friction_coefficient, Range::closed(0.0, 1.0))?;
-        check("bearing.initial_cage_angle_deg", b.initial_cage_angle_deg, Range::closed(-360.0, 360.0))?;
-        check("bearing.housing_diameter_mm", b.housing_diameter_mm, Range::open_closed(0.0, 5000.0))?;
-        check("bearing.housing_width_mm", b.housing_width_mm, Range::open_closed(0.0, 1000.0))?;
+        check(
+            "bearing.radial_clearance_um",
+            b.radial_clearance_um,
+            Range::closed(-50.0, 500.0),
+        )?;
+        check(
+            "bearing.contact_angle_deg",
+            b.contact_angle_deg,
+            Range::closed(0.0, 40.0),
+        )?;
+        check(
+            "bearing.inner_conformity",
+            b.inner_conformity,
+            Range::open_closed(0.5, 0.6),
+        )?;
+        check(
+            "bearing.outer_conformity",
+            b.outer_conformity,
+            Range::open_closed(0.5, 0.6),
+        )?;
+        check(
+            "bearing.youngs_modulus_gpa",
+            b.youngs_modulus_gpa,
+            Range::open_closed(1.0, 1000.0),
+        )?;
+        check(
+            "bearing.poisson_ratio",
+            b.poisson_ratio,
+            Range::closed_open(0.0, 0.5),
+        )?;
+        check(
+            "bearing.ball_density_kg_m3",
+            b.ball_density_kg_m3,
+            Range::open_closed(0.0, 3e4),
+        )?;
+        check(
+            "bearing.ball_expansion_per_k",
+            b.ball_expansion_per_k,
+            Range::closed(0.0, 1e-4),
+        )?;
+        check(
+            "bearing.static_rating_n",
+            b.static_rating_n,
+            Range::open_closed(0.0, 1e8),
+        )?;
+        check(
+            "bearing.bore_diameter_mm",
+            b.bore_diameter_mm,
+            Range::open_closed(0.0, 5000.0),
+        )?;
+        check(
+            "bearing.friction_coefficient",
+            b.friction_coefficient,
+            Range::closed(0.0, 1.0),
+        )?;
+        check(
+            "bearing.initial_cage_angle_deg",
+            b.initial_cage_angle_deg,
+            Range::closed(-360.0, 360.0),
+        )?;
+        check(
+            "bearing.housing_diameter_mm",
+            b.housing_diameter_mm,
+            Range::open_closed(0.0, 5000.0),
+        )?;
+        check(
+            "bearing.housing_width_mm",
+            b.housing_width_mm,
+            Range::open_closed(0.0, 1000.0),
+        )?;
         if b.bore_diameter_mm >= b.housing_diameter_mm {
             return Err(ConfigError::Inconsistent {
                 keys: "bearing.bore_diameter_mm, bearing.housing_diameter_mm".into(),
@@ -304,68 +390,171 @@ impl Config {
             });
         }
         if let Some(k) = b.contact_stiffness_n_per_m1_5 {
-            check("bearing.contact_stiffness_n_per_m1_5", k, Range::open_closed(0.0, 1e13))?;
+            check(
+                "bearing.contact_stiffness_n_per_m1_5",
+                k,
+                Range::open_closed(0.0, 1e13),
+            )?;
         }
         if let Some(k) = b.linear_stiffness_n_per_m {
-            check("bearing.linear_stiffness_n_per_m", k, Range::open_closed(0.0, 1e12))?;
+            check(
+                "bearing.linear_stiffness_n_per_m",
+                k,
+                Range::open_closed(0.0, 1e12),
+            )?;
         }
 
         let l = &self.lubricant;
         check("lubricant.f0", l.f0, Range::open_closed(0.0, 10.0))?;
-        check("lubricant.nu40_cst", l.nu40_cst, Range::open_closed(0.0, 1e5))?;
-        check("lubricant.nu100_cst", l.nu100_cst, Range::open(0.0, l.nu40_cst))?;
+        check(
+            "lubricant.nu40_cst",
+            l.nu40_cst,
+            Range::open_closed(0.0, 1e5),
+        )?;
+        check(
+            "lubricant.nu100_cst",
+            l.nu100_cst,
+            Range::open(0.0, l.nu40_cst),
+        )?;
 
         let m = &self.motor;
-        check("motor.pole_pairs", m.pole_pairs as f64, Range::closed(1.0, 12.0))?;
-        check("motor.rotor_radius_mm", m.rotor_radius_mm, Range::open_closed(0.0, 2000.0))?;
-        check("motor.core_length_mm", m.core_length_mm, Range::open_closed(0.0, 5000.0))?;
-        check("motor.air_gap_mm", m.air_gap_mm, Range::open_closed(0.0, 50.0))?;
+        check(
+            "motor.pole_pairs",
+            m.pole_pairs as f64,
+            Range::closed(1.0, 12.0),
+        )?;
+        check(
+            "motor.rotor_radius_mm",
+            m.rotor_radius_mm,
+            Range::open_closed(0.0, 2000.0),
+        )?;
+        check(
+            "motor.core_length_mm",
+            m.core_length_mm,
+            Range::open_closed(0.0, 5000.0),
+        )?;
+        check(
+            "motor.air_gap_mm",
+            m.air_gap_mm,
+            Range::open_closed(0.0, 50.0),
+        )?;
         match (m.airgap_flux_density_t, m.mmf_a) {
-            (Some(b0), None) => check("motor.airgap_flux_density_t", b0, Range::open_closed(0.0, 3.0))?,
+            (Some(b0), None) => check(
+                "motor.airgap_flux_density_t",
+                b0,
+                Range::open_closed(0.0, 3.0),
+            )?,
             (None, Some(f)) => check("motor.mmf_a", f, Range::open_closed(0.0, 1e6))?,
-            _ => {
-                return Err(ConfigError::Inconsistent {
-                    keys: "motor.airgap_flux_density_t, motor.mmf_a".into(),
-                    message: "set exactly one: the flux density (constant flux) or the MMF (constant MMF)"
+            _ => return Err(ConfigError::Inconsistent {
+                keys: "motor.airgap_flux_density_t, motor.mmf_a".into(),
+                message:
+                    "set exactly one: the flux density (constant flux) or the MMF (constant MMF)"
                         .into(),
-                })
-            }
+            }),
         }
-        check("motor.max_eccentricity_ratio", m.max_eccentricity_ratio, Range::open(0.0, 1.0))?;
-        check("motor.core_expansion_per_k", m.core_expansion_per_k, Range::closed(0.0, 1e-4))?;
+        check(
+            "motor.max_eccentricity_ratio",
+            m.max_eccentricity_ratio,
+            Range::open(0.0, 1.0),
+        )?;
+        check(
+            "motor.core_expansion_per_k",
+            m.core_expansion_per_k,
+            Range::closed(0.0, 1e-4),
+        )?;
 
         let t = &self.thermal;
-        check("thermal.reference_temperature_c", t.reference_temperature_c, Range::closed(-60.0, 200.0))?;
-        check("thermal.bearing_temperature_c", t.bearing_temperature_c, Range::closed(-60.0, 250.0))?;
-        check("thermal.core_temperature_c", t.core_temperature_c, Range::closed(-60.0, 250.0))?;
-        check("thermal.winding_loss_w", t.winding_loss_w, Range::closed(0.0, 1e6))?;
-        check("thermal.core_loss_w", t.core_loss_w, Range::closed(0.0, 1e6))?;
-        check("thermal.r_winding_k_per_w", t.r_winding_k_per_w, Range::open_closed(0.0, 1e3))?;
-        check("thermal.r_core_k_per_w", t.r_core_k_per_w, Range::open_closed(0.0, 1e3))?;
-        check("thermal.r_winding_core_k_per_w", t.r_winding_core_k_per_w, Range::open_closed(0.0, 1e3))?;
+        check(
+            "thermal.reference_temperature_c",
+            t.reference_temperature_c,
+            Range::closed(-60.0, 200.0),
+        )?;
+        check(
+            "thermal.bearing_temperature_c",
+            t.bearing_temperature_c,
+            Range::closed(-60.0, 250.0),
+        )?;
+        check(
+            "thermal.core_temperature_c",
+            t.core_temperature_c,
+            Range::closed(-60.0, 250.0),
+        )?;
+        check(
+            "thermal.winding_loss_w",
+            t.winding_loss_w,
+            Range::closed(0.0, 1e6),
+        )?;
+        check(
+            "thermal.core_loss_w",
+            t.core_loss_w,
+            Range::closed(0.0, 1e6),
+        )?;
+        check(
+            "thermal.r_winding_k_per_w",
+            t.r_winding_k_per_w,
+            Range::open_closed(0.0, 1e3),
+        )?;
+        check(
+            "thermal.r_core_k_per_w",
+            t.r_core_k_per_w,
+            Range::open_closed(0.0, 1e3),
+        )?;
+        check(
+            "thermal.r_winding_core_k_per_w",
+            t.r_winding_core_k_per_w,
+            Range::open_closed(0.0, 1e3),
+        )?;
 
         let a = &self.air;
-        check("air.conductivity_w_mk", a.conductivity_w_mk, Range::open_closed(0.0, 1.0))?;
-        check("air.kinematic_viscosity_m2_s", a.kinematic_viscosity_m2_s, Range::open_closed(0.0, 1e-2))?;
+        check(
+            "air.conductivity_w_mk",
+            a.conductivity_w_mk,
+            Range::open_closed(0.0, 1.0),
+        )?;
+        check(
+            "air.kinematic_viscosity_m2_s",
+            a.kinematic_viscosity_m2_s,
+            Range::open_closed(0.0, 1e-2),
+        )?;
 
         let o = &self.operating;
         if let Some(n) = o.speed_rpm {
             check("operating.speed_rpm", n, Range::open_closed(0.0, 1e5))?;
         }
         if let Some(f) = o.supply_frequency_hz {
-            check("operating.supply_frequency_hz", f, Range::open_closed(0.0, 5000.0))?;
+            check(
+                "operating.supply_frequency_hz",
+                f,
+                Range::open_closed(0.0, 5000.0),
+            )?;
         }
         if let Some(s) = o.slip {
             check("operating.slip", s, Range::closed_open(0.0, 1.0))?;
         }
 
         let s = &self.solver;
-        check("solver.sample_rate_hz", s.sample_rate_hz, Range::open_closed(0.0, 1e7))?;
+        check(
+            "solver.sample_rate_hz",
+            s.sample_rate_hz,
+            Range::open_closed(0.0, 1e7),
+        )?;
         check("solver.samples", s.samples as f64, Range::closed(64.0, 1e8))?;
         check("solver.transient_s", s.transient_s, Range::closed(0.0, 1e4))?;
-        check("solver.substeps", s.substeps as f64, Range::closed(1.0, 1e4))?;
-        check("solver.newton_tolerance_m", s.newton_tolerance_m, Range::open_closed(0.0, 1e-3))?;
-        check("solver.max_newton_iterations", s.max_newton_iterations as f64, Range::closed(1.0, 1000.0))?;
+        check(
+            "solver.substeps",
+            s.substeps as f64,
+            Range::closed(1.0, 1e4),
+        )?;
+        check(
+            "solver.newton_tolerance_m",
+            s.newton_tolerance_m,
+            Range::open_closed(0.0, 1e-3),
+        )?;
+        check(
+            "solver.max_newton_iterations",
+            s.max_newton_iterations as f64,
+            Range::closed(1.0, 1000.0),
+        )?;
 
         if let Some(f) = self.analysis.spectrum_max_hz {
             check("analysis.spectrum_max_hz", f, Range::open_closed(0.0, 1e7))?;
@@ -385,20 +574,48 @@ struct Range {
 
 impl Range {
     fn closed(lo: f64, hi: f64) -> Self {
-        Range { lo, hi, lo_closed: true, hi_closed: true }
+        Range {
+            lo,
+            hi,
+            lo_closed: true,
+            hi_closed: true,
+        }
     }
     fn open(lo: f64, hi: f64) -> Self {
-        Range { lo, hi, lo_closed: false, hi_closed: false }
+        Range {
+            lo,
+            hi,
+            lo_closed: false,
+            hi_closed: false,
+        }
     }
     fn open_closed(lo: f64, hi: f64) -> Self {
-        Range { lo, hi, lo_closed: false, hi_closed: true }
+        Range {
+            lo,
+            hi,
+            lo_closed: false,
+            hi_closed: true,
+        }
     }
     fn closed_open(lo: f64, hi: f64) -> Self {
-        Range { lo, hi, lo_closed: true, hi_closed: false }
+        Range {
+            lo,
+            hi,
+            lo_closed: true,
+            hi_closed: false,
+        }
     }
     fn contains(&self, v: f64) -> bool {
-        let above = if self.lo_closed { v >= self.lo } else { v > self.lo };
-        let below = if self.hi_closed { v <= self.hi } else { v < self.hi };
+        let above = if self.lo_closed {
+            v >= self.lo
+        } else {
+            v > self.lo
+        };
+        let below = if self.hi_closed {
+            v <= self.hi
+        } else {
+            v < self.hi
+        };
         above && below
     }
 }
@@ -418,16 +635,25 @@ impl std::fmt::Display for Range {
 
 fn check(key: &str, value: f64, range: Range) -> Result<(), ConfigError> {
     if !value.is_finite() {
-        return Err(ConfigError::NotFinite { key: key.into(), value });
+        return Err(ConfigError::NotFinite {
+            key: key.into(),
+            value,
+        });
     }
     if !range.contains(value) {
-        return Err(ConfigError::OutOfRange { key: key.into(), value, allowed: range.to_string() });
+        return Err(ConfigError::OutOfRange {
+            key: key.into(),
+            value,
+            allowed: range.to_string(),
+        });
     }
     Ok(())
 }
 
 fn default_table() -> Table {
-    DEFAULT_TOML.parse::<Table>().expect("embedded default TOML parses")
+    DEFAULT_TOML
+        .parse::<Table>()
+        .expect("embedded default TOML parses")
 }
 
 impl ConfigBuilder {
@@ -439,7 +665,10 @@ impl ConfigBuilder {
     pub fn with_toml_str(mut self, text: &str, source: &str) -> Result<Self, ConfigError> {
         let table: Table = text
             .parse()
-            .map_err(|e: toml::de::Error| ConfigError::Parse { origin: source.into(), message: e.to_string() })?;
+            .map_err(|e: toml::de::Error| ConfigError::Parse {
+                origin: source.into(),
+                message: e.to_string(),
+            })?;
         check_known_keys(&table, source)?;
         deep_merge(&mut self.user, table);
         self.source = Some(source.into());
@@ -448,17 +677,27 @@ impl ConfigBuilder {
 
     /// Layer a TOML file over the defaults.
     pub fn with_file(self, path: &Path) -> Result<Self, ConfigError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ConfigError::Io { path: path.display().to_string(), message: e.to_string() })?;
+        let text = std::fs::read_to_string(path).map_err(|e| ConfigError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
         self.with_toml_str(&text, &path.display().to_string())
     }
 
     /// Apply one `group.key=value` override. The value is read as a TOML value (number, boolean,
     /// quoted or bare string).
     pub fn with_set(mut self, assignment: &str) -> Result<Self, ConfigError> {
-        let bad = |reason: &str| ConfigError::BadOverride { text: assignment.into(), reason: reason.into() };
-        let (path, raw) = assignment.split_once('=').ok_or_else(|| bad("expected group.key=value"))?;
-        let (group, key) = path.trim().split_once('.').ok_or_else(|| bad("expected group.key=value"))?;
+        let bad = |reason: &str| ConfigError::BadOverride {
+            text: assignment.into(),
+            reason: reason.into(),
+        };
+        let (path, raw) = assignment
+            .split_once('=')
+            .ok_or_else(|| bad("expected group.key=value"))?;
+        let (group, key) = path
+            .trim()
+            .split_once('.')
+            .ok_or_else(|| bad("expected group.key=value"))?;
         let raw = raw.trim();
         let value = format!("v = {raw}")
             .parse::<Table>()
@@ -515,7 +754,10 @@ impl ConfigBuilder {
     }
 
     fn set(&mut self, group: &str, key: &str, value: Value) {
-        let g = self.user.entry(group.to_string()).or_insert_with(|| Value::Table(Table::new()));
+        let g = self
+            .user
+            .entry(group.to_string())
+            .or_insert_with(|| Value::Table(Table::new()));
         if let Value::Table(t) = g {
             t.insert(key.to_string(), value);
         }
@@ -524,9 +766,7 @@ impl ConfigBuilder {
     /// Merge the layers over the defaults, deserialise and validate.
     pub fn build(self) -> Result<Config, ConfigError> {
         let mut merged = default_table();
-        let user_has = |group: &str, key: &str| {
-            matches!(self.user.get(group), Some(Value::Table(t)) if t.contains_key(key))
-        };
+        let user_has = |group: &str, key: &str| matches!(self.user.get(group), Some(Value::Table(t)) if t.contains_key(key));
         // §1: the default speed applies only when neither speed nor supply frequency is given.
         if user_has("operating", "supply_frequency_hz") && !user_has("operating", "speed_rpm") {
             remove_key(&mut merged, "operating", "speed_rpm");
@@ -593,7 +833,12 @@ fn check_known_keys(table: &Table, source: &str) -> Result<(), ConfigError> {
             let optional = OPTIONAL_KEYS.iter().any(|(g, k)| g == group && k == key);
             if !known.contains_key(key) && !optional {
                 let mut names: Vec<&str> = known.keys().map(String::as_str).collect();
-                names.extend(OPTIONAL_KEYS.iter().filter(|(g, _)| g == group).map(|(_, k)| *k));
+                names.extend(
+                    OPTIONAL_KEYS
+                        .iter()
+                        .filter(|(g, _)| g == group)
+                        .map(|(_, k)| *k),
+                );
                 return Err(ConfigError::UnknownKey {
                     key: format!("{group}.{key}"),
                     origin: source.into(),
@@ -622,7 +867,10 @@ mod tests {
 
     #[test]
     fn init_text_round_trips_to_the_defaults() {
-        assert_eq!(Config::from_toml_str(DEFAULT_TOML).unwrap(), Config::default());
+        assert_eq!(
+            Config::from_toml_str(DEFAULT_TOML).unwrap(),
+            Config::default()
+        );
         let again = Config::from_toml_str(&Config::default().to_toml_string()).unwrap();
         assert_eq!(again, Config::default());
     }
@@ -630,7 +878,10 @@ mod tests {
     #[test]
     fn every_optional_key_is_documented_in_the_default_file() {
         for (g, k) in OPTIONAL_KEYS {
-            assert!(DEFAULT_TOML.contains(&format!("# {k} = ")), "{g}.{k} is not documented");
+            assert!(
+                DEFAULT_TOML.contains(&format!("# {k} = ")),
+                "{g}.{k} is not documented"
+            );
         }
     }
 
@@ -643,9 +894,17 @@ mod tests {
 
     #[test]
     fn set_overrides_a_key() {
-        let c = ConfigBuilder::new().with_set("bearing.radial_clearance_um=20").unwrap().build().unwrap();
+        let c = ConfigBuilder::new()
+            .with_set("bearing.radial_clearance_um=20")
+            .unwrap()
+            .build()
+            .unwrap();
         assert_eq!(c.bearing.radial_clearance_um, 20.0);
-        let c = ConfigBuilder::new().with_set("motor.ump_model=guo4").unwrap().build().unwrap();
+        let c = ConfigBuilder::new()
+            .with_set("motor.ump_model=guo4")
+            .unwrap()
+            .build()
+            .unwrap();
         assert_eq!(c.motor.ump_model, UmpModelKind::Guo4);
     }
 
@@ -654,7 +913,10 @@ mod tests {
         let c = ConfigBuilder::new()
             .with_toml_str("[operating]\nspeed_rpm = 600.0\nslip = 0.01\n", "f")
             .unwrap()
-            .with_operating(&OperatingOverride { supply_frequency_hz: Some(40.0), ..Default::default() })
+            .with_operating(&OperatingOverride {
+                supply_frequency_hz: Some(40.0),
+                ..Default::default()
+            })
             .build()
             .unwrap();
         assert_eq!(c.operating.speed_rpm, None);
@@ -666,7 +928,8 @@ mod tests {
     fn mmf_replaces_flux_and_both_is_an_error() {
         let c = Config::from_toml_str("[motor]\nmmf_a = 153.2\n").unwrap();
         assert_eq!(c.motor.airgap_flux_density_t, None);
-        let e = Config::from_toml_str("[motor]\nmmf_a = 153.2\nairgap_flux_density_t = 0.5\n").unwrap_err();
+        let e = Config::from_toml_str("[motor]\nmmf_a = 153.2\nairgap_flux_density_t = 0.5\n")
+            .unwrap_err();
         assert!(e.to_string().contains("mmf_a"), "{e}");
     }
 
@@ -674,7 +937,10 @@ mod tests {
     fn unknown_key_is_named() {
         let e = Config::from_toml_str("[rotor]\nmass_kgs = 5.0\n").unwrap_err();
         let msg = e.to_string();
-        assert!(msg.contains("rotor.mass_kgs") && msg.contains("mass_kg"), "{msg}");
+        assert!(
+            msg.contains("rotor.mass_kgs") && msg.contains("mass_kg"),
+            "{msg}"
+        );
         let e = Config::from_toml_str("[rotr]\nmass_kg = 5.0\n").unwrap_err();
         assert!(e.to_string().contains("rotr"), "{e}");
     }
@@ -683,13 +949,19 @@ mod tests {
     fn out_of_range_names_key_value_and_range() {
         let e = Config::from_toml_str("[rotor]\nmass_kg = -1.0\n").unwrap_err();
         let msg = e.to_string();
-        assert!(msg.contains("rotor.mass_kg") && msg.contains("-1") && msg.contains("(0, 10000]"), "{msg}");
+        assert!(
+            msg.contains("rotor.mass_kg") && msg.contains("-1") && msg.contains("(0, 10000]"),
+            "{msg}"
+        );
     }
 
     #[test]
     fn nan_is_rejected_by_name() {
         let e = Config::from_toml_str("[motor]\nair_gap_mm = nan\n").unwrap_err();
-        assert!(matches!(e, ConfigError::NotFinite { ref key, .. } if key == "motor.air_gap_mm"), "{e}");
+        assert!(
+            matches!(e, ConfigError::NotFinite { ref key, .. } if key == "motor.air_gap_mm"),
+            "{e}"
+        );
     }
 
     #[test]

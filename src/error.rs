@@ -12,11 +12,19 @@ pub enum ConfigError {
     #[error("cannot read config {path}: {message}")]
     Io { path: String, message: String },
     #[error("{origin}: unknown key `{key}`; known here: {known}")]
-    UnknownKey { key: String, origin: String, known: String },
+    UnknownKey {
+        key: String,
+        origin: String,
+        known: String,
+    },
     #[error("`{key}` = {value} is not a finite number")]
     NotFinite { key: String, value: f64 },
     #[error("`{key}` = {value} is outside the allowed range {allowed}")]
-    OutOfRange { key: String, value: f64, allowed: String },
+    OutOfRange {
+        key: String,
+        value: f64,
+        allowed: String,
+    },
     #[error("inconsistent {keys}: {message}")]
     Inconsistent { keys: String, message: String },
     #[error("bad override `{text}`: {reason}")]
@@ -34,7 +42,12 @@ pub struct StateSnapshot {
 
 impl StateSnapshot {
     pub fn new(q: [f64; 2], v: [f64; 2]) -> Self {
-        StateSnapshot { x_um: q[0] * 1e6, y_um: q[1] * 1e6, vx_mm_s: v[0] * 1e3, vy_mm_s: v[1] * 1e3 }
+        StateSnapshot {
+            x_um: q[0] * 1e6,
+            y_um: q[1] * 1e6,
+            vx_mm_s: v[0] * 1e3,
+            vy_mm_s: v[1] * 1e3,
+        }
     }
 }
 
@@ -55,14 +68,28 @@ pub enum SolverError {
         "Newton did not converge at t = {time_s:.6} s after {iterations} iterations \
          (last increment {increment_m:.3e} m, residual {residual_n:.3e} N); state: {state}"
     )]
-    NotConverged { time_s: f64, iterations: u32, increment_m: f64, residual_n: f64, state: StateSnapshot },
-    #[error("the solution diverged (non-finite state) at t = {time_s:.6} s; last finite state: {state}")]
+    NotConverged {
+        time_s: f64,
+        iterations: u32,
+        increment_m: f64,
+        residual_n: f64,
+        state: StateSnapshot,
+    },
+    #[error(
+        "the solution diverged (non-finite state) at t = {time_s:.6} s; last finite state: {state}"
+    )]
     Diverged { time_s: f64, state: StateSnapshot },
     #[error(
         "rotor-stator rub at t = {time_s:.6} s: eccentricity ratio e/δ0 = {eccentricity_ratio:.4} ≥ \
          motor.max_eccentricity_ratio = {limit} toward {angle_deg:.1}°; state: {state}"
     )]
-    Rub { time_s: f64, eccentricity_ratio: f64, limit: f64, angle_deg: f64, state: StateSnapshot },
+    Rub {
+        time_s: f64,
+        eccentricity_ratio: f64,
+        limit: f64,
+        angle_deg: f64,
+        state: StateSnapshot,
+    },
     #[error("{what} did not converge: {detail}")]
     Static { what: String, detail: String },
 }

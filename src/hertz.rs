@@ -71,7 +71,10 @@ impl RaceContact {
         let curvature_difference = (1.0 / conformity + g) / denom;
         // F(ρ) rises monotonically from 0 (k = 1) toward 1 (k → ∞).
         let mut failure = None;
-        let mut conv = SimpleConvergency { eps: 1e-14, max_iter: 200 };
+        let mut conv = SimpleConvergency {
+            eps: 1e-14,
+            max_iter: 200,
+        };
         let ellipticity = find_root_brent(
             1.0 + 1e-6,
             1e4,
@@ -85,7 +88,9 @@ impl RaceContact {
             &mut conv,
         )
         .map_err(|e| {
-            Error::Physics(format!("ellipticity for F(ρ) = {curvature_difference} did not solve: {e:?}"))
+            Error::Physics(format!(
+                "ellipticity for F(ρ) = {curvature_difference} did not solve: {e:?}"
+            ))
         })?;
         if let Some(e) = failure {
             return Err(e);
@@ -93,7 +98,10 @@ impl RaceContact {
         let m = 1.0 - 1.0 / (ellipticity * ellipticity);
         let (elliptic_k, elliptic_e) = (ellipk(m)?, ellipe(m)?);
         let effective_modulus = youngs_modulus / (1.0 - poisson_ratio * poisson_ratio);
-        let stiffness = PI * ellipticity * effective_modulus * (2.0 * elliptic_e / (9.0 * curvature_sum)).sqrt()
+        let stiffness = PI
+            * ellipticity
+            * effective_modulus
+            * (2.0 * elliptic_e / (9.0 * curvature_sum)).sqrt()
             / elliptic_k.powf(1.5);
         Ok(RaceContact {
             curvature_sum,
@@ -109,7 +117,8 @@ impl RaceContact {
     /// Semi-major axis a of the contact ellipse under the ball load `q_n` (N), m.
     pub fn semi_major_axis(&self, q_n: f64) -> f64 {
         let k = self.ellipticity;
-        (6.0 * k * k * self.elliptic_e * q_n / (PI * self.curvature_sum * self.effective_modulus)).cbrt()
+        (6.0 * k * k * self.elliptic_e * q_n / (PI * self.curvature_sum * self.effective_modulus))
+            .cbrt()
     }
 }
 
@@ -142,7 +151,10 @@ mod tests {
         for race in [Race::Inner, Race::Outer] {
             let c = RaceContact::new(race, 7.938e-3, 0.2062, 0.52, 208e9, 0.3).unwrap();
             let alpha = (1.0 + c.curvature_difference) / (1.0 - c.curvature_difference);
-            assert!((c.ellipticity / alpha.powf(2.0 / PI) - 1.0).abs() < 0.03, "{c:?}");
+            assert!(
+                (c.ellipticity / alpha.powf(2.0 / PI) - 1.0).abs() < 0.03,
+                "{c:?}"
+            );
             assert!((c.elliptic_e / (1.0 + (PI / 2.0 - 1.0) / alpha) - 1.0).abs() < 0.03);
             assert!((c.elliptic_k / (PI / 2.0 + (PI / 2.0 - 1.0) * alpha.ln()) - 1.0).abs() < 0.03);
             // And the root satisfies the ellipticity equation itself.

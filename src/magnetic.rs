@@ -50,9 +50,16 @@ impl MagneticPull {
         mmf: f64,
         supply_angular_speed: f64,
     ) -> Self {
-        let force_scale = std::f64::consts::PI * rotor_radius * core_length * VACUUM_PERMEABILITY * mmf * mmf
-            / (4.0 * air_gap * air_gap);
-        MagneticPull { model, pole_pairs, force_scale, air_gap, supply_angular_speed }
+        let force_scale =
+            std::f64::consts::PI * rotor_radius * core_length * VACUUM_PERMEABILITY * mmf * mmf
+                / (4.0 * air_gap * air_gap);
+        MagneticPull {
+            model,
+            pole_pairs,
+            force_scale,
+            air_gap,
+            supply_angular_speed,
+        }
     }
 
     /// MMF amplitude that gives the flux density `b0` at the gap `air_gap`: F_j = B0 δ0 / μ0.
@@ -70,22 +77,28 @@ impl MagneticPull {
         Complex64::from_polar(1.0, 2.0 * self.supply_angular_speed * t)
     }
 
-    fn coefficient(&self, k: u32, w: f64) -> Coefficient {
-        let s = (1.0 - w).sqrt();
+    fn coefficient(&self, k: u32, w: f64, s: f64) -> Coefficient {
         let r = 1.0 / (1.0 + s);
         let ds_dw = -0.5 / s;
         let dr_dw = r * r * 0.5 / s;
         let kf = k as f64;
         match self.model {
             UmpModelKind::Off => Coefficient { h: 0.0, dh: 0.0 },
-            UmpModelKind::Linear => Coefficient { h: if k == 1 { 2.0 } else { 0.0 }, dh: 0.0 },
+            UmpModelKind::Linear => Coefficient {
+                h: if k == 1 { 2.0 } else { 0.0 },
+                dh: 0.0,
+            },
             // b_k = 2ρᵏ(1 + k s)/s³  ->  h_k = 2 (1 + k s) rᵏ / s³.
             UmpModelKind::Exact => {
                 let rk = r.powi(k as i32);
                 let s3 = s * s * s;
                 let h = 2.0 * (1.0 + kf * s) * rk / s3;
-                let dh_ds = 2.0 * rk / s3 * (kf - 3.0 * (1.0 + kf * s) / s - kf * (1.0 + kf * s) * r);
-                Coefficient { h, dh: dh_ds * ds_dw }
+                let dh_ds =
+                    2.0 * rk / s3 * (kf - 3.0 * (1.0 + kf * s) / s - kf * (1.0 + kf * s) * r);
+                Coefficient {
+                    h,
+                    dh: dh_ds * ds_dw,
+                }
             }
             // The series cut after Λ3 (§4, `guo4`): with Λn ∝ (2/s) ρⁿ,
             // c₁ ∝ (4/s²)(ρ + ρ³ + ρ⁵), c₃ ∝ (4/s²) 2ρ³, c₅ ∝ (4/s²) ρ⁵, c₇₊ = 0.
@@ -96,14 +109,21 @@ impl MagneticPull {
                     1 => {
                         let (r3, r5) = (r.powi(3), r.powi(5));
                         let phi = r + w * r3 + w * w * r5;
-                        let dphi = dr_dw + r3 + 3.0 * w * r * r * dr_dw + 2.0 * w * r5 + 5.0 * w * w * r.powi(4) * dr_dw;
+                        let dphi = dr_dw
+                            + r3
+                            + 3.0 * w * r * r * dr_dw
+                            + 2.0 * w * r5
+                            + 5.0 * w * w * r.powi(4) * dr_dw;
                         (phi, dphi)
                     }
                     3 => (2.0 * r.powi(3), 6.0 * r * r * dr_dw),
                     5 => (r.powi(5), 5.0 * r.powi(4) * dr_dw),
                     _ => (0.0, 0.0),
                 };
-                Coefficient { h: 4.0 * inv_s2 * phi, dh: 4.0 * (d_inv_s2 * phi + inv_s2 * dphi) }
+                Coefficient {
+                    h: 4.0 * inv_s2 * phi,
+                    dh: 4.0 * (d_inv_s2 * phi + inv_s2 * dphi),
+                }
             }
         }
     }
@@ -118,7 +138,8 @@ impl MagneticPull {
             w = TRIAL_CLAMP_W;
         }
         let ub = u.conj();
-        let c1 = self.coefficient(1, w);
+        let s = (1.0 - w).sqrt();
+        let c1 = self.coefficient(1, w, s);
         // Term h₁(w) u.
         let mut z = u * c1.h;
         let mut dz_du = ub * u * c1.dh + c1.h;
@@ -126,8 +147,12 @@ impl MagneticPull {
         if let Some(e) = pulsation {
             let a = 2 * self.pole_pairs - 1;
             let b = 2 * self.pole_pairs + 1;
-            let ca = self.coefficient(a, w);
-            let cb = self.coefficient(b, w);
+            let ca = if a == 1 {
+                c1
+            } else {
+                self.coefficient(a, w, s)
+            };
+            let cb = self.coefficient(b, w, s);
             // ½ h_a ū^a e^{2iωt}.
             let ub_am1 = ub.powu(a - 1);
             let ub_a = ub_am1 * ub;
@@ -146,7 +171,10 @@ impl MagneticPull {
         let scale = kb / self.air_gap;
         let dz_dx = (dz_du + dz_dub) * scale;
         let dz_dy = (dz_du - dz_dub) * Complex64::i() * scale;
-        ([kb * z.re, kb * z.im], [[dz_dx.re, dz_dy.re], [dz_dx.im, dz_dy.im]])
+        (
+            [kb * z.re, kb * z.im],
+            [[dz_dx.re, dz_dy.re], [dz_dx.im, dz_dy.im]],
+        )
     }
 
     /// F_u(q, t) and ∂F_u/∂q with `pulsation` = e^{2iωt} from [`Self::pulsation`].
@@ -158,10 +186,5 @@ impl MagneticPull {
     /// The time-averaged pull and its Jacobian.
     pub fn mean_force_and_stiffness(&self, q: [f64; 2]) -> ForceAndStiffness {
         self.evaluate(q, None)
-    }
-
-    /// ε = |q|/δ0.
-    pub fn eccentricity_ratio(&self, q: [f64; 2]) -> f64 {
-        q[0].hypot(q[1]) / self.air_gap
     }
 }

@@ -141,14 +141,22 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
         builder = builder.with_case(c);
     }
     if let Some(w) = args.window {
-        builder = builder.with_set(&format!("analysis.window={}", if w == Window::Hann { "\"hann\"" } else { "\"rectangular\"" }))?;
+        builder = builder.with_set(&format!(
+            "analysis.window={}",
+            if w == Window::Hann {
+                "\"hann\""
+            } else {
+                "\"rectangular\""
+            }
+        ))?;
     }
     let config = builder.build()?;
     let started = std::time::Instant::now();
     let result = motordyn::run(&config)?;
     let wall = started.elapsed().as_secs_f64();
     if let Some(dir) = &args.out {
-        let files = motordyn::output::write_run(dir, &result).with_context(|| format!("writing {}", dir.display()))?;
+        let files = motordyn::output::write_run(dir, &result)
+            .with_context(|| format!("writing {}", dir.display()))?;
         if !args.json {
             for f in files {
                 eprintln!("wrote {}", f.display());
@@ -195,15 +203,29 @@ fn print_summary(result: &RunResult, wall_s: f64) {
     println!(
         "  UMP              k_m = {:.4e} N/m ({}), static position x = {:.4} µm, y = {:.4} µm",
         s.ump.stiffness_n_per_m,
-        if s.ump.active { "active" } else { "inactive in this case" },
+        if s.ump.active {
+            "active"
+        } else {
+            "inactive in this case"
+        },
         s.static_position.x_um,
         s.static_position.y_um
     );
     println!("  components (µm)  name       f (Hz)        y         x");
     for c in &s.components {
         let fmt = |v: Option<f64>| v.map_or("      —".to_string(), |a| format!("{a:9.4}"));
-        let note = c.merged_into.map(|m| format!("  (merged into {m})")).unwrap_or_default();
-        println!("                   {:<8} {:>9.4} {} {}{}", c.name, c.hz, fmt(c.y_um), fmt(c.x_um), note);
+        let note = c
+            .merged_into
+            .map(|m| format!("  (merged into {m})"))
+            .unwrap_or_default();
+        println!(
+            "                   {:<8} {:>9.4} {} {}{}",
+            c.name,
+            c.hz,
+            fmt(c.y_um),
+            fmt(c.x_um),
+            note
+        );
     }
     println!(
         "  response         y: mean {:.4} µm, peak-to-peak {:.4} µm, max |y| {:.4} µm; x: peak-to-peak {:.4} µm",
@@ -239,7 +261,9 @@ fn bearing(args: BearingArgs) -> anyhow::Result<()> {
     let config: Config = args.config.builder()?.build()?;
     let b = &config.bearing;
     let geometry = BearingGeometry::from_config(b)?;
-    let load = args.load_n.unwrap_or(config.rotor.mass_kg * config.rotor.gravity_m_s2 / b.count as f64);
+    let load = args
+        .load_n
+        .unwrap_or(config.rotor.mass_kg * config.rotor.gravity_m_s2 / b.count as f64);
     if !(load.is_finite() && load > 0.0) {
         anyhow::bail!("--load-n = {load} must be a positive finite load in N");
     }
@@ -262,8 +286,14 @@ fn bearing(args: BearingArgs) -> anyhow::Result<()> {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {
         println!("bearing {} ({} balls)", report.designation, b.balls);
-        println!("  contact stiffness K_n   {:.4e} N/m^1.5 (from geometry {:.4e})", report.contact_stiffness_n_per_m1_5, report.hertz_constant_from_geometry_n_per_m1_5);
-        println!("  ellipticity inner/outer {:.4} / {:.4}", report.inner_ellipticity, report.outer_ellipticity);
+        println!(
+            "  contact stiffness K_n   {:.4e} N/m^1.5 (from geometry {:.4e})",
+            report.contact_stiffness_n_per_m1_5, report.hertz_constant_from_geometry_n_per_m1_5
+        );
+        println!(
+            "  ellipticity inner/outer {:.4} / {:.4}",
+            report.inner_ellipticity, report.outer_ellipticity
+        );
         println!("  cage ratio f_c/f_r      {:.6}", report.cage_ratio);
         println!("  ball-pass ratio f_vc/f_r {:.6}", report.ball_pass_ratio);
         println!(
@@ -271,7 +301,10 @@ fn bearing(args: BearingArgs) -> anyhow::Result<()> {
             report.load_n, report.clearance_per_side_um
         );
         println!("  deflection              {:.4} µm", report.deflection_um);
-        println!("  stiffness dF/dδ         {:.4e} N/m", report.stiffness_n_per_m);
+        println!(
+            "  stiffness dF/dδ         {:.4e} N/m",
+            report.stiffness_n_per_m
+        );
     }
     Ok(())
 }

@@ -25,12 +25,12 @@ impl OperatingPoint {
     pub fn from_config(op: &OperatingConfig, pole_pairs: u32) -> Result<Self, ConfigError> {
         let p = pole_pairs as f64;
         let (rotor_hz, supply_hz, slip) = match (op.speed_rpm, op.supply_frequency_hz) {
-            (Some(_), Some(_)) if op.slip.is_some() => {
-                return Err(ConfigError::Inconsistent {
-                    keys: "operating.speed_rpm, operating.supply_frequency_hz, operating.slip".into(),
-                    message: "with both speed and supply frequency the slip follows from them; remove slip".into(),
-                })
-            }
+            (Some(_), Some(_)) if op.slip.is_some() => return Err(ConfigError::Inconsistent {
+                keys: "operating.speed_rpm, operating.supply_frequency_hz, operating.slip".into(),
+                message:
+                    "with both speed and supply frequency the slip follows from them; remove slip"
+                        .into(),
+            }),
             (Some(n), Some(fs)) => {
                 let fr = n / 60.0;
                 (fr, fs, 1.0 - p * fr / fs)
@@ -57,7 +57,13 @@ impl OperatingPoint {
                 allowed: "[0, 1): the rotor cannot run at or above synchronous speed".into(),
             });
         }
-        Ok(OperatingPoint { speed_rpm: rotor_hz * 60.0, rotor_hz, supply_hz, slip, pole_pairs })
+        Ok(OperatingPoint {
+            speed_rpm: rotor_hz * 60.0,
+            rotor_hz,
+            supply_hz,
+            slip,
+            pole_pairs,
+        })
     }
 
     /// ω_r = 2π f_r, rad/s.
@@ -77,7 +83,12 @@ mod tests {
     use crate::config::Case;
 
     fn op(speed: Option<f64>, supply: Option<f64>, slip: Option<f64>) -> OperatingConfig {
-        OperatingConfig { speed_rpm: speed, supply_frequency_hz: supply, slip, case: Case::Coupled }
+        OperatingConfig {
+            speed_rpm: speed,
+            supply_frequency_hz: supply,
+            slip,
+            case: Case::Coupled,
+        }
     }
 
     #[test]
@@ -91,7 +102,10 @@ mod tests {
         assert!((c.slip - (1.0 - 1196.0 / 1200.0)).abs() < 1e-12);
         assert!(OperatingPoint::from_config(&op(Some(1196.0), Some(20.0), Some(0.0)), 1).is_err());
         let d = OperatingPoint::from_config(&op(None, None, None), 2).unwrap();
-        assert!((d.speed_rpm - 1196.0).abs() < 1e-9 && (d.supply_hz - 2.0 * d.rotor_hz / 0.9967).abs() < 1e-9);
+        assert!(
+            (d.speed_rpm - 1196.0).abs() < 1e-9
+                && (d.supply_hz - 2.0 * d.rotor_hz / 0.9967).abs() < 1e-9
+        );
     }
 
     #[test]

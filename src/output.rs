@@ -9,15 +9,23 @@ use crate::plots;
 use crate::run::RunResult;
 
 fn output_error(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Output { path: path.display().to_string(), message: e.to_string() }
+    Error::Output {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
 }
 
 /// Write `bytes` to `path` atomically.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(|e| output_error(path, e))?;
     tmp.write_all(bytes).map_err(|e| output_error(path, e))?;
-    tmp.as_file().sync_all().map_err(|e| output_error(path, e))?;
+    tmp.as_file()
+        .sync_all()
+        .map_err(|e| output_error(path, e))?;
     tmp.persist(path).map_err(|e| output_error(path, e.error))?;
     Ok(())
 }
@@ -37,7 +45,15 @@ pub fn response_csv(result: &RunResult) -> Result<Vec<u8>, csv::Error> {
     csv_bytes(
         &["t_s", "x_um", "y_um", "fbx_n", "fby_n", "fux_n", "fuy_n"],
         (0..r.t.len()).map(|i| {
-            vec![r.t[i], r.x[i] * 1e6, r.y[i] * 1e6, r.bearing_x[i], r.bearing_y[i], r.ump_x[i], r.ump_y[i]]
+            vec![
+                r.t[i],
+                r.x[i] * 1e6,
+                r.y[i] * 1e6,
+                r.bearing_x[i],
+                r.bearing_y[i],
+                r.ump_x[i],
+                r.ump_y[i],
+            ]
         }),
     )
 }
@@ -47,7 +63,13 @@ pub fn spectrum_csv(result: &RunResult) -> Result<Vec<u8>, csv::Error> {
     let s = &result.spectrum;
     csv_bytes(
         &["f_hz", "x_um", "y_um"],
-        (0..s.frequency_hz.len()).map(|k| vec![s.frequency_hz[k], s.amplitudes[0][k] * 1e6, s.amplitudes[1][k] * 1e6]),
+        (0..s.frequency_hz.len()).map(|k| {
+            vec![
+                s.frequency_hz[k],
+                s.amplitudes[0][k] * 1e6,
+                s.amplitudes[1][k] * 1e6,
+            ]
+        }),
     )
 }
 
@@ -57,11 +79,32 @@ pub fn write_run(dir: &Path, result: &RunResult) -> Result<Vec<PathBuf>, Error> 
     let summary = serde_json::to_vec_pretty(&result.summary).map_err(|e| output_error(dir, e))?;
     let files: Vec<(&str, Vec<u8>)> = vec![
         ("summary.json", summary),
-        ("response.csv", response_csv(result).map_err(|e| output_error(dir, e))?),
-        ("spectrum.csv", spectrum_csv(result).map_err(|e| output_error(dir, e))?),
-        ("time_y.svg", plots::time_history_svg(result).map_err(|e| output_error(dir, e))?.into_bytes()),
-        ("orbit.svg", plots::orbit_svg(result).map_err(|e| output_error(dir, e))?.into_bytes()),
-        ("spectrum.svg", plots::spectrum_svg(result).map_err(|e| output_error(dir, e))?.into_bytes()),
+        (
+            "response.csv",
+            response_csv(result).map_err(|e| output_error(dir, e))?,
+        ),
+        (
+            "spectrum.csv",
+            spectrum_csv(result).map_err(|e| output_error(dir, e))?,
+        ),
+        (
+            "time_y.svg",
+            plots::time_history_svg(result)
+                .map_err(|e| output_error(dir, e))?
+                .into_bytes(),
+        ),
+        (
+            "orbit.svg",
+            plots::orbit_svg(result)
+                .map_err(|e| output_error(dir, e))?
+                .into_bytes(),
+        ),
+        (
+            "spectrum.svg",
+            plots::spectrum_svg(result)
+                .map_err(|e| output_error(dir, e))?
+                .into_bytes(),
+        ),
     ];
     let mut written = Vec::with_capacity(files.len());
     for (name, bytes) in files {

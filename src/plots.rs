@@ -17,7 +17,9 @@ fn padded(lo: f64, hi: f64) -> (f64, f64) {
 }
 
 fn min_max(v: impl Iterator<Item = f64>) -> (f64, f64) {
-    v.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x), hi.max(x)))
+    v.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+        (lo.min(x), hi.max(x))
+    })
 }
 
 fn title(result: &RunResult, what: &str) -> String {
@@ -28,7 +30,9 @@ fn title(result: &RunResult, what: &str) -> String {
     )
 }
 
-fn render(draw: impl FnOnce(&DrawingArea<SVGBackend, Shift>) -> Result<(), Box<dyn std::error::Error>>) -> PlotResult {
+fn render(
+    draw: impl FnOnce(&DrawingArea<SVGBackend, Shift>) -> Result<(), Box<dyn std::error::Error>>,
+) -> PlotResult {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
@@ -43,8 +47,16 @@ fn render(draw: impl FnOnce(&DrawingArea<SVGBackend, Shift>) -> Result<(), Box<d
 pub fn time_history_svg(result: &RunResult) -> PlotResult {
     let r = &result.record;
     let t0 = r.t[0];
-    let n = r.t.iter().take_while(|&&t| t - t0 <= 1.0).count().max(2).min(r.t.len());
-    let (lo, hi) = padded(min_max(r.y[..n].iter().map(|v| v * 1e6)).0, min_max(r.y[..n].iter().map(|v| v * 1e6)).1);
+    let n =
+        r.t.iter()
+            .take_while(|&&t| t - t0 <= 1.0)
+            .count()
+            .max(2)
+            .min(r.t.len());
+    let (lo, hi) = padded(
+        min_max(r.y[..n].iter().map(|v| v * 1e6)).0,
+        min_max(r.y[..n].iter().map(|v| v * 1e6)).1,
+    );
     render(|root| {
         let mut chart = ChartBuilder::on(root)
             .caption(title(result, "Vertical displacement y"), ("sans-serif", 20))
@@ -52,8 +64,15 @@ pub fn time_history_svg(result: &RunResult) -> PlotResult {
             .x_label_area_size(45)
             .y_label_area_size(70)
             .build_cartesian_2d(r.t[0]..r.t[n - 1], lo..hi)?;
-        chart.configure_mesh().x_desc("time t (s)").y_desc("y (µm)").draw()?;
-        chart.draw_series(LineSeries::new((0..n).map(|i| (r.t[i], r.y[i] * 1e6)), &BLUE))?;
+        chart
+            .configure_mesh()
+            .x_desc("time t (s)")
+            .y_desc("y (µm)")
+            .draw()?;
+        chart.draw_series(LineSeries::new(
+            (0..n).map(|i| (r.t[i], r.y[i] * 1e6)),
+            &BLUE,
+        ))?;
         Ok(())
     })
 }
@@ -72,8 +91,15 @@ pub fn orbit_svg(result: &RunResult) -> PlotResult {
             .margin(15)
             .x_label_area_size(45)
             .y_label_area_size(70)
-            .build_cartesian_2d((cx - 1.5 * half)..(cx + 1.5 * half), (cy - half)..(cy + half))?;
-        chart.configure_mesh().x_desc("x (µm)").y_desc("y (µm)").draw()?;
+            .build_cartesian_2d(
+                (cx - 1.5 * half)..(cx + 1.5 * half),
+                (cy - half)..(cy + half),
+            )?;
+        chart
+            .configure_mesh()
+            .x_desc("x (µm)")
+            .y_desc("y (µm)")
+            .draw()?;
         chart.draw_series(LineSeries::new(
             (start..r.x.len()).map(|i| (r.x[i] * 1e6, r.y[i] * 1e6)),
             &BLUE.mix(0.8),
@@ -86,7 +112,12 @@ pub fn orbit_svg(result: &RunResult) -> PlotResult {
 pub fn spectrum_svg(result: &RunResult) -> PlotResult {
     let s = &result.spectrum;
     let f_max = s.frequency_hz.last().copied().unwrap_or(1.0).max(1e-3);
-    let peak = s.amplitudes.iter().flatten().fold(0.0_f64, |m, &a| m.max(a * 1e6)).max(1e-9);
+    let peak = s
+        .amplitudes
+        .iter()
+        .flatten()
+        .fold(0.0_f64, |m, &a| m.max(a * 1e6))
+        .max(1e-9);
     render(|root| {
         let mut chart = ChartBuilder::on(root)
             .caption(title(result, "Amplitude spectrum"), ("sans-serif", 20))
@@ -94,18 +125,30 @@ pub fn spectrum_svg(result: &RunResult) -> PlotResult {
             .x_label_area_size(45)
             .y_label_area_size(70)
             .build_cartesian_2d(0.0..f_max, 0.0..1.15 * peak)?;
-        chart.configure_mesh().x_desc("frequency f (Hz)").y_desc("amplitude (µm)").draw()?;
+        chart
+            .configure_mesh()
+            .x_desc("frequency f (Hz)")
+            .y_desc("amplitude (µm)")
+            .draw()?;
         for (i, (label, color)) in [("y", BLUE), ("x", RED)].into_iter().enumerate() {
             let idx = if label == "y" { 1 } else { 0 };
             chart
                 .draw_series(LineSeries::new(
-                    s.frequency_hz.iter().zip(&s.amplitudes[idx]).map(|(&f, &a)| (f, a * 1e6)),
+                    s.frequency_hz
+                        .iter()
+                        .zip(&s.amplitudes[idx])
+                        .map(|(&f, &a)| (f, a * 1e6)),
                     color.mix(if i == 0 { 1.0 } else { 0.6 }),
                 ))?
                 .label(format!("{label} (µm)"))
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
         }
-        for c in result.fit.components.iter().filter(|c| c.status == FitStatus::Fitted && c.hz < f_max) {
+        for c in result
+            .fit
+            .components
+            .iter()
+            .filter(|c| c.status == FitStatus::Fitted && c.hz < f_max)
+        {
             chart.draw_series(DashedLineSeries::new(
                 vec![(c.hz, 0.0), (c.hz, 1.08 * peak)],
                 4,
@@ -118,7 +161,11 @@ pub fn spectrum_svg(result: &RunResult) -> PlotResult {
                 ("sans-serif", 13).into_font().color(&BLACK),
             )))?;
         }
-        chart.configure_series_labels().border_style(BLACK).background_style(WHITE.mix(0.9)).draw()?;
+        chart
+            .configure_series_labels()
+            .border_style(BLACK)
+            .background_style(WHITE.mix(0.9))
+            .draw()?;
         Ok(())
     })
 }

@@ -9,7 +9,14 @@ use crate::magnetic::VACUUM_PERMEABILITY;
 /// Steady unbalance response of the linear Jeffcott rotor (MODEL.md §5):
 /// m q̈ + c q̇ + k q = m e ω² (cos, sin)(ω t + φ). Returns the complex amplitudes (X_x, X_y) such that
 /// x(t) = Re(X_x e^{iωt}), y(t) = Re(X_y e^{iωt}); |X| = m e ω² / |k - mω² + icω|.
-pub fn jeffcott_response(mass: f64, damping: f64, stiffness: f64, eccentricity: f64, omega: f64, phase: f64) -> (Complex64, Complex64) {
+pub fn jeffcott_response(
+    mass: f64,
+    damping: f64,
+    stiffness: f64,
+    eccentricity: f64,
+    omega: f64,
+    phase: f64,
+) -> (Complex64, Complex64) {
     let receptance = Complex64::new(stiffness - mass * omega * omega, damping * omega).inv();
     let force = mass * eccentricity * omega * omega;
     let fx = Complex64::from_polar(force, phase);
@@ -42,7 +49,10 @@ pub fn maxwell_stress_pull(
         fx += stress * c;
         fy += stress * s;
     }
-    [rotor_radius * core_length * fx * h, rotor_radius * core_length * fy * h]
+    [
+        rotor_radius * core_length * fx * h,
+        rotor_radius * core_length * fy * h,
+    ]
 }
 
 /// MODEL.md §2.1 worked example: P_w = 20 W, P_fe = 15 W, R_w = 1.2, R_fe = 0.9, R_ic = 0.3 K/W

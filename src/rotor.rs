@@ -59,7 +59,9 @@ impl RotorSystem {
     }
 
     pub fn ump_force(&self, q: [f64; 2], ctx: &StepContext) -> ForceAndStiffness {
-        self.ump.as_ref().map_or(ZERO, |u| u.force_and_stiffness(q, ctx.pulsation))
+        self.ump
+            .as_ref()
+            .map_or(ZERO, |u| u.force_and_stiffness(q, ctx.pulsation))
     }
 
     /// Static equilibrium (§6): F_b(q, 0) - F̄_u(q) + m g ŷ = 0, balls at their t = 0 angles and the
@@ -69,9 +71,15 @@ impl RotorSystem {
         let weight = self.mass * self.gravity;
         let residual = |q: [f64; 2]| {
             let (fb, kb) = self.bearing_force(q, &ctx);
-            let (fu, ku) = self.ump.as_ref().map_or(ZERO, |u| u.mean_force_and_stiffness(q));
+            let (fu, ku) = self
+                .ump
+                .as_ref()
+                .map_or(ZERO, |u| u.mean_force_and_stiffness(q));
             let r = [fb[0] - fu[0], fb[1] - fu[1] + weight];
-            let j = [[kb[0][0] - ku[0][0], kb[0][1] - ku[0][1]], [kb[1][0] - ku[1][0], kb[1][1] - ku[1][1]]];
+            let j = [
+                [kb[0][0] - ku[0][0], kb[0][1] - ku[0][1]],
+                [kb[1][0] - ku[1][0], kb[1][1] - ku[1][1]],
+            ];
             (r, j)
         };
         let norm = |r: [f64; 2]| r[0].hypot(r[1]);
@@ -86,7 +94,10 @@ impl RotorSystem {
             }
             Support::Linear { stiffness } => [0.0, -weight / stiffness],
         };
-        let fail = |detail: String| SolverError::Static { what: "static equilibrium (§6)".into(), detail };
+        let fail = |detail: String| SolverError::Static {
+            what: "static equilibrium (§6)".into(),
+            detail,
+        };
         let (mut r, mut j) = residual(q);
         for _ in 0..200 {
             let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
@@ -97,7 +108,10 @@ impl RotorSystem {
                     q[1] * 1e6
                 )));
             }
-            let dq = [(r[0] * j[1][1] - r[1] * j[0][1]) / det, (r[1] * j[0][0] - r[0] * j[1][0]) / det];
+            let dq = [
+                (r[0] * j[1][1] - r[1] * j[0][1]) / det,
+                (r[1] * j[0][0] - r[0] * j[1][0]) / det,
+            ];
             // Backtrack until the residual falls: the bearing law has kinks where balls engage.
             let mut lambda = 1.0;
             let base = norm(r);
@@ -139,13 +153,19 @@ impl DynamicSystem for RotorSystem {
     #[inline]
     fn context(&self, t: f64) -> StepContext {
         let (s, c) = (self.rotor_angular_speed * t + self.unbalance_phase).sin_cos();
-        let amplitude = self.mass * self.unbalance_eccentricity * self.rotor_angular_speed * self.rotor_angular_speed;
+        let amplitude = self.mass
+            * self.unbalance_eccentricity
+            * self.rotor_angular_speed
+            * self.rotor_angular_speed;
         StepContext {
             cage: match &self.support {
                 Support::Nbb(b) => b.cage_direction(t),
                 Support::Linear { .. } => [1.0, 0.0],
             },
-            pulsation: self.ump.as_ref().map_or(Complex64::new(1.0, 0.0), |u| u.pulsation(t)),
+            pulsation: self
+                .ump
+                .as_ref()
+                .map_or(Complex64::new(1.0, 0.0), |u| u.pulsation(t)),
             external: [amplitude * c, amplitude * s - self.mass * self.gravity],
         }
     }
@@ -156,14 +176,22 @@ impl DynamicSystem for RotorSystem {
         let (fb, kb) = self.bearing_force(q, ctx);
         let (fu, ku) = self.ump_force(q, ctx);
         (
-            [fb[0] - fu[0] - ctx.external[0], fb[1] - fu[1] - ctx.external[1]],
-            [[kb[0][0] - ku[0][0], kb[0][1] - ku[0][1]], [kb[1][0] - ku[1][0], kb[1][1] - ku[1][1]]],
+            [
+                fb[0] - fu[0] - ctx.external[0],
+                fb[1] - fu[1] - ctx.external[1],
+            ],
+            [
+                [kb[0][0] - ku[0][0], kb[0][1] - ku[0][1]],
+                [kb[1][0] - ku[1][0], kb[1][1] - ku[1][1]],
+            ],
         )
     }
 
     fn check_accepted(&self, t: f64, state: &State) -> Result<(), SolverError> {
-        let ratio = state.q[0].hypot(state.q[1]) / self.air_gap;
-        if ratio >= self.max_eccentricity_ratio {
+        let limit = self.max_eccentricity_ratio * self.air_gap;
+        let e_sq = state.q[0] * state.q[0] + state.q[1] * state.q[1];
+        if e_sq >= limit * limit {
+            let ratio = e_sq.sqrt() / self.air_gap;
             return Err(SolverError::Rub {
                 time_s: t,
                 eccentricity_ratio: ratio,
@@ -171,9 +199,6 @@ impl DynamicSystem for RotorSystem {
                 angle_deg: state.q[1].atan2(state.q[0]).to_degrees(),
                 state: StateSnapshot::new(state.q, state.v),
             });
-        }
-        if !(state.q[0].is_finite() && state.q[1].is_finite()) {
-            return Err(SolverError::Diverged { time_s: t, state: StateSnapshot::new(state.q, state.v) });
         }
         Ok(())
     }

@@ -5,7 +5,9 @@
 use serde::Serialize;
 use std::time::Instant;
 
-use crate::analysis::{amplitude_spectrum, joint_fit, named_frequencies, JointFit, NamedFrequency, Spectrum};
+use crate::analysis::{
+    amplitude_spectrum, joint_fit, named_frequencies, JointFit, NamedFrequency, Spectrum,
+};
 use crate::bearing::{BearingGeometry, EquivalentSprings, NbbBearing};
 use crate::config::{Case, Config, ThermalMode, UmpModelKind};
 use crate::error::{ConfigError, Error};
@@ -73,7 +75,15 @@ pub struct Record {
 impl Record {
     fn with_capacity(n: usize) -> Self {
         let v = || Vec::with_capacity(n);
-        Record { t: v(), x: v(), y: v(), bearing_x: v(), bearing_y: v(), ump_x: v(), ump_y: v() }
+        Record {
+            t: v(),
+            x: v(),
+            y: v(),
+            bearing_x: v(),
+            bearing_y: v(),
+            ump_x: v(),
+            ump_y: v(),
+        }
     }
 }
 
@@ -92,7 +102,12 @@ pub fn run(config: &Config) -> Result<RunResult, Error> {
     Model::prepare(config)?.simulate()
 }
 
-fn magnetic_pull(config: &Config, op: &OperatingPoint, rotor_radius: f64, air_gap: f64) -> MagneticPull {
+fn magnetic_pull(
+    config: &Config,
+    op: &OperatingPoint,
+    rotor_radius: f64,
+    air_gap: f64,
+) -> MagneticPull {
     let m = &config.motor;
     // Constant flux (V/f): F_j = B0 δ0(T)/μ0 at the current mean gap; or a held MMF.
     let mmf = match (m.airgap_flux_density_t, m.mmf_a) {
@@ -143,25 +158,35 @@ impl Model {
             air_gap,
             max_eccentricity_ratio: config.motor.max_eccentricity_ratio,
         };
-        let active_ump = |pull: MagneticPull| (config.motor.ump_model != UmpModelKind::Off).then_some(pull);
+        let active_ump =
+            |pull: MagneticPull| (config.motor.ump_model != UmpModelKind::Off).then_some(pull);
 
         // P0 (§2.3): the bearing reaction at the static equilibrium of the reference geometry, with
         // the discrete balls and the motor's pull whatever the case, so every case of one operating
         // point shares one thermal state.
         let radius0 = config.motor.rotor_radius_mm * 1e-3;
         let gap0 = config.motor.air_gap_mm * 1e-3;
-        let reference = system(Support::Nbb(nbb(b.radial_clearance_um * 1e-6 / 2.0)), active_ump(magnetic_pull(config, &op, radius0, gap0)), gap0);
+        let reference = system(
+            Support::Nbb(nbb(b.radial_clearance_um * 1e-6 / 2.0)),
+            active_ump(magnetic_pull(config, &op, radius0, gap0)),
+            gap0,
+        );
         let q_ref = reference.static_equilibrium()?;
         let ctx0 = crate::integrator::DynamicSystem::context(&reference, 0.0);
         let reaction = reference.bearing_force(q_ref, &ctx0).0;
         let radial_load = reaction[0].hypot(reaction[1]) / b.count as f64;
-        let Support::Nbb(reference_bearing) = &reference.support else { unreachable!("built with NBB") };
+        let Support::Nbb(reference_bearing) = &reference.support else {
+            unreachable!("built with NBB")
+        };
         let max_ball_load = reference_bearing.max_ball_load(q_ref, ctx0.cage);
 
         let (bearing_rise, core_rise, winding_temperature_c, bearing_heat) = match t.mode {
-            ThermalMode::Prescribed => {
-                (t.bearing_temperature_c - t.reference_temperature_c, t.core_temperature_c - t.reference_temperature_c, None, None)
-            }
+            ThermalMode::Prescribed => (
+                t.bearing_temperature_c - t.reference_temperature_c,
+                t.core_temperature_c - t.reference_temperature_c,
+                None,
+                None,
+            ),
             ThermalMode::Computed => {
                 let (theta_w, theta_fe) = thermal::rotor_network(
                     t.winding_loss_w,
@@ -189,7 +214,12 @@ impl Model {
                     reference_temperature_c: t.reference_temperature_c,
                 }
                 .solve()?;
-                (heat.temperature_rise_k, theta_fe, Some(t.reference_temperature_c + theta_w), Some(heat))
+                (
+                    heat.temperature_rise_k,
+                    theta_fe,
+                    Some(t.reference_temperature_c + theta_w),
+                    Some(heat),
+                )
             }
         };
         let expansion = thermal::expansion(
@@ -253,8 +283,18 @@ impl Model {
             .into());
         }
         let magnetic = magnetic_pull(config, &op, expansion.rotor_radius, expansion.air_gap);
-        let support = if case.has_nbb() { Support::Nbb(bearing) } else { Support::Linear { stiffness: linear_stiffness } };
-        let ump = if case.has_ump() { active_ump(magnetic) } else { None };
+        let support = if case.has_nbb() {
+            Support::Nbb(bearing)
+        } else {
+            Support::Linear {
+                stiffness: linear_stiffness,
+            }
+        };
+        let ump = if case.has_ump() {
+            active_ump(magnetic)
+        } else {
+            None
+        };
         let system = system(support, ump, expansion.air_gap);
         let static_position = system.static_equilibrium()?;
 
@@ -295,7 +335,13 @@ impl Model {
     /// The named lines of §7 at this operating point.
     pub fn named_frequencies(&self) -> Vec<NamedFrequency> {
         let op = &self.operating;
-        named_frequencies(op.rotor_hz, op.supply_hz, self.cage_hz(), self.ball_pass_hz(), op.pole_pairs)
+        named_frequencies(
+            op.rotor_hz,
+            op.supply_hz,
+            self.cage_hz(),
+            self.ball_pass_hz(),
+            op.pole_pairs,
+        )
     }
 
     /// Integrate from the static equilibrium and record every `substeps`-th step after the transient.
@@ -317,14 +363,26 @@ impl Model {
             record.ump_y.push(fu[1]);
         };
         if first == 0 {
-            push(0.0, state.q, &crate::integrator::DynamicSystem::context(sys, 0.0));
+            push(
+                0.0,
+                state.q,
+                &crate::integrator::DynamicSystem::context(sys, 0.0),
+            );
         }
         let last = first + (self.samples as u64 - 1) * self.substeps;
-        integrate(sys, state, 0, last, &self.settings, &mut stats, |k, t, st, ctx| {
-            if k >= first && (k - first) % self.substeps == 0 {
-                push(t, st.q, ctx);
-            }
-        })?;
+        integrate(
+            sys,
+            state,
+            0,
+            last,
+            &self.settings,
+            &mut stats,
+            |k, t, st, ctx| {
+                if k >= first && (k - first) % self.substeps == 0 {
+                    push(t, st.q, ctx);
+                }
+            },
+        )?;
         Ok((record, stats))
     }
 
@@ -333,11 +391,31 @@ impl Model {
         let started = Instant::now();
         let (record, stats) = self.integrate_record()?;
         let fs = self.config.solver.sample_rate_hz;
-        let fit = joint_fit(&[&record.x, &record.y], fs, record.t[0], &self.named_frequencies());
-        let max_hz = self.config.analysis.spectrum_max_hz.unwrap_or(5.0 * self.operating.supply_hz);
-        let spectrum = amplitude_spectrum(&[&record.x, &record.y], fs, self.config.analysis.window, max_hz);
+        let fit = joint_fit(
+            &[&record.x, &record.y],
+            fs,
+            record.t[0],
+            &self.named_frequencies(),
+        );
+        let max_hz = self
+            .config
+            .analysis
+            .spectrum_max_hz
+            .unwrap_or(5.0 * self.operating.supply_hz);
+        let spectrum = amplitude_spectrum(
+            &[&record.x, &record.y],
+            fs,
+            self.config.analysis.window,
+            max_hz,
+        );
         let wall_s = started.elapsed().as_secs_f64();
         let summary = Summary::new(self, &record, &fit, &stats, wall_s);
-        Ok(RunResult { summary, record, fit, spectrum, stats })
+        Ok(RunResult {
+            summary,
+            record,
+            fit,
+            spectrum,
+            stats,
+        })
     }
 }

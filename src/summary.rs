@@ -167,12 +167,24 @@ impl ComponentSummary {
 }
 
 impl Summary {
-    pub fn new(model: &Model, record: &Record, fit: &JointFit, stats: &SolverStats, wall_s: f64) -> Self {
+    pub fn new(
+        model: &Model,
+        record: &Record,
+        fit: &JointFit,
+        stats: &SolverStats,
+        wall_s: f64,
+    ) -> Self {
         let op = &model.operating;
         let th = &model.thermal;
         let (x, y) = (SignalStats::of(&record.x), SignalStats::of(&record.y));
-        let (fbx, fby) = (SignalStats::of(&record.bearing_x), SignalStats::of(&record.bearing_y));
-        let (fux, fuy) = (SignalStats::of(&record.ump_x), SignalStats::of(&record.ump_y));
+        let (fbx, fby) = (
+            SignalStats::of(&record.bearing_x),
+            SignalStats::of(&record.bearing_y),
+        );
+        let (fux, fuy) = (
+            SignalStats::of(&record.ump_x),
+            SignalStats::of(&record.ump_y),
+        );
         let heat = th.bearing_heat.as_ref();
         Summary {
             case: model.case,
@@ -217,7 +229,10 @@ impl Summary {
                 stiffness_n_per_m: model.magnetic.stiffness(),
                 active: model.system.ump.is_some(),
             },
-            static_position: StaticSummary { x_um: model.static_position[0] * 1e6, y_um: model.static_position[1] * 1e6 },
+            static_position: StaticSummary {
+                x_um: model.static_position[0] * 1e6,
+                y_um: model.static_position[1] * 1e6,
+            },
             response: ResponseSummary {
                 x_mean_um: x.mean * 1e6,
                 y_mean_um: y.mean * 1e6,
@@ -226,7 +241,11 @@ impl Summary {
                 x_max_abs_um: x.max_abs() * 1e6,
                 y_max_abs_um: y.max_abs() * 1e6,
             },
-            components: fit.components.iter().map(ComponentSummary::from_fit).collect(),
+            components: fit
+                .components
+                .iter()
+                .map(ComponentSummary::from_fit)
+                .collect(),
             forces: ForceSummary {
                 bearing_y_max_n: fby.max_abs(),
                 ump_y_max_n: fuy.max_abs(),

@@ -30,7 +30,10 @@ impl Walther {
         let w = |nu: f64| (nu + 0.7).log10().log10();
         let (t40, t100) = (313.15_f64.log10(), 373.15_f64.log10());
         let b = (w(nu40_cst) - w(nu100_cst)) / (t100 - t40);
-        Walther { a: w(nu40_cst) + b * t40, b }
+        Walther {
+            a: w(nu40_cst) + b * t40,
+            b,
+        }
     }
 
     /// ν at `t_c` °C, cSt.
@@ -124,33 +127,48 @@ impl BearingHeatInputs {
 
     /// Friction heat at the temperature rise `rise_k`: (M_v + M_l) ω_r + Σ M_s ω_s, W; also the torques.
     pub fn heat_generated(&self, rise_k: f64) -> (f64, f64, f64, f64) {
-        let nu = self.lubricant.viscosity_cst(self.reference_temperature_c + rise_k);
+        let nu = self
+            .lubricant
+            .viscosity_cst(self.reference_temperature_c + rise_k);
         let m_v = viscous_torque_nmm(self.f0, nu, self.speed_rpm, self.pitch_diameter_mm);
-        let m_l = load_torque_nmm(self.radial_load_n, self.static_rating_n, self.pitch_diameter_mm);
+        let m_l = load_torque_nmm(
+            self.radial_load_n,
+            self.static_rating_n,
+            self.pitch_diameter_mm,
+        );
         let heat = (m_v + m_l) * 1e-3 * self.rotor_angular_speed() + self.spin_heat_w;
         (heat, m_v, m_l, nu)
     }
 
     /// (h_o A_h + h_a A_b) ΔT, W.
     pub fn heat_removed(&self, rise_k: f64) -> f64 {
-        (self.housing_film_coefficient(rise_k) * self.housing_area() + self.ball_film_coefficient() * self.ball_area())
+        (self.housing_film_coefficient(rise_k) * self.housing_area()
+            + self.ball_film_coefficient() * self.ball_area())
             * rise_k
     }
 
     /// Solve g(ΔT) = H(ΔT) - removal(ΔT) = 0 with Brent's bracketed method to 1e-6 K or better.
     pub fn solve(&self) -> Result<BearingHeat, SolverError> {
         let g = |dt: f64| self.heat_generated(dt).0 - self.heat_removed(dt);
-        let fail = |detail: String| SolverError::Static { what: "bearing heat balance (§2.3)".into(), detail };
+        let fail = |detail: String| SolverError::Static {
+            what: "bearing heat balance (§2.3)".into(),
+            detail,
+        };
         // g(0) = H(0) > 0; the removal grows as ΔT^1.25 while the heat falls with viscosity.
         let mut hi = 1.0;
         while g(hi) > 0.0 {
             hi *= 2.0;
             if hi > 1e4 {
-                return Err(fail("no temperature rise below 10,000 K balances the friction heat".into()));
+                return Err(fail(
+                    "no temperature rise below 10,000 K balances the friction heat".into(),
+                ));
             }
         }
         let mut calls = 0u32;
-        let mut conv = SimpleConvergency { eps: 1e-9, max_iter: 200 };
+        let mut conv = SimpleConvergency {
+            eps: 1e-9,
+            max_iter: 200,
+        };
         let rise = find_root_brent(
             0.0,
             hi,
@@ -177,12 +195,23 @@ impl BearingHeatInputs {
 }
 
 /// Spinning moment of one ball contact, N·m: M_s = (3/8) μ Q a E(κ) (§2.2).
-pub fn spin_moment(friction_coefficient: f64, ball_load_n: f64, semi_major_axis: f64, elliptic_e: f64) -> f64 {
+pub fn spin_moment(
+    friction_coefficient: f64,
+    ball_load_n: f64,
+    semi_major_axis: f64,
+    elliptic_e: f64,
+) -> f64 {
     3.0 / 8.0 * friction_coefficient * ball_load_n * semi_major_axis * elliptic_e
 }
 
 /// Gyroscopic moment of one ball, N·m: M_g = J ω_R ω_m sin β with J = ρ π D⁵/60 (§2.2).
-pub fn gyroscopic_moment(density: f64, ball_diameter: f64, spin_speed: f64, orbit_speed: f64, attitude: f64) -> f64 {
+pub fn gyroscopic_moment(
+    density: f64,
+    ball_diameter: f64,
+    spin_speed: f64,
+    orbit_speed: f64,
+    attitude: f64,
+) -> f64 {
     density * PI * ball_diameter.powi(5) / 60.0 * spin_speed * orbit_speed * attitude.sin()
 }
 

@@ -1,0 +1,195 @@
+//! The ball bearing (MODEL.md §3, §5): the Hertz constant of the 6205, the static deflection table
+//! and Stribeck's approximation, the tangent stiffness against finite differences, and the
+//! equivalent springs against a direct average over discrete cage angles.
+
+use motordyn::bearing::{static_deflection, BearingGeometry, NbbBearing};
+use motordyn::reference::{stribeck_deflection_um, DEFLECTION_TABLE};
+use motordyn::{Config, ConfigBuilder};
+use std::f64::consts::PI;
+
+#[test]
+fn hertz_constant_of_the_6205() {
+    let k = BearingGeometry::from_config(&Config::default().bearing)
+        .unwrap()
+        .contact_stiffness;
+    assert!((k / 9.30e9 - 1.0).abs() < 0.01, "K_n = {k:e}");
+    let c = ConfigBuilder::new()
+        .with_set("bearing.outer_conformity=0.53")
+        .unwrap()
+        .build()
+        .unwrap();
+    let k53 = BearingGeometry::from_config(&c.bearing)
+        .unwrap()
+        .contact_stiffness;
+    assert!(
+        (k53 / 8.69e9 - 1.0).abs() < 0.01,
+        "K_n(f_o = 0.53) = {k53:e}"
+    );
+}
+
+#[test]
+fn static_deflection_table_and_stribeck() {
+    for (clearance_um, rows) in DEFLECTION_TABLE {
+        for (load, expect_um) in rows {
+            let d = static_deflection(9, 9.30e9, clearance_um * 1e-6 / 2.0, load).unwrap();
+            let got = d.deflection_m * 1e6;
+            assert!(
+                (got / expect_um - 1.0).abs() < 0.01,
+                "G_r = {clearance_um} µm, F = {load} N: {got} µm vs {expect_um}"
+            );
+            // dF/dδ against a central difference of the load-deflection curve.
+            let h = 1e-10;
+            let f = |dd: f64| {
+                NbbBearing::new(1, 9, 9.30e9, clearance_um * 1e-6 / 2.0, 0.0, 0.0)
+                    .force_and_stiffness([dd, 0.0], [1.0, 0.0])
+                    .0[0]
+            };
+            let numeric = (f(d.deflection_m + h) - f(d.deflection_m - h)) / (2.0 * h);
+            assert!((numeric / d.stiffness_n_per_m - 1.0).abs() < 1e-5);
+            if clearance_um == 0.0 {
+                let stribeck = stribeck_deflection_um(load, 9, 7.938);
+                let below = 1.0 - stribeck / got;
+                assert!(
+                    (0.03..0.04).contains(&below),
+                    "Stribeck lies {:.2} % below at {load} N",
+                    below * 100.0
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn tangent_stiffness_matches_central_differences_near_contact_changes() {
+    let clearance = 5e-6;
+    let bearing = NbbBearing::new(2, 9, 9.3e9, clearance, 250.0, 0.1);
+    let mut rng = fastrand::Rng::with_seed(11);
+    for trial in 0..300 {
+        let cage = bearing.cage_direction(rng.f64());
+        let angle = 2.0 * PI * rng.f64();
+        let dir = [angle.cos(), angle.sin()];
+        let mut q = [
+            dir[0] * (5e-6 + 1e-5 * rng.f64()),
+            dir[1] * (5e-6 + 1e-5 * rng.f64()),
+        ];
+        let h = if trial % 3 == 0 {
+            // Put the deepest ball at δ = ±1 nm: just in or just out of contact.
+            let (mut best, mut depth) = ([1.0, 0.0], f64::NEG_INFINITY);
+            for j in 0..9 {
+                let a = 2.0 * PI * j as f64 / 9.0 + 0.1;
+                let u = [
+                    cage[0] * a.cos() - cage[1] * a.sin(),
+                    cage[1] * a.cos() + cage[0] * a.sin(),
+                ];
+                let d = q[0] * u[0] + q[1] * u[1];
+                if d > depth {
+                    (best, depth) = (u, d);
+                }
+            }
+            let shift = clearance + if trial % 2 == 0 { 1e-9 } else { -1e-9 } - depth;
+            q = [q[0] + shift * best[0], q[1] + shift * best[1]];
+            1e-12
+        } else {
+            1e-10
+        };
+        let (_, jac) = bearing.force_and_stiffness(q, cage);
+        let scale = jac.iter().flatten().fold(1e4, |m: f64, v| m.max(v.abs()));
+        for axis in 0..2 {
+            let (mut qp, mut qm) = (q, q);
+            qp[axis] += h;
+            qm[axis] -= h;
+            let (fp, fm) = (
+                bearing.force_and_stiffness(qp, cage).0,
+                bearing.force_and_stiffness(qm, cage).0,
+            );
+            for row in 0..2 {
+                let numeric = (fp[row] - fm[row]) / (2.0 * h);
+                assert!(
+                    (numeric - jac[row][axis]).abs() < 1e-5 * scale,
+                    "trial {trial}: J[{row}][{axis}] {} vs {numeric}",
+                    jac[row][axis]
+                );
+            }
+        }
+    }
+}
+
+/// Independent of the quadrature: average the discrete-ball law over M cage angles of one ball
+/// passage (the trapezoidal rule on a periodic function), find the sag by bisection, and average
+/// the discrete tangent stiffness there.
+#[test]
+fn equivalent_springs_match_the_discrete_cage_average() {
+    let c = Config::default();
+    let k_n = BearingGeometry::from_config(&c.bearing)
+        .unwrap()
+        .contact_stiffness;
+    let bearing = NbbBearing::new(2, 9, k_n, 5e-6, 0.0, 0.0);
+    let load = c.rotor.mass_kg * c.rotor.gravity_m_s2;
+    let springs = bearing.equivalent_springs(load).unwrap();
+    assert!(
+        (springs.gravity_sag * 1e6 / 6.72 - 1.0).abs() < 0.005,
+        "e_s = {} µm",
+        springs.gravity_sag * 1e6
+    );
+    assert!(
+        (springs.stiffness_y / 5.26e7 - 1.0).abs() < 0.005,
+        "k_y = {:e}",
+        springs.stiffness_y
+    );
+    assert!(
+        (springs.stiffness_x / 7.30e6 - 1.0).abs() < 0.005,
+        "k_x = {:e}",
+        springs.stiffness_x
+    );
+
+    let m = 4000;
+    let cages: Vec<[f64; 2]> = (0..m)
+        .map(|i| {
+            let a = 2.0 * PI / 9.0 * i as f64 / m as f64;
+            [a.cos(), a.sin()]
+        })
+        .collect();
+    let average = |e: f64| {
+        let (mut f, mut kx, mut ky) = (0.0, 0.0, 0.0);
+        for &cage in &cages {
+            let (force, jac) = bearing.force_and_stiffness([0.0, -e], cage);
+            f -= force[1];
+            kx += jac[0][0];
+            ky += jac[1][1];
+        }
+        (f / m as f64, kx / m as f64, ky / m as f64)
+    };
+    let (mut lo, mut hi) = (5e-6, 2e-5);
+    for _ in 0..80 {
+        let mid = 0.5 * (lo + hi);
+        if average(mid).0 < load {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let sag = 0.5 * (lo + hi);
+    let (_, kx, ky) = average(sag);
+    assert!(
+        (sag / springs.gravity_sag - 1.0).abs() < 1e-5,
+        "sag {sag:e} vs {:e}",
+        springs.gravity_sag
+    );
+    assert!(
+        (ky / springs.stiffness_y - 1.0).abs() < 1e-4,
+        "k_y {ky:e} vs {:e}",
+        springs.stiffness_y
+    );
+    assert!(
+        (kx / springs.stiffness_x - 1.0).abs() < 1e-4,
+        "k_x {kx:e} vs {:e}",
+        springs.stiffness_x
+    );
+}
+
+#[test]
+fn ball_pass_ratio_of_the_6205() {
+    let g = BearingGeometry::from_config(&Config::default().bearing).unwrap();
+    // f_vc/f_r = (N/2)(1 - D/d_m) = 4.5 (1 - 7.938/38.5).
+    assert!((g.ball_pass_ratio() - 3.5722).abs() < 1e-4);
+}

@@ -1,0 +1,69 @@
+//! The joint least-squares fit recovers known lines that a single DFT bin cannot separate.
+
+use motordyn::analysis::{joint_fit, named_frequencies, FitStatus};
+use num_complex::Complex64;
+use std::f64::consts::PI;
+
+#[test]
+fn recovers_lines_0_13_hz_apart() {
+    let (fr, fs) = (1196.0 / 60.0, 20.0 * 0.99966);
+    let names = named_frequencies(fr, fs, 0.39691 * fr, 3.5722 * fr, 1);
+    let truth: [(&str, f64, f64); 4] = [
+        ("fr", 1.7, 0.4),
+        ("2fs-fr", 0.35, -2.0),
+        ("2fr", 0.8, 1.1),
+        ("2fs", 0.6, 2.9),
+    ];
+    let (n, rate, t0) = (8192, 2049.0, 2.0);
+    let hz = |name: &str| names.iter().find(|f| f.name == name).unwrap().hz;
+    let signal: Vec<f64> = (0..n)
+        .map(|i| {
+            let t = t0 + i as f64 / rate;
+            0.25 + truth
+                .iter()
+                .map(|&(name, a, p)| a * (2.0 * PI * hz(name) * t + p).cos())
+                .sum::<f64>()
+        })
+        .collect();
+    assert!((hz("2fs-fr") - hz("fr")).abs() < 0.14);
+    let fit = joint_fit(&[&signal], rate, t0, &names);
+    assert!((fit.constants[0] - 0.25).abs() < 1e-9);
+    for c in &fit.components {
+        assert_eq!(c.status, FitStatus::Fitted, "{}", c.name);
+        let got = c.phasors.as_ref().unwrap()[0];
+        let want = truth
+            .iter()
+            .find(|t| t.0 == c.name)
+            .map_or(Complex64::new(0.0, 0.0), |&(_, a, p)| {
+                Complex64::from_polar(a, p)
+            });
+        assert!(
+            (got - want).norm() < 1e-9 * want.norm().max(1.0),
+            "{}: {got} vs {want}",
+            c.name
+        );
+    }
+    assert!(fit.residual_rms[0] < 1e-10);
+}
+
+#[test]
+fn lines_closer_than_a_quarter_bin_merge_into_the_first_name() {
+    // A 1 s record: 1/(4T) = 0.25 Hz > 2 s f_s, so the sidebands merge into fr.
+    let (fr, fs) = (1196.0 / 60.0, 20.0);
+    let names = named_frequencies(fr, fs, 0.4 * fr, 3.57 * fr, 1);
+    let signal: Vec<f64> = (0..2049)
+        .map(|i| (2.0 * PI * fr * i as f64 / 2049.0).cos())
+        .collect();
+    let fit = joint_fit(&[&signal], 2049.0, 0.0, &names);
+    let status = |n: &str| {
+        fit.components
+            .iter()
+            .find(|c| c.name == n)
+            .unwrap()
+            .status
+            .clone()
+    };
+    assert_eq!(status("2fs-fr"), FitStatus::MergedInto("fr"));
+    assert_eq!(status("3fr-2fs"), FitStatus::MergedInto("fr"));
+    assert_eq!(status("2fs"), FitStatus::MergedInto("2fr"));
+}

@@ -1,0 +1,171 @@
+//! The unbalanced magnetic pull (MODEL.md §4) against direct quadrature of the Maxwell stress,
+//! the truncated and linearised forms against the exact one, and every Jacobian against
+//! central finite differences.
+
+use motordyn::config::UmpModelKind;
+use motordyn::magnetic::MagneticPull;
+use motordyn::reference::maxwell_stress_pull;
+
+const R: f64 = 35.65e-3;
+const L: f64 = 80e-3;
+const GAP: f64 = 0.35e-3;
+const OMEGA: f64 = 2.0 * std::f64::consts::PI * 20.0;
+
+fn pull(model: UmpModelKind, p: u32) -> MagneticPull {
+    MagneticPull::new(
+        model,
+        p,
+        R,
+        L,
+        GAP,
+        MagneticPull::mmf_for_flux(0.55, GAP),
+        OMEGA,
+    )
+}
+
+fn rel(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1]) / b[0].hypot(b[1])
+}
+
+#[test]
+fn exact_form_equals_maxwell_stress_quadrature() {
+    for p in [1, 2, 3] {
+        let ump = pull(UmpModelKind::Exact, p);
+        let mmf = MagneticPull::mmf_for_flux(0.55, GAP);
+        for eps in [0.01, 0.1, 0.3, 0.56] {
+            for (gamma, t) in [(0.3, 0.0), (2.1, 0.0123), (-1.2, 0.04)] {
+                let q = [eps * GAP * f64::cos(gamma), eps * GAP * f64::sin(gamma)];
+                let closed = ump.force_and_stiffness(q, ump.pulsation(t)).0;
+                let quad = maxwell_stress_pull(R, L, GAP, mmf, p, OMEGA * t, q, 4096);
+                assert!(
+                    rel(closed, quad) < 1e-8,
+                    "p={p} ε={eps} γ={gamma}: {closed:?} vs {quad:?}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn mean_pull_is_the_time_average_of_the_quadrature() {
+    let ump = pull(UmpModelKind::Exact, 1);
+    let mmf = MagneticPull::mmf_for_flux(0.55, GAP);
+    let q = [0.2 * GAP, -0.35 * GAP];
+    let n = 64; // ωt over one pulsation period π: the 2ωt harmonics average out exactly
+    let mut avg = [0.0, 0.0];
+    for k in 0..n {
+        let f = maxwell_stress_pull(
+            R,
+            L,
+            GAP,
+            mmf,
+            1,
+            std::f64::consts::PI * k as f64 / n as f64,
+            q,
+            4096,
+        );
+        avg[0] += f[0] / n as f64;
+        avg[1] += f[1] / n as f64;
+    }
+    assert!(rel(ump.mean_force_and_stiffness(q).0, avg) < 1e-10);
+}
+
+#[test]
+fn guo4_truncation_error_grows_with_eccentricity() {
+    // The time-averaged pull (the c₁ term): guo4 drops ρ⁷ + ρ⁹ + … against ρ, i.e. ≈ ρ⁶.
+    let exact = pull(UmpModelKind::Exact, 1);
+    let guo = pull(UmpModelKind::Guo4, 1);
+    let diff = |eps: f64| {
+        let q = [eps * GAP * 0.6, eps * GAP * 0.8];
+        rel(
+            guo.mean_force_and_stiffness(q).0,
+            exact.mean_force_and_stiffness(q).0,
+        )
+    };
+    assert!(diff(0.3) < 1e-4, "ε = 0.3: {}", diff(0.3));
+    assert!(diff(0.56) > 1e-4, "ε = 0.56: {}", diff(0.56));
+}
+
+#[test]
+fn linear_stiffness_is_the_derivative_of_the_exact_form_at_zero() {
+    let exact = pull(UmpModelKind::Exact, 1);
+    let linear = pull(UmpModelKind::Linear, 1);
+    let k_m = std::f64::consts::PI * R * L * 0.55 * 0.55
+        / (2.0 * motordyn::magnetic::VACUUM_PERMEABILITY * GAP);
+    assert!((exact.stiffness() / k_m - 1.0).abs() < 1e-12);
+    let h = 1e-9 * GAP;
+    for t in [0.0, 0.0031, 0.011] {
+        let e = exact.pulsation(t);
+        for axis in 0..2 {
+            let mut qp = [0.0, 0.0];
+            let mut qm = [0.0, 0.0];
+            qp[axis] = h;
+            qm[axis] = -h;
+            let (fp, fm) = (
+                exact.force_and_stiffness(qp, e).0,
+                exact.force_and_stiffness(qm, e).0,
+            );
+            let lin = linear.force_and_stiffness([0.0, 0.0], e).1;
+            for row in 0..2 {
+                let numeric = (fp[row] - fm[row]) / (2.0 * h);
+                assert!(
+                    (numeric - lin[row][axis]).abs() < 1e-6 * k_m,
+                    "t={t} ∂F{row}/∂q{axis}: {numeric} vs {}",
+                    lin[row][axis]
+                );
+            }
+        }
+    }
+    // The ε → 0 limit evaluates without 0/0.
+    let (f, j) = exact.force_and_stiffness([0.0, 0.0], exact.pulsation(0.0));
+    assert!(f == [0.0, 0.0] && j.iter().flatten().all(|v| v.is_finite()));
+}
+
+#[test]
+fn jacobians_match_central_differences() {
+    let mut rng = fastrand::Rng::with_seed(7);
+    for model in [
+        UmpModelKind::Exact,
+        UmpModelKind::Guo4,
+        UmpModelKind::Linear,
+    ] {
+        for p in [1, 2, 3] {
+            let ump = pull(model, p);
+            for trial in 0..40 {
+                let eps = if trial == 0 { 1e-9 } else { 0.85 * rng.f64() };
+                let gamma = 2.0 * std::f64::consts::PI * rng.f64();
+                let q = [eps * GAP * gamma.cos(), eps * GAP * gamma.sin()];
+                let e = ump.pulsation(rng.f64() * 0.1);
+                for mean in [false, true] {
+                    let eval = |q: [f64; 2]| {
+                        if mean {
+                            ump.mean_force_and_stiffness(q)
+                        } else {
+                            ump.force_and_stiffness(q, e)
+                        }
+                    };
+                    let jac = eval(q).1;
+                    let scale = jac
+                        .iter()
+                        .flatten()
+                        .fold(ump.stiffness(), |m, v| m.max(v.abs()));
+                    let h = 1e-7 * GAP;
+                    for axis in 0..2 {
+                        let (mut qp, mut qm) = (q, q);
+                        qp[axis] += h;
+                        qm[axis] -= h;
+                        let (fp, fm) = (eval(qp).0, eval(qm).0);
+                        for row in 0..2 {
+                            let numeric = (fp[row] - fm[row]) / (2.0 * h);
+                            assert!(
+                                (numeric - jac[row][axis]).abs() < 1e-6 * scale,
+                                "{model:?} p={p} ε={eps:.3} mean={mean}: J[{row}][{axis}] {} vs {numeric}",
+                                jac[row][axis]
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+}

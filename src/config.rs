@@ -786,7 +786,10 @@ impl ConfigBuilder {
         // Round-trip through text so that type errors quote the offending line.
         let text = toml::to_string(&merged).expect("a TOML table serialises");
         let config: Config = toml::from_str(&text).map_err(|e| ConfigError::Parse {
-            origin: self.source.unwrap_or_else(|| "<defaults>".into()),
+            origin: match self.source {
+                Some(file) => format!("{file} over the defaults"),
+                None => "the defaults with --set".into(),
+            },
             message: e.to_string(),
         })?;
         config.validate()?;
@@ -829,9 +832,13 @@ fn check_known_keys(table: &Table, source: &str) -> Result<(), ConfigError> {
                 message: format!("`{group}` must be a table ([{group}])"),
             });
         };
-        for key in keys.keys() {
+        for (key, value) in keys {
             let optional = OPTIONAL_KEYS.iter().any(|(g, k)| g == group && k == key);
-            if !known.contains_key(key) && !optional {
+            if let Some(default) = known.get(key) {
+                check_type(&format!("{group}.{key}"), value, default)?;
+            } else if optional {
+                check_type(&format!("{group}.{key}"), value, &Value::Float(0.0))?;
+            } else {
                 let mut names: Vec<&str> = known.keys().map(String::as_str).collect();
                 names.extend(
                     OPTIONAL_KEYS
@@ -848,6 +855,28 @@ fn check_known_keys(table: &Table, source: &str) -> Result<(), ConfigError> {
         }
     }
     Ok(())
+}
+
+/// The value must have the default's TOML type (an integer is accepted for a float).
+fn check_type(key: &str, value: &Value, default: &Value) -> Result<(), ConfigError> {
+    let expected = match (default, value) {
+        (Value::Integer(_), Value::Integer(i)) if *i < 0 || *i > u32::MAX as i64 => {
+            "a whole number in [0, 4294967295]"
+        }
+        (Value::Float(_), Value::Float(_) | Value::Integer(_))
+        | (Value::Integer(_), Value::Integer(_))
+        | (Value::String(_), Value::String(_))
+        | (Value::Boolean(_), Value::Boolean(_)) => return Ok(()),
+        (Value::Float(_), _) => "a number",
+        (Value::Integer(_), _) => "a whole number",
+        (Value::String(_), _) => "a quoted string",
+        _ => "a value of the documented type",
+    };
+    Err(ConfigError::WrongType {
+        key: key.into(),
+        value: value.to_string(),
+        expected: expected.into(),
+    })
 }
 
 #[cfg(test)]
@@ -967,7 +996,15 @@ mod tests {
     #[test]
     fn wrong_type_quotes_the_key() {
         let e = Config::from_toml_str("[rotor]\nmass_kg = \"heavy\"\n").unwrap_err();
-        assert!(e.to_string().contains("mass_kg"), "{e}");
+        assert!(
+            matches!(e, ConfigError::WrongType { ref key, .. } if key == "rotor.mass_kg"),
+            "{e}"
+        );
+        let e = Config::from_toml_str("[bearing]\nballs = 9.5\n").unwrap_err();
+        assert!(
+            e.to_string().contains("bearing.balls") && e.to_string().contains("whole number"),
+            "{e}"
+        );
     }
 
     #[test]

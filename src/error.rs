@@ -17,6 +17,12 @@ pub enum ConfigError {
         origin: String,
         known: String,
     },
+    #[error("`{key}` = {value} must be {expected}")]
+    WrongType {
+        key: String,
+        value: String,
+        expected: String,
+    },
     #[error("`{key}` = {value} is not a finite number")]
     NotFinite { key: String, value: f64 },
     #[error("`{key}` = {value} is outside the allowed range {allowed}")]

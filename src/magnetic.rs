@@ -1,10 +1,11 @@
 //! Unbalanced magnetic pull of an eccentric air gap (MODEL.md §4), after Guo, Chu & Chen,
 //! J. Sound Vib. 254 (2002).
 //!
-//! Every model is written as z = F_ux + i F_uy = K_B [h₁(w) u + ½ h_{2p-1}(w) ū^{2p-1} e^{2iωt}
-//! + ½ h_{2p+1}(w) u^{2p+1} e^{-2iωt}] with u = (x + iy)/δ0 and w = |u|² = ε². Since
-//! ρ = ε/(1 + √(1-ε²)), ρᵏ e^{ikγ} = uᵏ/(1 + s)ᵏ with s = √(1-ε²): the forms are smooth at ε = 0
-//! (no 0/0), and the Jacobian follows from Wirtinger derivatives in u and ū.
+//! Every model is written as
+//! z = F_ux + i F_uy = K_B [h₁(w) u + ½ h_{2p-1}(w) ū^{2p-1} e^{2iωt} + ½ h_{2p+1}(w) u^{2p+1} e^{-2iωt}]
+//! with u = (x + iy)/δ0 and w = |u|² = ε². Since ρ = ε/(1 + √(1-ε²)), ρᵏ e^{ikγ} = uᵏ/(1 + s)ᵏ with
+//! s = √(1-ε²): the forms are smooth at ε = 0 (no 0/0), and the Jacobian follows from Wirtinger
+//! derivatives in u and ū.
 
 use num_complex::Complex64;
 use serde::Serialize;

@@ -67,16 +67,20 @@ struct RunArgs {
     #[arg(long)]
     case: Option<Case>,
     /// Rotor speed in rpm; replaces the file's speed, supply frequency and slip.
-    #[arg(long, value_name = "RPM")]
+    #[arg(long, value_name = "RPM", allow_negative_numbers = true)]
     speed_rpm: Option<f64>,
     /// Supply frequency in Hz; replaces the file's speed, supply frequency and slip.
-    #[arg(long = "supply-hz", value_name = "HZ")]
+    #[arg(long = "supply-hz", value_name = "HZ", allow_negative_numbers = true)]
     supply_hz: Option<f64>,
     /// Slip (with --speed-rpm or --supply-hz, or alone over the file's speed).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     slip: Option<f64>,
     /// Prescribe this temperature (°C) for both the bearing balls and the rotor core.
-    #[arg(long = "temperature-c", value_name = "C")]
+    #[arg(
+        long = "temperature-c",
+        value_name = "C",
+        allow_negative_numbers = true
+    )]
     temperature_c: Option<f64>,
     /// Spectrum window: rectangular | hann (coherent-gain corrected).
     #[arg(long, value_parser = parse_window)]
@@ -102,7 +106,7 @@ struct BearingArgs {
     #[command(flatten)]
     config: ConfigArgs,
     /// Radial load on one bearing, N (default m g / n_brg).
-    #[arg(long = "load-n", value_name = "N")]
+    #[arg(long = "load-n", value_name = "N", allow_negative_numbers = true)]
     load_n: Option<f64>,
     /// Print the result as JSON on stdout.
     #[arg(long)]

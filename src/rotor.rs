@@ -101,7 +101,7 @@ impl RotorSystem {
         let (mut r, mut j) = residual(q);
         for _ in 0..200 {
             let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-            if !(det.abs() > 0.0) || !det.is_finite() {
+            if det == 0.0 || !det.is_finite() {
                 return Err(fail(format!(
                     "singular stiffness at x = {:.4} µm, y = {:.4} µm (no ball in contact?)",
                     q[0] * 1e6,

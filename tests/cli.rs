@@ -1,0 +1,286 @@
+//! The command line as a new user meets it: bad input gives a named error and a non-zero exit
+//! code (never a panic), and the documented commands produce the documented outputs.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn motordyn(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_motordyn"))
+        .args(args)
+        .output()
+        .expect("binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+const SHORT: &str = "solver.samples=2049";
+
+fn assert_clean_error(args: &[&str], must_name: &[&str]) {
+    let o = motordyn(args);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+    for name in must_name {
+        assert!(
+            err.contains(name),
+            "{args:?}: the error does not name `{name}`: {err}"
+        );
+    }
+}
+
+#[test]
+fn bad_input_gives_a_clear_error() {
+    assert_clean_error(
+        &["run", "--set", "rotor.mass_kgs=5"],
+        &["rotor.mass_kgs", "mass_kg"],
+    );
+    assert_clean_error(
+        &["run", "--set", "rotor.mass_kg=-5"],
+        &["rotor.mass_kg", "-5", "(0, 10000]"],
+    );
+    assert_clean_error(
+        &["run", "--set", "motor.air_gap_mm=nan"],
+        &["motor.air_gap_mm", "NaN"],
+    );
+    assert_clean_error(
+        &["run", "--set", "bearing.ball_diameter_mm=40"],
+        &["bearing.ball_diameter_mm", "40", "38.5"],
+    );
+    assert_clean_error(
+        &[
+            "run",
+            "--set",
+            "motor.air_gap_mm=0.01",
+            "--temperature-c",
+            "100",
+        ],
+        &["motor.air_gap_mm", "closes"],
+    );
+    assert_clean_error(
+        &["run", "--set", "rotor.mass_kg=\"heavy\"", "--set", SHORT],
+        &["rotor.mass_kg", "number"],
+    );
+    assert_clean_error(
+        &["run", "--set", "motor.ump_model=\"exactt\""],
+        &["ump_model", "exact"],
+    );
+    assert_clean_error(
+        &["run", "--config", "/nonexistent/motor.toml"],
+        &["/nonexistent/motor.toml"],
+    );
+    assert_clean_error(
+        &["run", "--speed-rpm", "1300", "--supply-hz", "20"],
+        &["slip"],
+    );
+    assert_clean_error(&["bearing", "--load-n", "-3"], &["--load-n"]);
+}
+
+#[test]
+fn a_rub_stops_with_time_and_state_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = motordyn(&[
+        "run",
+        "--set",
+        "motor.max_eccentricity_ratio=0.021",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    for what in ["rub", "t = ", "x = ", "y = ", "max_eccentricity_ratio"] {
+        assert!(err.contains(what), "rub error lacks `{what}`: {err}");
+    }
+    assert!(
+        !out.exists() || std::fs::read_dir(&out).unwrap().next().is_none(),
+        "a failed run left files"
+    );
+}
+
+#[test]
+fn run_json_prints_the_summary_contract() {
+    let o = motordyn(&["run", "--temperature-c", "45", "--json", "--set", SHORT]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let keys = [
+        (
+            "operating_point",
+            &[
+                "speed_rpm",
+                "rotor_hz",
+                "supply_hz",
+                "cage_hz",
+                "ball_pass_hz",
+            ][..],
+        ),
+        (
+            "thermal",
+            &[
+                "bearing_temperature_c",
+                "core_temperature_c",
+                "clearance_per_side_um",
+                "air_gap_mm",
+            ],
+        ),
+        (
+            "bearing",
+            &[
+                "contact_stiffness_n_per_m1_5",
+                "stiffness_x_n_per_m",
+                "stiffness_y_n_per_m",
+                "linear_stiffness_n_per_m",
+                "gravity_sag_um",
+            ],
+        ),
+        ("ump", &["stiffness_n_per_m", "active"]),
+        ("static", &["x_um", "y_um"]),
+        (
+            "response",
+            &[
+                "x_mean_um",
+                "y_mean_um",
+                "x_pp_um",
+                "y_pp_um",
+                "y_max_abs_um",
+            ],
+        ),
+        (
+            "forces",
+            &[
+                "bearing_y_max_n",
+                "ump_y_max_n",
+                "bearing_y_amplitude_n",
+                "ump_y_amplitude_n",
+            ],
+        ),
+        (
+            "solver",
+            &[
+                "time_step_s",
+                "steps",
+                "newton_iterations_mean",
+                "newton_iterations_max",
+            ],
+        ),
+    ];
+    for (group, names) in keys {
+        for k in names {
+            assert!(!v[group][k].is_null(), "summary lacks {group}.{k}");
+        }
+    }
+    assert_eq!(v["thermal"]["bearing_temperature_c"], 45.0);
+    for name in [
+        "fr", "2fr", "2fs", "2fs-fr", "3fr-2fs", "fc", "fvc", "fvc-fr", "fvc+fr", "2fvc",
+    ] {
+        for k in ["hz", "x_um", "y_um"] {
+            assert!(
+                v["components"][name][k].is_number(),
+                "components.{name}.{k}"
+            );
+        }
+    }
+}
+
+#[test]
+fn run_out_writes_every_file_whole() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("nbb");
+    let o = motordyn(&[
+        "run",
+        "--case",
+        "nbb-only",
+        "--speed-rpm",
+        "2695",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        SHORT,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let read =
+        |f: &str| std::fs::read_to_string(out.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+    let response = read("response.csv");
+    assert!(response.starts_with("t_s,x_um,y_um,fbx_n,fby_n,fux_n,fuy_n\n"));
+    assert_eq!(response.lines().count(), 2050);
+    assert!(read("spectrum.csv").starts_with("f_hz,x_um,y_um\n"));
+    let summary: serde_json::Value = serde_json::from_str(&read("summary.json")).unwrap();
+    assert_eq!(summary["case"], "nbb-only");
+    assert_eq!(summary["ump"]["active"], false);
+    assert!((summary["operating_point"]["speed_rpm"].as_f64().unwrap() - 2695.0).abs() < 1e-9);
+    for svg in ["time_y.svg", "orbit.svg", "spectrum.svg"] {
+        let text = read(svg);
+        assert!(
+            text.contains("<svg") && text.trim_end().ends_with("</svg>"),
+            "{svg}"
+        );
+        assert!(text.contains("(µm)"), "{svg} axis lacks its unit");
+    }
+    assert!(
+        read("spectrum.svg").contains("fvc"),
+        "named components are marked"
+    );
+    // Nothing but the outputs: the temporary files were renamed.
+    assert_eq!(std::fs::read_dir(&out).unwrap().count(), 6);
+}
+
+#[test]
+fn init_prints_a_config_that_runs() {
+    let o = motordyn(&["init"]);
+    assert!(o.status.success());
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(text.contains("mass_kg = 5.0") && text.contains("# "));
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("my-motor.toml");
+    std::fs::write(&file, text).unwrap();
+    let o = motordyn(&[
+        "run",
+        "--config",
+        file.to_str().unwrap(),
+        "--set",
+        "bearing.radial_clearance_um=20",
+        "--set",
+        SHORT,
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["thermal"]["clearance_per_side_um"], 10.0);
+}
+
+#[test]
+fn bearing_calculator() {
+    let o = motordyn(&["bearing", "--load-n", "250", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let k = v["contact_stiffness_n_per_m1_5"].as_f64().unwrap();
+    assert!((k / 9.30e9 - 1.0).abs() < 0.01);
+    assert!((v["ball_pass_ratio"].as_f64().unwrap() - 3.5722).abs() < 1e-4);
+    // Between the table's 100 N and 500 N rows at G_r = 10 µm.
+    let d = v["deflection_um"].as_f64().unwrap();
+    assert!(d > 8.77 && d < 14.65, "{d}");
+    assert!(v["stiffness_n_per_m"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn help_explains_every_flag() {
+    let o = motordyn(&["run", "--help"]);
+    let text = String::from_utf8(o.stdout).unwrap();
+    for flag in [
+        "--config",
+        "--set",
+        "--case",
+        "--speed-rpm",
+        "--supply-hz",
+        "--slip",
+        "--temperature-c",
+        "--out",
+        "--json",
+        "--window",
+    ] {
+        assert!(text.contains(flag), "run --help lacks {flag}");
+    }
+    assert!(Path::new(env!("CARGO_BIN_EXE_motordyn")).exists());
+    assert!(motordyn(&["--help"]).status.success());
+}

@@ -130,34 +130,45 @@ pub fn spectrum_svg(result: &RunResult) -> PlotResult {
             .x_desc("frequency f (Hz)")
             .y_desc("amplitude (µm)")
             .draw()?;
-        for (i, (label, color)) in [("y", BLUE), ("x", RED)].into_iter().enumerate() {
-            let idx = if label == "y" { 1 } else { 0 };
+        // x first, so the (usually smaller) y trace stays visible on top.
+        for (label, idx, color) in [("x", 0, RED.mix(0.6)), ("y", 1, BLUE.mix(1.0))] {
             chart
                 .draw_series(LineSeries::new(
                     s.frequency_hz
                         .iter()
                         .zip(&s.amplitudes[idx])
                         .map(|(&f, &a)| (f, a * 1e6)),
-                    color.mix(if i == 0 { 1.0 } else { 0.6 }),
+                    color,
                 ))?
                 .label(format!("{label} (µm)"))
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
         }
-        for c in result
+        let mut marked: Vec<_> = result
             .fit
             .components
             .iter()
             .filter(|c| c.status == FitStatus::Fitted && c.hz < f_max)
-        {
+            .collect();
+        marked.sort_by(|a, b| a.hz.total_cmp(&b.hz));
+        // Labels of lines closer than 4 % of the axis step down a row so they stay legible.
+        let (mut row, mut last_hz) = (0usize, f64::NEG_INFINITY);
+        for c in marked {
+            row = if c.hz - last_hz < 0.04 * f_max {
+                row + 1
+            } else {
+                0
+            };
+            last_hz = c.hz;
+            let label_y = (1.1 - 0.05 * row as f64) * peak;
             chart.draw_series(DashedLineSeries::new(
-                vec![(c.hz, 0.0), (c.hz, 1.08 * peak)],
+                vec![(c.hz, 0.0), (c.hz, label_y - 0.02 * peak)],
                 4,
                 4,
                 BLACK.mix(0.4).stroke_width(1),
             ))?;
             chart.draw_series(std::iter::once(Text::new(
                 c.name.to_string(),
-                (c.hz, 1.1 * peak),
+                (c.hz, label_y),
                 ("sans-serif", 13).into_font().color(&BLACK),
             )))?;
         }

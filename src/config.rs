@@ -265,306 +265,121 @@ impl Config {
 
     /// Check every value against its physical range and the consistency rules (§9).
     pub fn validate(&self) -> Result<(), ConfigError> {
-        let r = &self.rotor;
-        check("rotor.mass_kg", r.mass_kg, Range::open_closed(0.0, 1e4))?;
-        check(
-            "rotor.damping_ns_per_m",
-            r.damping_ns_per_m,
-            Range::closed(0.0, 1e7),
-        )?;
-        check(
-            "rotor.unbalance_eccentricity_um",
-            r.unbalance_eccentricity_um,
-            Range::closed(0.0, 1e4),
-        )?;
-        check(
-            "rotor.unbalance_phase_deg",
-            r.unbalance_phase_deg,
-            Range::closed(-360.0, 360.0),
-        )?;
-        check(
-            "rotor.gravity_m_s2",
-            r.gravity_m_s2,
-            Range::closed(0.0, 100.0),
-        )?;
-
+        let table = Table::try_from(self).expect("config serialises to a table");
+        for &(key, range) in RANGES {
+            let (group, name) = key.split_once('.').expect("keys are group.key");
+            let value = match table.get(group).and_then(|g| g.get(name)) {
+                Some(Value::Float(v)) => *v,
+                Some(Value::Integer(i)) => *i as f64,
+                _ => continue, // an unset optional key
+            };
+            check(key, value, range)?;
+        }
+        let inconsistent = |keys: &str, message: String| {
+            Err(ConfigError::Inconsistent { keys: keys.into(), message })
+        };
         let b = &self.bearing;
-        check("bearing.count", b.count as f64, Range::closed(1.0, 8.0))?;
-        check("bearing.balls", b.balls as f64, Range::closed(3.0, 64.0))?;
-        check(
-            "bearing.ball_diameter_mm",
-            b.ball_diameter_mm,
-            Range::open_closed(0.0, 200.0),
-        )?;
-        check(
-            "bearing.pitch_diameter_mm",
-            b.pitch_diameter_mm,
-            Range::open_closed(0.0, 2000.0),
-        )?;
         if b.ball_diameter_mm >= b.pitch_diameter_mm {
-            return Err(ConfigError::Inconsistent {
-                keys: "bearing.ball_diameter_mm, bearing.pitch_diameter_mm".into(),
-                message: format!(
+            return inconsistent(
+                "bearing.ball_diameter_mm, bearing.pitch_diameter_mm",
+                format!(
                     "ball diameter {} mm must be smaller than the pitch diameter {} mm",
                     b.ball_diameter_mm, b.pitch_diameter_mm
                 ),
-            });
+            );
         }
-        check(
-            "bearing.radial_clearance_um",
-            b.radial_clearance_um,
-            Range::closed(-50.0, 500.0),
-        )?;
-        check(
-            "bearing.contact_angle_deg",
-            b.contact_angle_deg,
-            Range::closed(0.0, 40.0),
-        )?;
-        check(
-            "bearing.inner_conformity",
-            b.inner_conformity,
-            Range::open_closed(0.5, 0.6),
-        )?;
-        check(
-            "bearing.outer_conformity",
-            b.outer_conformity,
-            Range::open_closed(0.5, 0.6),
-        )?;
-        check(
-            "bearing.youngs_modulus_gpa",
-            b.youngs_modulus_gpa,
-            Range::open_closed(1.0, 1000.0),
-        )?;
-        check(
-            "bearing.poisson_ratio",
-            b.poisson_ratio,
-            Range::closed_open(0.0, 0.5),
-        )?;
-        check(
-            "bearing.ball_density_kg_m3",
-            b.ball_density_kg_m3,
-            Range::open_closed(0.0, 3e4),
-        )?;
-        check(
-            "bearing.ball_expansion_per_k",
-            b.ball_expansion_per_k,
-            Range::closed(0.0, 1e-4),
-        )?;
-        check(
-            "bearing.static_rating_n",
-            b.static_rating_n,
-            Range::open_closed(0.0, 1e8),
-        )?;
-        check(
-            "bearing.bore_diameter_mm",
-            b.bore_diameter_mm,
-            Range::open_closed(0.0, 5000.0),
-        )?;
-        check(
-            "bearing.friction_coefficient",
-            b.friction_coefficient,
-            Range::closed(0.0, 1.0),
-        )?;
-        check(
-            "bearing.initial_cage_angle_deg",
-            b.initial_cage_angle_deg,
-            Range::closed(-360.0, 360.0),
-        )?;
-        check(
-            "bearing.housing_diameter_mm",
-            b.housing_diameter_mm,
-            Range::open_closed(0.0, 5000.0),
-        )?;
-        check(
-            "bearing.housing_width_mm",
-            b.housing_width_mm,
-            Range::open_closed(0.0, 1000.0),
-        )?;
         if b.bore_diameter_mm >= b.housing_diameter_mm {
-            return Err(ConfigError::Inconsistent {
-                keys: "bearing.bore_diameter_mm, bearing.housing_diameter_mm".into(),
-                message: format!(
+            return inconsistent(
+                "bearing.bore_diameter_mm, bearing.housing_diameter_mm",
+                format!(
                     "bore {} mm must be smaller than the housing diameter {} mm",
                     b.bore_diameter_mm, b.housing_diameter_mm
                 ),
-            });
+            );
         }
-        if let Some(k) = b.contact_stiffness_n_per_m1_5 {
-            check(
-                "bearing.contact_stiffness_n_per_m1_5",
-                k,
-                Range::open_closed(0.0, 1e13),
-            )?;
-        }
-        if let Some(k) = b.linear_stiffness_n_per_m {
-            check(
-                "bearing.linear_stiffness_n_per_m",
-                k,
-                Range::open_closed(0.0, 1e12),
-            )?;
-        }
-
         let l = &self.lubricant;
-        check("lubricant.f0", l.f0, Range::open_closed(0.0, 10.0))?;
-        check(
-            "lubricant.nu40_cst",
-            l.nu40_cst,
-            Range::open_closed(0.0, 1e5),
-        )?;
-        check(
-            "lubricant.nu100_cst",
-            l.nu100_cst,
-            Range::open(0.0, l.nu40_cst),
-        )?;
-
-        let m = &self.motor;
-        check(
-            "motor.pole_pairs",
-            m.pole_pairs as f64,
-            Range::closed(1.0, 12.0),
-        )?;
-        check(
-            "motor.rotor_radius_mm",
-            m.rotor_radius_mm,
-            Range::open_closed(0.0, 2000.0),
-        )?;
-        check(
-            "motor.core_length_mm",
-            m.core_length_mm,
-            Range::open_closed(0.0, 5000.0),
-        )?;
-        check(
-            "motor.air_gap_mm",
-            m.air_gap_mm,
-            Range::open_closed(0.0, 50.0),
-        )?;
-        match (m.airgap_flux_density_t, m.mmf_a) {
-            (Some(b0), None) => check(
-                "motor.airgap_flux_density_t",
-                b0,
-                Range::open_closed(0.0, 3.0),
-            )?,
-            (None, Some(f)) => check("motor.mmf_a", f, Range::open_closed(0.0, 1e6))?,
-            _ => return Err(ConfigError::Inconsistent {
-                keys: "motor.airgap_flux_density_t, motor.mmf_a".into(),
-                message:
-                    "set exactly one: the flux density (constant flux) or the MMF (constant MMF)"
-                        .into(),
-            }),
+        if l.nu100_cst >= l.nu40_cst {
+            return inconsistent(
+                "lubricant.nu40_cst, lubricant.nu100_cst",
+                format!(
+                    "the viscosity at 100 °C ({} cSt) must be below that at 40 °C ({} cSt)",
+                    l.nu100_cst, l.nu40_cst
+                ),
+            );
         }
-        check(
-            "motor.max_eccentricity_ratio",
-            m.max_eccentricity_ratio,
-            Range::open(0.0, 1.0),
-        )?;
-        check(
-            "motor.core_expansion_per_k",
-            m.core_expansion_per_k,
-            Range::closed(0.0, 1e-4),
-        )?;
-
-        let t = &self.thermal;
-        check(
-            "thermal.reference_temperature_c",
-            t.reference_temperature_c,
-            Range::closed(-60.0, 200.0),
-        )?;
-        check(
-            "thermal.bearing_temperature_c",
-            t.bearing_temperature_c,
-            Range::closed(-60.0, 250.0),
-        )?;
-        check(
-            "thermal.core_temperature_c",
-            t.core_temperature_c,
-            Range::closed(-60.0, 250.0),
-        )?;
-        check(
-            "thermal.winding_loss_w",
-            t.winding_loss_w,
-            Range::closed(0.0, 1e6),
-        )?;
-        check(
-            "thermal.core_loss_w",
-            t.core_loss_w,
-            Range::closed(0.0, 1e6),
-        )?;
-        check(
-            "thermal.r_winding_k_per_w",
-            t.r_winding_k_per_w,
-            Range::open_closed(0.0, 1e3),
-        )?;
-        check(
-            "thermal.r_core_k_per_w",
-            t.r_core_k_per_w,
-            Range::open_closed(0.0, 1e3),
-        )?;
-        check(
-            "thermal.r_winding_core_k_per_w",
-            t.r_winding_core_k_per_w,
-            Range::open_closed(0.0, 1e3),
-        )?;
-
-        let a = &self.air;
-        check(
-            "air.conductivity_w_mk",
-            a.conductivity_w_mk,
-            Range::open_closed(0.0, 1.0),
-        )?;
-        check(
-            "air.kinematic_viscosity_m2_s",
-            a.kinematic_viscosity_m2_s,
-            Range::open_closed(0.0, 1e-2),
-        )?;
-
-        let o = &self.operating;
-        if let Some(n) = o.speed_rpm {
-            check("operating.speed_rpm", n, Range::open_closed(0.0, 1e5))?;
-        }
-        if let Some(f) = o.supply_frequency_hz {
-            check(
-                "operating.supply_frequency_hz",
-                f,
-                Range::open_closed(0.0, 5000.0),
-            )?;
-        }
-        if let Some(s) = o.slip {
-            check("operating.slip", s, Range::closed_open(0.0, 1.0))?;
-        }
-
-        let s = &self.solver;
-        check(
-            "solver.sample_rate_hz",
-            s.sample_rate_hz,
-            Range::open_closed(0.0, 1e7),
-        )?;
-        check("solver.samples", s.samples as f64, Range::closed(64.0, 1e8))?;
-        check("solver.transient_s", s.transient_s, Range::closed(0.0, 1e4))?;
-        check(
-            "solver.substeps",
-            s.substeps as f64,
-            Range::closed(1.0, 1e4),
-        )?;
-        check(
-            "solver.newton_tolerance_m",
-            s.newton_tolerance_m,
-            Range::open_closed(0.0, 1e-3),
-        )?;
-        check(
-            "solver.max_newton_iterations",
-            s.max_newton_iterations as f64,
-            Range::closed(1.0, 1000.0),
-        )?;
-
-        if let Some(f) = self.analysis.spectrum_max_hz {
-            check("analysis.spectrum_max_hz", f, Range::open_closed(0.0, 1e7))?;
+        if self.motor.airgap_flux_density_t.is_some() == self.motor.mmf_a.is_some() {
+            return inconsistent(
+                "motor.airgap_flux_density_t, motor.mmf_a",
+                "set exactly one: the flux density (constant flux) or the MMF (constant MMF)".into(),
+            );
         }
         Ok(())
     }
 }
 
+/// The allowed range of every numeric key. `motordyn init` documents the same ranges (a unit test
+/// checks that the two agree).
+const RANGES: &[(&str, Range)] = &[
+    ("rotor.mass_kg", Range::open_closed(0.0, 1e4)),
+    ("rotor.damping_ns_per_m", Range::closed(0.0, 1e7)),
+    ("rotor.unbalance_eccentricity_um", Range::closed(0.0, 1e4)),
+    ("rotor.unbalance_phase_deg", Range::closed(-360.0, 360.0)),
+    ("rotor.gravity_m_s2", Range::closed(0.0, 100.0)),
+    ("bearing.count", Range::closed(1.0, 8.0)),
+    ("bearing.balls", Range::closed(3.0, 64.0)),
+    ("bearing.ball_diameter_mm", Range::open_closed(0.0, 200.0)),
+    ("bearing.pitch_diameter_mm", Range::open_closed(0.0, 2000.0)),
+    ("bearing.radial_clearance_um", Range::closed(-50.0, 500.0)),
+    ("bearing.contact_angle_deg", Range::closed(0.0, 40.0)),
+    ("bearing.inner_conformity", Range::open_closed(0.5, 0.6)),
+    ("bearing.outer_conformity", Range::open_closed(0.5, 0.6)),
+    ("bearing.youngs_modulus_gpa", Range::open_closed(1.0, 1000.0)),
+    ("bearing.poisson_ratio", Range::closed_open(0.0, 0.5)),
+    ("bearing.ball_density_kg_m3", Range::open_closed(0.0, 3e4)),
+    ("bearing.ball_expansion_per_k", Range::closed(0.0, 1e-4)),
+    ("bearing.static_rating_n", Range::open_closed(0.0, 1e8)),
+    ("bearing.bore_diameter_mm", Range::open_closed(0.0, 5000.0)),
+    ("bearing.friction_coefficient", Range::closed(0.0, 1.0)),
+    ("bearing.initial_cage_angle_deg", Range::closed(-360.0, 360.0)),
+    ("bearing.housing_diameter_mm", Range::open_closed(0.0, 5000.0)),
+    ("bearing.housing_width_mm", Range::open_closed(0.0, 1000.0)),
+    ("bearing.contact_stiffness_n_per_m1_5", Range::open_closed(0.0, 1e13)),
+    ("bearing.linear_stiffness_n_per_m", Range::open_closed(0.0, 1e12)),
+    ("lubricant.f0", Range::open_closed(0.0, 10.0)),
+    ("lubricant.nu40_cst", Range::open_closed(0.0, 1e5)),
+    ("lubricant.nu100_cst", Range::open_closed(0.0, 1e5)),
+    ("motor.pole_pairs", Range::closed(1.0, 12.0)),
+    ("motor.rotor_radius_mm", Range::open_closed(0.0, 2000.0)),
+    ("motor.core_length_mm", Range::open_closed(0.0, 5000.0)),
+    ("motor.air_gap_mm", Range::open_closed(0.0, 50.0)),
+    ("motor.airgap_flux_density_t", Range::open_closed(0.0, 3.0)),
+    ("motor.mmf_a", Range::open_closed(0.0, 1e6)),
+    ("motor.max_eccentricity_ratio", Range::open(0.0, 1.0)),
+    ("motor.core_expansion_per_k", Range::closed(0.0, 1e-4)),
+    ("thermal.reference_temperature_c", Range::closed(-60.0, 200.0)),
+    ("thermal.bearing_temperature_c", Range::closed(-60.0, 250.0)),
+    ("thermal.core_temperature_c", Range::closed(-60.0, 250.0)),
+    ("thermal.winding_loss_w", Range::closed(0.0, 1e6)),
+    ("thermal.core_loss_w", Range::closed(0.0, 1e6)),
+    ("thermal.r_winding_k_per_w", Range::open_closed(0.0, 1e3)),
+    ("thermal.r_core_k_per_w", Range::open_closed(0.0, 1e3)),
+    ("thermal.r_winding_core_k_per_w", Range::open_closed(0.0, 1e3)),
+    ("air.conductivity_w_mk", Range::open_closed(0.0, 1.0)),
+    ("air.kinematic_viscosity_m2_s", Range::open_closed(0.0, 1e-2)),
+    ("operating.speed_rpm", Range::open_closed(0.0, 1e5)),
+    ("operating.supply_frequency_hz", Range::open_closed(0.0, 5000.0)),
+    ("operating.slip", Range::closed_open(0.0, 1.0)),
+    ("solver.sample_rate_hz", Range::open_closed(0.0, 1e7)),
+    ("solver.samples", Range::closed(64.0, 1e8)),
+    ("solver.transient_s", Range::closed(0.0, 1e4)),
+    ("solver.substeps", Range::closed(1.0, 1e4)),
+    ("solver.newton_tolerance_m", Range::open_closed(0.0, 1e-3)),
+    ("solver.max_newton_iterations", Range::closed(1.0, 1000.0)),
+    ("analysis.spectrum_max_hz", Range::open_closed(0.0, 1e7)),
+];
+
 /// An allowed interval; each end open or closed.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 struct Range {
     lo: f64,
     hi: f64,
@@ -573,50 +388,34 @@ struct Range {
 }
 
 impl Range {
-    fn closed(lo: f64, hi: f64) -> Self {
-        Range {
-            lo,
-            hi,
-            lo_closed: true,
-            hi_closed: true,
-        }
+    const fn new(lo: f64, hi: f64, lo_closed: bool, hi_closed: bool) -> Self {
+        Range { lo, hi, lo_closed, hi_closed }
     }
-    fn open(lo: f64, hi: f64) -> Self {
-        Range {
-            lo,
-            hi,
-            lo_closed: false,
-            hi_closed: false,
-        }
+    const fn closed(lo: f64, hi: f64) -> Self {
+        Range::new(lo, hi, true, true)
     }
-    fn open_closed(lo: f64, hi: f64) -> Self {
-        Range {
-            lo,
-            hi,
-            lo_closed: false,
-            hi_closed: true,
-        }
+    const fn open(lo: f64, hi: f64) -> Self {
+        Range::new(lo, hi, false, false)
     }
-    fn closed_open(lo: f64, hi: f64) -> Self {
-        Range {
-            lo,
-            hi,
-            lo_closed: true,
-            hi_closed: false,
-        }
+    const fn open_closed(lo: f64, hi: f64) -> Self {
+        Range::new(lo, hi, false, true)
+    }
+    const fn closed_open(lo: f64, hi: f64) -> Self {
+        Range::new(lo, hi, true, false)
     }
     fn contains(&self, v: f64) -> bool {
-        let above = if self.lo_closed {
-            v >= self.lo
-        } else {
-            v > self.lo
-        };
-        let below = if self.hi_closed {
-            v <= self.hi
-        } else {
-            v < self.hi
-        };
+        let above = if self.lo_closed { v >= self.lo } else { v > self.lo };
+        let below = if self.hi_closed { v <= self.hi } else { v < self.hi };
         above && below
+    }
+    /// Parse "(0, 1e4]" as written in the default file's comments.
+    #[cfg(test)]
+    fn parse(text: &str) -> Option<Range> {
+        let t = text.trim();
+        let lo_closed = t.starts_with('[');
+        let hi_closed = t.ends_with(']');
+        let (lo, hi) = t.get(1..t.len() - 1)?.split_once(',')?;
+        Some(Range::new(lo.trim().parse().ok()?, hi.trim().parse().ok()?, lo_closed, hi_closed))
     }
 }
 
@@ -902,6 +701,28 @@ mod tests {
         );
         let again = Config::from_toml_str(&Config::default().to_toml_string()).unwrap();
         assert_eq!(again, Config::default());
+    }
+
+    #[test]
+    fn init_documents_the_ranges_that_validation_enforces() {
+        let mut documented = 0;
+        for line in DEFAULT_TOML.lines() {
+            let Some((assignment, comment)) = line.trim_start_matches("# ").split_once('#') else { continue };
+            let Some((key, _)) = assignment.split_once('=') else { continue };
+            let Some(at) = comment.find("range ") else { continue };
+            let rest = &comment[at + 6..];
+            let text = &rest[..=rest.find([']', ')']).expect("a range closes")];
+            let group = DEFAULT_TOML[..DEFAULT_TOML.find(line).unwrap()]
+                .lines()
+                .rev()
+                .find_map(|l| l.strip_prefix('[').and_then(|l| l.strip_suffix(']')))
+                .unwrap();
+            let full = format!("{group}.{}", key.trim());
+            let code = RANGES.iter().find(|(k, _)| *k == full).map(|(_, r)| *r);
+            assert_eq!(code, Range::parse(text), "{full}: the comment says {text}");
+            documented += 1;
+        }
+        assert_eq!(documented, RANGES.len(), "every range is documented once");
     }
 
     #[test]

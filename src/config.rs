@@ -276,7 +276,10 @@ impl Config {
             check(key, value, range)?;
         }
         let inconsistent = |keys: &str, message: String| {
-            Err(ConfigError::Inconsistent { keys: keys.into(), message })
+            Err(ConfigError::Inconsistent {
+                keys: keys.into(),
+                message,
+            })
         };
         let b = &self.bearing;
         if b.ball_diameter_mm >= b.pitch_diameter_mm {
@@ -310,7 +313,8 @@ impl Config {
         if self.motor.airgap_flux_density_t.is_some() == self.motor.mmf_a.is_some() {
             return inconsistent(
                 "motor.airgap_flux_density_t, motor.mmf_a",
-                "set exactly one: the flux density (constant flux) or the MMF (constant MMF)".into(),
+                "set exactly one: the flux density (constant flux) or the MMF (constant MMF)"
+                    .into(),
             );
         }
         Ok(())
@@ -333,18 +337,33 @@ const RANGES: &[(&str, Range)] = &[
     ("bearing.contact_angle_deg", Range::closed(0.0, 40.0)),
     ("bearing.inner_conformity", Range::open_closed(0.5, 0.6)),
     ("bearing.outer_conformity", Range::open_closed(0.5, 0.6)),
-    ("bearing.youngs_modulus_gpa", Range::open_closed(1.0, 1000.0)),
+    (
+        "bearing.youngs_modulus_gpa",
+        Range::open_closed(1.0, 1000.0),
+    ),
     ("bearing.poisson_ratio", Range::closed_open(0.0, 0.5)),
     ("bearing.ball_density_kg_m3", Range::open_closed(0.0, 3e4)),
     ("bearing.ball_expansion_per_k", Range::closed(0.0, 1e-4)),
     ("bearing.static_rating_n", Range::open_closed(0.0, 1e8)),
     ("bearing.bore_diameter_mm", Range::open_closed(0.0, 5000.0)),
     ("bearing.friction_coefficient", Range::closed(0.0, 1.0)),
-    ("bearing.initial_cage_angle_deg", Range::closed(-360.0, 360.0)),
-    ("bearing.housing_diameter_mm", Range::open_closed(0.0, 5000.0)),
+    (
+        "bearing.initial_cage_angle_deg",
+        Range::closed(-360.0, 360.0),
+    ),
+    (
+        "bearing.housing_diameter_mm",
+        Range::open_closed(0.0, 5000.0),
+    ),
     ("bearing.housing_width_mm", Range::open_closed(0.0, 1000.0)),
-    ("bearing.contact_stiffness_n_per_m1_5", Range::open_closed(0.0, 1e13)),
-    ("bearing.linear_stiffness_n_per_m", Range::open_closed(0.0, 1e12)),
+    (
+        "bearing.contact_stiffness_n_per_m1_5",
+        Range::open_closed(0.0, 1e13),
+    ),
+    (
+        "bearing.linear_stiffness_n_per_m",
+        Range::open_closed(0.0, 1e12),
+    ),
     ("lubricant.f0", Range::open_closed(0.0, 10.0)),
     ("lubricant.nu40_cst", Range::open_closed(0.0, 1e5)),
     ("lubricant.nu100_cst", Range::open_closed(0.0, 1e5)),
@@ -356,18 +375,30 @@ const RANGES: &[(&str, Range)] = &[
     ("motor.mmf_a", Range::open_closed(0.0, 1e6)),
     ("motor.max_eccentricity_ratio", Range::open(0.0, 1.0)),
     ("motor.core_expansion_per_k", Range::closed(0.0, 1e-4)),
-    ("thermal.reference_temperature_c", Range::closed(-60.0, 200.0)),
+    (
+        "thermal.reference_temperature_c",
+        Range::closed(-60.0, 200.0),
+    ),
     ("thermal.bearing_temperature_c", Range::closed(-60.0, 250.0)),
     ("thermal.core_temperature_c", Range::closed(-60.0, 250.0)),
     ("thermal.winding_loss_w", Range::closed(0.0, 1e6)),
     ("thermal.core_loss_w", Range::closed(0.0, 1e6)),
     ("thermal.r_winding_k_per_w", Range::open_closed(0.0, 1e3)),
     ("thermal.r_core_k_per_w", Range::open_closed(0.0, 1e3)),
-    ("thermal.r_winding_core_k_per_w", Range::open_closed(0.0, 1e3)),
+    (
+        "thermal.r_winding_core_k_per_w",
+        Range::open_closed(0.0, 1e3),
+    ),
     ("air.conductivity_w_mk", Range::open_closed(0.0, 1.0)),
-    ("air.kinematic_viscosity_m2_s", Range::open_closed(0.0, 1e-2)),
+    (
+        "air.kinematic_viscosity_m2_s",
+        Range::open_closed(0.0, 1e-2),
+    ),
     ("operating.speed_rpm", Range::open_closed(0.0, 1e5)),
-    ("operating.supply_frequency_hz", Range::open_closed(0.0, 5000.0)),
+    (
+        "operating.supply_frequency_hz",
+        Range::open_closed(0.0, 5000.0),
+    ),
     ("operating.slip", Range::closed_open(0.0, 1.0)),
     ("solver.sample_rate_hz", Range::open_closed(0.0, 1e7)),
     ("solver.samples", Range::closed(64.0, 1e8)),
@@ -389,7 +420,12 @@ struct Range {
 
 impl Range {
     const fn new(lo: f64, hi: f64, lo_closed: bool, hi_closed: bool) -> Self {
-        Range { lo, hi, lo_closed, hi_closed }
+        Range {
+            lo,
+            hi,
+            lo_closed,
+            hi_closed,
+        }
     }
     const fn closed(lo: f64, hi: f64) -> Self {
         Range::new(lo, hi, true, true)
@@ -404,8 +440,16 @@ impl Range {
         Range::new(lo, hi, true, false)
     }
     fn contains(&self, v: f64) -> bool {
-        let above = if self.lo_closed { v >= self.lo } else { v > self.lo };
-        let below = if self.hi_closed { v <= self.hi } else { v < self.hi };
+        let above = if self.lo_closed {
+            v >= self.lo
+        } else {
+            v > self.lo
+        };
+        let below = if self.hi_closed {
+            v <= self.hi
+        } else {
+            v < self.hi
+        };
         above && below
     }
     /// Parse "(0, 1e4]" as written in the default file's comments.
@@ -415,7 +459,12 @@ impl Range {
         let lo_closed = t.starts_with('[');
         let hi_closed = t.ends_with(']');
         let (lo, hi) = t.get(1..t.len() - 1)?.split_once(',')?;
-        Some(Range::new(lo.trim().parse().ok()?, hi.trim().parse().ok()?, lo_closed, hi_closed))
+        Some(Range::new(
+            lo.trim().parse().ok()?,
+            hi.trim().parse().ok()?,
+            lo_closed,
+            hi_closed,
+        ))
     }
 }
 
@@ -707,9 +756,15 @@ mod tests {
     fn init_documents_the_ranges_that_validation_enforces() {
         let mut documented = 0;
         for line in DEFAULT_TOML.lines() {
-            let Some((assignment, comment)) = line.trim_start_matches("# ").split_once('#') else { continue };
-            let Some((key, _)) = assignment.split_once('=') else { continue };
-            let Some(at) = comment.find("range ") else { continue };
+            let Some((assignment, comment)) = line.trim_start_matches("# ").split_once('#') else {
+                continue;
+            };
+            let Some((key, _)) = assignment.split_once('=') else {
+                continue;
+            };
+            let Some(at) = comment.find("range ") else {
+                continue;
+            };
             let rest = &comment[at + 6..];
             let text = &rest[..=rest.find([']', ')']).expect("a range closes")];
             let group = DEFAULT_TOML[..DEFAULT_TOML.find(line).unwrap()]

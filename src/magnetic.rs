@@ -11,7 +11,7 @@ use num_complex::Complex64;
 use serde::Serialize;
 
 use crate::bearing::ForceAndStiffness;
-use crate::config::UmpModelKind;
+use crate::config::{MotorConfig, UmpModelKind};
 
 /// μ0, H/m.
 pub const VACUUM_PERMEABILITY: f64 = 4.0e-7 * std::f64::consts::PI;
@@ -61,6 +61,30 @@ impl MagneticPull {
             air_gap,
             supply_angular_speed,
         }
+    }
+
+    /// The pull of the motor `m` at the rotor radius and mean gap of the current thermal state.
+    /// Constant flux (V/f): F_j = B0 δ0(T)/μ0 at the current mean gap; or the held MMF `mmf_a`.
+    pub fn for_motor(
+        m: &MotorConfig,
+        supply_angular_speed: f64,
+        rotor_radius: f64,
+        air_gap: f64,
+    ) -> Self {
+        let mmf = match (m.mmf_a, m.airgap_flux_density_t) {
+            (Some(f), _) => f,
+            (None, b0) => Self::mmf_for_flux(b0.expect("validated: flux or MMF is set"), air_gap),
+        };
+        let length = m.core_length_mm * 1e-3;
+        Self::new(
+            m.ump_model,
+            m.pole_pairs,
+            rotor_radius,
+            length,
+            air_gap,
+            mmf,
+            supply_angular_speed,
+        )
     }
 
     /// MMF amplitude that gives the flux density `b0` at the gap `air_gap`: F_j = B0 δ0 / μ0.

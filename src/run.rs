@@ -9,39 +9,19 @@ use crate::analysis::{
     amplitude_spectrum, joint_fit, named_frequencies, JointFit, NamedFrequency, Spectrum,
 };
 use crate::bearing::{BearingGeometry, EquivalentSprings, NbbBearing};
-use crate::config::{Case, Config, ThermalMode, UmpModelKind};
+use crate::config::{Config, UmpModelKind};
 use crate::error::{ConfigError, Error};
-use crate::integrator::{initial_state, integrate, NewmarkSettings, SolverStats};
+use crate::integrator::{initial_state, integrate, DynamicSystem, NewmarkSettings, SolverStats};
 use crate::magnetic::MagneticPull;
 use crate::operating::OperatingPoint;
 use crate::rotor::{RotorSystem, Support};
 use crate::summary::Summary;
-use crate::thermal::{self, BearingHeat, BearingHeatInputs, Expansion, Walther};
-
-/// The thermal state of one run (§2).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ThermalState {
-    pub mode: ThermalMode,
-    pub bearing_temperature_c: f64,
-    pub core_temperature_c: f64,
-    /// Computed mode only.
-    pub winding_temperature_c: Option<f64>,
-    pub expansion: Expansion,
-    /// P0 per bearing at the reference-geometry static equilibrium, N.
-    pub radial_load_per_bearing_n: f64,
-    /// Computed mode only.
-    pub bearing_heat: Option<BearingHeat>,
-    /// Most-loaded ball, inner contact, N·m (heat Σ M_s ω_s = 0: ω_s = 0 for α ≈ 0).
-    pub spin_moment_nm: f64,
-    /// N·m (β = 0 for a radially loaded deep-groove bearing).
-    pub gyroscopic_moment_nm: f64,
-}
+use crate::thermal::ThermalState;
 
 /// Everything prepared for the integration of one operating point.
 #[derive(Debug, Clone)]
 pub struct Model {
     pub config: Config,
-    pub case: Case,
     pub operating: OperatingPoint,
     pub geometry: BearingGeometry,
     pub thermal: ThermalState,
@@ -102,30 +82,6 @@ pub fn run(config: &Config) -> Result<RunResult, Error> {
     Model::prepare(config)?.simulate()
 }
 
-fn magnetic_pull(
-    config: &Config,
-    op: &OperatingPoint,
-    rotor_radius: f64,
-    air_gap: f64,
-) -> MagneticPull {
-    let m = &config.motor;
-    // Constant flux (V/f): F_j = B0 δ0(T)/μ0 at the current mean gap; or a held MMF.
-    let mmf = match (m.airgap_flux_density_t, m.mmf_a) {
-        (_, Some(f)) => f,
-        (Some(b0), None) => MagneticPull::mmf_for_flux(b0, air_gap),
-        (None, None) => unreachable!("validated: one of flux and MMF is set"),
-    };
-    MagneticPull::new(
-        m.ump_model,
-        m.pole_pairs,
-        rotor_radius,
-        m.core_length_mm * 1e-3,
-        air_gap,
-        mmf,
-        op.supply_angular_speed(),
-    )
-}
-
 impl Model {
     pub fn prepare(config: &Config) -> Result<Model, Error> {
         config.validate()?;
@@ -134,7 +90,6 @@ impl Model {
         let geometry = BearingGeometry::from_config(&config.bearing)?;
         let b = &config.bearing;
         let r = &config.rotor;
-        let t = &config.thermal;
         let cage_speed = op.rotor_angular_speed() * geometry.cage_ratio();
         let nbb = |clearance: f64| {
             NbbBearing::new(
@@ -168,11 +123,16 @@ impl Model {
         let gap0 = config.motor.air_gap_mm * 1e-3;
         let reference = system(
             Support::Nbb(nbb(b.radial_clearance_um * 1e-6 / 2.0)),
-            active_ump(magnetic_pull(config, &op, radius0, gap0)),
+            active_ump(MagneticPull::for_motor(
+                &config.motor,
+                op.supply_angular_speed(),
+                radius0,
+                gap0,
+            )),
             gap0,
         );
         let q_ref = reference.static_equilibrium()?;
-        let ctx0 = crate::integrator::DynamicSystem::context(&reference, 0.0);
+        let ctx0 = reference.context(0.0);
         let reaction = reference.bearing_force(q_ref, &ctx0).0;
         let radial_load = reaction[0].hypot(reaction[1]) / b.count as f64;
         let Support::Nbb(reference_bearing) = &reference.support else {
@@ -180,94 +140,9 @@ impl Model {
         };
         let max_ball_load = reference_bearing.max_ball_load(q_ref, ctx0.cage);
 
-        let (bearing_rise, core_rise, winding_temperature_c, bearing_heat) = match t.mode {
-            ThermalMode::Prescribed => (
-                t.bearing_temperature_c - t.reference_temperature_c,
-                t.core_temperature_c - t.reference_temperature_c,
-                None,
-                None,
-            ),
-            ThermalMode::Computed => {
-                let (theta_w, theta_fe) = thermal::rotor_network(
-                    t.winding_loss_w,
-                    t.core_loss_w,
-                    t.r_winding_k_per_w,
-                    t.r_core_k_per_w,
-                    t.r_winding_core_k_per_w,
-                );
-                let heat = BearingHeatInputs {
-                    speed_rpm: op.speed_rpm,
-                    lubricant: Walther::fit(config.lubricant.nu40_cst, config.lubricant.nu100_cst),
-                    f0: config.lubricant.f0,
-                    pitch_diameter_mm: b.pitch_diameter_mm,
-                    ball_diameter: geometry.ball_diameter,
-                    balls: b.balls,
-                    ball_spin_ratio: geometry.ball_spin_ratio(),
-                    radial_load_n: radial_load,
-                    static_rating_n: b.static_rating_n,
-                    spin_heat_w: 0.0,
-                    housing_diameter: b.housing_diameter_mm * 1e-3,
-                    housing_width: b.housing_width_mm * 1e-3,
-                    bore_diameter: b.bore_diameter_mm * 1e-3,
-                    air_conductivity: config.air.conductivity_w_mk,
-                    air_kinematic_viscosity: config.air.kinematic_viscosity_m2_s,
-                    reference_temperature_c: t.reference_temperature_c,
-                }
-                .solve()?;
-                (
-                    heat.temperature_rise_k,
-                    theta_fe,
-                    Some(t.reference_temperature_c + theta_w),
-                    Some(heat),
-                )
-            }
-        };
-        let expansion = thermal::expansion(
-            geometry.ball_diameter,
-            b.radial_clearance_um * 1e-6,
-            b.ball_expansion_per_k,
-            bearing_rise,
-            radius0,
-            gap0,
-            config.motor.core_expansion_per_k,
-            core_rise,
-        );
-        if expansion.air_gap <= 0.0 {
-            return Err(ConfigError::Inconsistent {
-                keys: "motor.air_gap_mm, motor.core_expansion_per_k, core temperature".into(),
-                message: format!(
-                    "the air gap {} mm closes to {:.4} mm at a core temperature of {:.2} °C: the rotor touches the stator",
-                    config.motor.air_gap_mm,
-                    expansion.air_gap * 1e3,
-                    t.reference_temperature_c + core_rise
-                ),
-            }
-            .into());
-        }
-        let spin_moment_nm = thermal::spin_moment(
-            b.friction_coefficient,
-            max_ball_load,
-            geometry.inner.semi_major_axis(max_ball_load),
-            geometry.inner.elliptic_e,
-        );
-        let gyroscopic_moment_nm = thermal::gyroscopic_moment(
-            b.ball_density_kg_m3,
-            geometry.ball_diameter,
-            geometry.ball_spin_ratio() * op.rotor_angular_speed(),
-            cage_speed,
-            0.0,
-        );
-        let thermal_state = ThermalState {
-            mode: t.mode,
-            bearing_temperature_c: t.reference_temperature_c + bearing_rise,
-            core_temperature_c: t.reference_temperature_c + core_rise,
-            winding_temperature_c,
-            expansion,
-            radial_load_per_bearing_n: radial_load,
-            bearing_heat,
-            spin_moment_nm,
-            gyroscopic_moment_nm,
-        };
+        let thermal_state =
+            ThermalState::resolve(config, &geometry, op.speed_rpm, radial_load, max_ball_load)?;
+        let expansion = thermal_state.expansion;
 
         let bearing = nbb(expansion.clearance_per_side);
         let springs = bearing.equivalent_springs(r.mass_kg * r.gravity_m_s2)?;
@@ -282,7 +157,12 @@ impl Model {
             }
             .into());
         }
-        let magnetic = magnetic_pull(config, &op, expansion.rotor_radius, expansion.air_gap);
+        let magnetic = MagneticPull::for_motor(
+            &config.motor,
+            op.supply_angular_speed(),
+            expansion.rotor_radius,
+            expansion.air_gap,
+        );
         let support = if case.has_nbb() {
             Support::Nbb(bearing)
         } else {
@@ -303,7 +183,6 @@ impl Model {
         let time_step = 1.0 / (s.sample_rate_hz * s.substeps as f64);
         Ok(Model {
             config: config.clone(),
-            case,
             operating: op,
             geometry,
             thermal: thermal_state,

@@ -187,7 +187,7 @@ impl Summary {
         );
         let heat = th.bearing_heat.as_ref();
         Summary {
-            case: model.case,
+            case: model.config.operating.case,
             operating_point: OperatingSummary {
                 speed_rpm: op.speed_rpm,
                 rotor_hz: op.rotor_hz,

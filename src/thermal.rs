@@ -6,7 +6,9 @@ use roots::{find_root_brent, SimpleConvergency};
 use serde::Serialize;
 use std::f64::consts::PI;
 
-use crate::error::SolverError;
+use crate::bearing::BearingGeometry;
+use crate::config::{Config, ThermalMode};
+use crate::error::{ConfigError, Error, SolverError};
 
 /// Steady temperature rises (K) of the rotor windings and core (§2.1):
 /// P_w = θ_w/R_w + (θ_w - θ_fe)/R_ic, P_fe = θ_fe/R_fe + (θ_fe - θ_w)/R_ic, in closed form.
@@ -246,6 +248,124 @@ pub fn expansion(
         clearance_per_side: radial_clearance / 2.0 - ball_growth,
         rotor_radius: rotor_radius0 + core_growth,
         air_gap: air_gap0 - core_growth,
+    }
+}
+
+/// The thermal state of one run (§2).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ThermalState {
+    pub mode: ThermalMode,
+    pub bearing_temperature_c: f64,
+    pub core_temperature_c: f64,
+    /// Computed mode only.
+    pub winding_temperature_c: Option<f64>,
+    pub expansion: Expansion,
+    /// P0 per bearing at the reference-geometry static equilibrium, N.
+    pub radial_load_per_bearing_n: f64,
+    /// Computed mode only.
+    pub bearing_heat: Option<BearingHeat>,
+    /// Most-loaded ball, inner contact, N·m (its heat Σ M_s ω_s = 0: ω_s = 0 for α ≈ 0).
+    pub spin_moment_nm: f64,
+    /// N·m (β = 0 for a radially loaded deep-groove bearing).
+    pub gyroscopic_moment_nm: f64,
+}
+
+impl ThermalState {
+    /// Temperatures (prescribed, or computed from the network and the bearing heat balance) and the
+    /// expansions they cause. `radial_load` is P0 per bearing and `max_ball_load` the most-loaded
+    /// ball's load, both at the reference-geometry static equilibrium (§2.3).
+    pub fn resolve(
+        config: &Config,
+        geometry: &BearingGeometry,
+        speed_rpm: f64,
+        radial_load: f64,
+        max_ball_load: f64,
+    ) -> Result<Self, Error> {
+        let (t, b) = (&config.thermal, &config.bearing);
+        let (bearing_rise, core_rise, winding_temperature_c, bearing_heat) = match t.mode {
+            ThermalMode::Prescribed => (
+                t.bearing_temperature_c - t.reference_temperature_c,
+                t.core_temperature_c - t.reference_temperature_c,
+                None,
+                None,
+            ),
+            ThermalMode::Computed => {
+                let (theta_w, theta_fe) = rotor_network(
+                    t.winding_loss_w,
+                    t.core_loss_w,
+                    t.r_winding_k_per_w,
+                    t.r_core_k_per_w,
+                    t.r_winding_core_k_per_w,
+                );
+                let heat = BearingHeatInputs {
+                    speed_rpm,
+                    lubricant: Walther::fit(config.lubricant.nu40_cst, config.lubricant.nu100_cst),
+                    f0: config.lubricant.f0,
+                    pitch_diameter_mm: b.pitch_diameter_mm,
+                    ball_diameter: geometry.ball_diameter,
+                    balls: b.balls,
+                    ball_spin_ratio: geometry.ball_spin_ratio(),
+                    radial_load_n: radial_load,
+                    static_rating_n: b.static_rating_n,
+                    spin_heat_w: 0.0,
+                    housing_diameter: b.housing_diameter_mm * 1e-3,
+                    housing_width: b.housing_width_mm * 1e-3,
+                    bore_diameter: b.bore_diameter_mm * 1e-3,
+                    air_conductivity: config.air.conductivity_w_mk,
+                    air_kinematic_viscosity: config.air.kinematic_viscosity_m2_s,
+                    reference_temperature_c: t.reference_temperature_c,
+                }
+                .solve()?;
+                let winding = Some(t.reference_temperature_c + theta_w);
+                (heat.temperature_rise_k, theta_fe, winding, Some(heat))
+            }
+        };
+        let expansion = expansion(
+            geometry.ball_diameter,
+            b.radial_clearance_um * 1e-6,
+            b.ball_expansion_per_k,
+            bearing_rise,
+            config.motor.rotor_radius_mm * 1e-3,
+            config.motor.air_gap_mm * 1e-3,
+            config.motor.core_expansion_per_k,
+            core_rise,
+        );
+        if expansion.air_gap <= 0.0 {
+            return Err(ConfigError::Inconsistent {
+                keys: "motor.air_gap_mm, motor.core_expansion_per_k, core temperature".into(),
+                message: format!(
+                    "the air gap {} mm closes to {:.4} mm at a core temperature of {:.2} °C: \
+                     the rotor touches the stator",
+                    config.motor.air_gap_mm,
+                    expansion.air_gap * 1e3,
+                    t.reference_temperature_c + core_rise
+                ),
+            }
+            .into());
+        }
+        let rotor_speed = 2.0 * PI * speed_rpm / 60.0;
+        Ok(ThermalState {
+            mode: t.mode,
+            bearing_temperature_c: t.reference_temperature_c + bearing_rise,
+            core_temperature_c: t.reference_temperature_c + core_rise,
+            winding_temperature_c,
+            expansion,
+            radial_load_per_bearing_n: radial_load,
+            bearing_heat,
+            spin_moment_nm: spin_moment(
+                b.friction_coefficient,
+                max_ball_load,
+                geometry.inner.semi_major_axis(max_ball_load),
+                geometry.inner.elliptic_e,
+            ),
+            gyroscopic_moment_nm: gyroscopic_moment(
+                b.ball_density_kg_m3,
+                geometry.ball_diameter,
+                geometry.ball_spin_ratio() * rotor_speed,
+                geometry.cage_ratio() * rotor_speed,
+                0.0,
+            ),
+        })
     }
 }
 

@@ -167,23 +167,16 @@ pub fn joint_fit(
     let qr = DMatrix::from_fn(n, m, basis).qr();
     qr.q_tr_mul(&mut rhs);
     let top = rhs.rows(0, m).into_owned();
+    // Q is orthogonal: the residual's norm is that of the rows of Qᵀb beyond the first m.
+    let residual_rms = (0..signals.len())
+        .map(|s| (rhs.view((m, s), (n - m, 1)).norm_squared() / n as f64).sqrt())
+        .collect();
     drop(rhs);
     let coef = qr
         .r()
         .solve_upper_triangular(&top)
         .unwrap_or_else(|| DMatrix::from_element(m, signals.len(), f64::NAN));
     drop(qr);
-    let residual_rms = (0..signals.len())
-        .map(|s| {
-            let sum: f64 = (0..n)
-                .map(|row| {
-                    let fit: f64 = (0..m).map(|col| coef[(col, s)] * basis(row, col)).sum();
-                    (signals[s][row] - fit).powi(2)
-                })
-                .sum();
-            (sum / n.max(1) as f64).sqrt()
-        })
-        .collect();
     let components = names
         .iter()
         .zip(statuses)

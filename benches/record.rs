@@ -40,7 +40,7 @@ fn force_and_jacobian(bencher: Bencher) {
     let model = default_model();
     let sys = &model.system;
     let ctx = sys.context(0.0123);
-    let q = model.static_position;
+    let q = model.equilibrium.position;
     bencher.bench(|| sys.internal_force(black_box(q), black_box(&ctx)));
 }
 

@@ -102,7 +102,13 @@ pub struct JointFit {
     pub components: Vec<ComponentFit>,
     /// RMS of what the fit leaves, per signal.
     pub residual_rms: Vec<f64>,
+    /// σ_max/σ_min of the design's R factor: how well the record separates the named lines
+    /// (near 1.4 for well-separated lines; large values mean the amplitudes are ill-determined).
+    pub condition_number: f64,
 }
+
+/// Rows per block of the streaming QR.
+const FIT_BLOCK_ROWS: usize = 4096;
 
 pub fn joint_fit(
     signals: &[&[f64]],
@@ -163,20 +169,50 @@ pub fn joint_fit(
             phase.sin()
         }
     };
-    let mut rhs = DMatrix::from_fn(n, signals.len(), |row, col| signals[col][row]);
-    let qr = DMatrix::from_fn(n, m, basis).qr();
-    qr.q_tr_mul(&mut rhs);
-    let top = rhs.rows(0, m).into_owned();
-    // Q is orthogonal: the residual's norm is that of the rows of Qᵀb beyond the first m.
-    let residual_rms = (0..signals.len())
-        .map(|s| (rhs.view((m, s), (n - m, 1)).norm_squared() / n as f64).sqrt())
+    // Streaming (TSQR) Householder QR: each block of rows is stacked under the R and Qᵀb found so
+    // far and factorised again, so memory stays O(block × m) for records of any length.
+    let k = signals.len();
+    let mut r = DMatrix::<f64>::zeros(0, m);
+    let mut top = DMatrix::<f64>::zeros(0, k);
+    let mut residual_sq = vec![0.0; k];
+    for start in (0..n).step_by(FIT_BLOCK_ROWS) {
+        let rows = FIT_BLOCK_ROWS.min(n - start);
+        let prior = r.nrows();
+        let a = DMatrix::from_fn(prior + rows, m, |i, j| {
+            if i < prior {
+                r[(i, j)]
+            } else {
+                basis(start + i - prior, j)
+            }
+        });
+        let mut b = DMatrix::from_fn(prior + rows, k, |i, j| {
+            if i < prior {
+                top[(i, j)]
+            } else {
+                signals[j][start + i - prior]
+            }
+        });
+        let qr = a.qr();
+        qr.q_tr_mul(&mut b);
+        let kept = m.min(prior + rows);
+        for (s, sum) in residual_sq.iter_mut().enumerate() {
+            *sum += b.view((kept, s), (prior + rows - kept, 1)).norm_squared();
+        }
+        r = qr.r().rows(0, kept).into_owned();
+        top = b.rows(0, kept).into_owned();
+    }
+    let residual_rms = residual_sq
+        .iter()
+        .map(|s| (s / n.max(1) as f64).sqrt())
         .collect();
-    drop(rhs);
-    let coef = qr
-        .r()
-        .solve_upper_triangular(&top)
-        .unwrap_or_else(|| DMatrix::from_element(m, signals.len(), f64::NAN));
-    drop(qr);
+    let singular = r.singular_values();
+    let condition_number = singular.max() / singular.min();
+    let coef = if r.nrows() == m {
+        r.solve_upper_triangular(&top)
+    } else {
+        None
+    }
+    .unwrap_or_else(|| DMatrix::from_element(m, k, f64::NAN));
     let components = names
         .iter()
         .zip(statuses)
@@ -193,6 +229,7 @@ pub fn joint_fit(
         })
         .collect();
     JointFit {
+        condition_number,
         constants: (0..signals.len()).map(|s| coef[(0, s)]).collect(),
         components,
         residual_rms,

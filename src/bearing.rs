@@ -213,9 +213,10 @@ impl NbbBearing {
     pub fn equivalent_springs(&self, load: f64) -> Result<EquivalentSprings, SolverError> {
         let lo = self.clearance.max(0.0);
         if load <= 0.0 {
+            // No load: no sag; the stiffness is that of the law where the balls first touch.
             let (_, k) = self.averaged_radial_force(lo);
             return Ok(EquivalentSprings {
-                gravity_sag: lo,
+                gravity_sag: 0.0,
                 stiffness_x: k,
                 stiffness_y: k,
             });

@@ -365,8 +365,8 @@ const RANGES: &[(&str, Range)] = &[
         Range::open_closed(0.0, 1e12),
     ),
     ("lubricant.f0", Range::open_closed(0.0, 10.0)),
-    ("lubricant.nu40_cst", Range::open_closed(0.0, 1e5)),
-    ("lubricant.nu100_cst", Range::open_closed(0.0, 1e5)),
+    ("lubricant.nu40_cst", Range::open_closed(0.3, 1e5)),
+    ("lubricant.nu100_cst", Range::open_closed(0.3, 1e5)),
     ("motor.pole_pairs", Range::closed(1.0, 12.0)),
     ("motor.rotor_radius_mm", Range::open_closed(0.0, 2000.0)),
     ("motor.core_length_mm", Range::open_closed(0.0, 5000.0)),
@@ -401,13 +401,20 @@ const RANGES: &[(&str, Range)] = &[
     ),
     ("operating.slip", Range::closed_open(0.0, 1.0)),
     ("solver.sample_rate_hz", Range::open_closed(0.0, 1e7)),
-    ("solver.samples", Range::closed(64.0, 1e8)),
+    ("solver.samples", Range::closed(64.0, 1e7)),
     ("solver.transient_s", Range::closed(0.0, 1e4)),
     ("solver.substeps", Range::closed(1.0, 1e4)),
     ("solver.newton_tolerance_m", Range::open_closed(0.0, 1e-3)),
     ("solver.max_newton_iterations", Range::closed(1.0, 1000.0)),
     ("analysis.spectrum_max_hz", Range::open_closed(0.0, 1e7)),
 ];
+
+/// Check a derived quantity (e.g. the supply frequency that speed and slip give, or a computed
+/// temperature) against the range of the key it stands for.
+pub(crate) fn check_derived(key: &str, value: f64, how: &str) -> Result<(), ConfigError> {
+    let (_, range) = RANGES.iter().find(|(k, _)| *k == key).expect("a known key");
+    check(&format!("{key} ({how})"), value, *range)
+}
 
 /// An allowed interval; each end open or closed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -631,18 +638,41 @@ impl ConfigBuilder {
             remove_key(&mut merged, "motor", "airgap_flux_density_t");
         }
         deep_merge(&mut merged, self.user);
-        // Round-trip through text so that type errors quote the offending line.
+        // Round-trip through text, so that an error's span names the offending key.
         let text = toml::to_string(&merged).expect("a TOML table serialises");
-        let config: Config = toml::from_str(&text).map_err(|e| ConfigError::Parse {
-            origin: match self.source {
+        let config: Config = toml::from_str(&text).map_err(|e| {
+            let origin = match &self.source {
                 Some(file) => format!("{file} over the defaults"),
                 None => "the defaults with --set".into(),
-            },
-            message: e.to_string(),
+            };
+            match e.span().and_then(|span| key_at(&text, span.start)) {
+                Some((key, value)) => ConfigError::Invalid {
+                    key,
+                    value,
+                    message: e.message().into(),
+                },
+                None => ConfigError::Parse {
+                    origin,
+                    message: e.to_string(),
+                },
+            }
         })?;
         config.validate()?;
         Ok(config)
     }
+}
+
+/// `group.key` and the value text of the line holding byte `offset` of a TOML document.
+fn key_at(text: &str, offset: usize) -> Option<(String, String)> {
+    let before = text.get(..offset)?;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let line = text[line_start..].lines().next()?;
+    let (key, value) = line.split_once('=')?;
+    let group = before
+        .lines()
+        .rev()
+        .find_map(|l| l.trim().strip_prefix('[').and_then(|l| l.strip_suffix(']')))?;
+    Some((format!("{group}.{}", key.trim()), value.trim().to_string()))
 }
 
 fn remove_key(table: &mut Table, group: &str, key: &str) {
@@ -709,6 +739,9 @@ fn check_known_keys(table: &Table, source: &str) -> Result<(), ConfigError> {
 fn check_type(key: &str, value: &Value, default: &Value) -> Result<(), ConfigError> {
     let expected = match (default, value) {
         (Value::Integer(_), Value::Integer(i)) if *i < 0 || *i > u32::MAX as i64 => {
+            if let Some((_, range)) = RANGES.iter().find(|(k, _)| *k == key) {
+                check(key, *i as f64, *range)?;
+            }
             "a whole number in [0, 4294967295]"
         }
         (Value::Float(_), Value::Float(_) | Value::Integer(_))

@@ -17,6 +17,12 @@ pub enum ConfigError {
         origin: String,
         known: String,
     },
+    #[error("`{key}` = {value}: {message}")]
+    Invalid {
+        key: String,
+        value: String,
+        message: String,
+    },
     #[error("`{key}` = {value} must be {expected}")]
     WrongType {
         key: String,
@@ -72,7 +78,7 @@ impl std::fmt::Display for StateSnapshot {
 pub enum SolverError {
     #[error(
         "Newton did not converge at t = {time_s:.6} s after {iterations} iterations \
-         (last increment {increment_m:.3e} m, residual {residual_n:.3e} N); state: {state}"
+         (last increment {increment_m:.3e} m, residual {residual_n:.3e} N); last accepted state: {state}"
     )]
     NotConverged {
         time_s: f64,

@@ -147,12 +147,15 @@ where
                 break;
             }
             if iterations >= settings.max_iterations {
+                // An iterate past the rub limit means the rotor is being pulled into the stator.
+                let trial = State { q, v: vel, a: acc };
+                system.check_accepted(t, &trial)?;
                 return Err(SolverError::NotConverged {
                     time_s: t,
                     iterations,
                     increment_m: increment_sq.sqrt(),
                     residual_n: r[0].hypot(r[1]),
-                    state: StateSnapshot::new(q, state.v),
+                    state: StateSnapshot::new(state.q, state.v),
                 });
             }
         }

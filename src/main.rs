@@ -269,7 +269,13 @@ fn bearing(args: BearingArgs) -> anyhow::Result<()> {
         .load_n
         .unwrap_or(config.rotor.mass_kg * config.rotor.gravity_m_s2 / b.count as f64);
     if !(load.is_finite() && load > 0.0) {
-        anyhow::bail!("--load-n = {load} must be a positive finite load in N");
+        match args.load_n {
+            Some(_) => anyhow::bail!("--load-n = {load} must be a positive finite load in N"),
+            None => anyhow::bail!(
+                "the default load m g / n_brg is {load} N (rotor.gravity_m_s2 = {}): give --load-n",
+                config.rotor.gravity_m_s2
+            ),
+        }
     }
     let clearance = b.radial_clearance_um * 1e-6 / 2.0;
     let d = static_deflection(b.balls, geometry.contact_stiffness, clearance, load)?;

@@ -3,7 +3,7 @@
 use serde::Serialize;
 use std::f64::consts::PI;
 
-use crate::config::OperatingConfig;
+use crate::config::{check_derived, OperatingConfig};
 use crate::error::ConfigError;
 
 /// No-load slip used when only one of speed and supply frequency is given (§1).
@@ -57,6 +57,8 @@ impl OperatingPoint {
                 allowed: "[0, 1): the rotor cannot run at or above synchronous speed".into(),
             });
         }
+        check_derived("operating.speed_rpm", rotor_hz * 60.0, "derived")?;
+        check_derived("operating.supply_frequency_hz", supply_hz, "derived")?;
         Ok(OperatingPoint {
             speed_rpm: rotor_hz * 60.0,
             rotor_hz,
@@ -105,6 +107,21 @@ mod tests {
         assert!(
             (d.speed_rpm - 1196.0).abs() < 1e-9
                 && (d.supply_hz - 2.0 * d.rotor_hz / 0.9967).abs() < 1e-9
+        );
+    }
+
+    #[test]
+    fn derived_frequencies_are_range_checked() {
+        let e = OperatingPoint::from_config(&op(Some(1196.0), None, Some(0.99999)), 1).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("operating.supply_frequency_hz (derived)"),
+            "{e}"
+        );
+        let e = OperatingPoint::from_config(&op(None, Some(5000.0), Some(0.0)), 1).unwrap_err();
+        assert!(
+            e.to_string().contains("operating.speed_rpm (derived)"),
+            "{e}"
         );
     }
 

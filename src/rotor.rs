@@ -6,8 +6,11 @@ use num_complex::Complex64;
 
 use crate::bearing::{ForceAndStiffness, NbbBearing};
 use crate::error::{SolverError, StateSnapshot};
-use crate::integrator::{DynamicSystem, State};
+use crate::integrator::{
+    initial_state, integrate, DynamicSystem, NewmarkSettings, SolverStats, State,
+};
 use crate::magnetic::MagneticPull;
+use serde::Serialize;
 
 /// What carries the rotor.
 #[derive(Debug, Clone, PartialEq)]
@@ -64,78 +67,169 @@ impl RotorSystem {
             .map_or(ZERO, |u| u.force_and_stiffness(q, ctx.pulsation))
     }
 
-    /// Static equilibrium (§6): F_b(q, 0) - F̄_u(q) + m g ŷ = 0, balls at their t = 0 angles and the
-    /// time-averaged pull. Damped Newton from the gravity-sag estimate.
-    pub fn static_equilibrium(&self) -> Result<[f64; 2], SolverError> {
-        let ctx = self.context(0.0);
-        let weight = self.mass * self.gravity;
-        let residual = |q: [f64; 2]| {
-            let (fb, kb) = self.bearing_force(q, &ctx);
-            let (fu, ku) = self
-                .ump
-                .as_ref()
-                .map_or(ZERO, |u| u.mean_force_and_stiffness(q));
-            let r = [fb[0] - fu[0], fb[1] - fu[1] + weight];
-            let j = [
+    /// R(q) = F_b(q, 0) - F̄_u(q) + m g ŷ and ∂R/∂q: the static residual with the balls at their
+    /// t = 0 angles and the time-averaged pull (§6).
+    fn static_residual(&self, q: [f64; 2], ctx: &StepContext) -> ForceAndStiffness {
+        let (fb, kb) = self.bearing_force(q, ctx);
+        let (fu, ku) = self
+            .ump
+            .as_ref()
+            .map_or(ZERO, |u| u.mean_force_and_stiffness(q));
+        (
+            [fb[0] - fu[0], fb[1] - fu[1] + self.mass * self.gravity],
+            [
                 [kb[0][0] - ku[0][0], kb[0][1] - ku[0][1]],
                 [kb[1][0] - ku[1][0], kb[1][1] - ku[1][1]],
-            ];
-            (r, j)
-        };
+            ],
+        )
+    }
+
+    /// Static equilibrium (§6): R(q) = 0. Dynamic relaxation first: the damped rotor settles
+    /// under these static forces, which finds the stable equilibrium even where Newton alone
+    /// stalls (one ball in contact plus the pull's negative stiffness makes ∂R/∂q singular or
+    /// indefinite). Then Newton polishes it to round-off.
+    pub fn static_equilibrium(&self) -> Result<StaticEquilibrium, SolverError> {
+        let ctx = self.context(0.0);
+        let weight = self.mass * self.gravity;
         let norm = |r: [f64; 2]| r[0].hypot(r[1]);
         let scale = weight.max(1e-3);
-        if norm(residual([0.0, 0.0]).0) <= 1e-12 * scale {
-            return Ok([0.0, 0.0]);
-        }
-        let mut q = match &self.support {
-            Support::Nbb(b) => {
-                let reach = (weight.max(1e-3) / (b.count * b.contact_stiffness)).powf(2.0 / 3.0);
-                [0.0, -(b.clearance.max(0.0) + reach)]
-            }
-            Support::Linear { stiffness } => [0.0, -weight / stiffness],
-        };
         let fail = |detail: String| SolverError::Static {
             what: "static equilibrium (§6)".into(),
             detail,
         };
-        let (mut r, mut j) = residual(q);
-        for _ in 0..200 {
+        let finish = |q: [f64; 2], iterations: u32| {
+            let (r, j) = self.static_residual(q, &ctx);
             let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-            if det == 0.0 || !det.is_finite() {
-                return Err(fail(format!(
-                    "singular stiffness at x = {:.4} µm, y = {:.4} µm (no ball in contact?)",
-                    q[0] * 1e6,
-                    q[1] * 1e6
-                )));
+            StaticEquilibrium {
+                position: q,
+                residual_n: norm(r),
+                stable: det > 0.0 && j[0][0] + j[1][1] > 0.0,
+                iterations,
             }
+        };
+        if norm(self.static_residual([0.0, 0.0], &ctx).0) <= 1e-12 * scale {
+            return Ok(finish([0.0, 0.0], 0));
+        }
+        // A stiffness scale for the relaxation: the support at the gravity-sag estimate.
+        let (guess, stiffness) = match &self.support {
+            Support::Nbb(b) => {
+                let reach = (scale / (b.count * b.contact_stiffness)).powf(2.0 / 3.0);
+                let k = 1.5 * b.count * b.contact_stiffness * reach.sqrt();
+                let sag = (b.clearance.max(0.0) + reach)
+                    .min(0.5 * self.max_eccentricity_ratio * self.air_gap);
+                ([0.0, -sag], k)
+            }
+            Support::Linear { stiffness } => ([0.0, -weight / stiffness], *stiffness),
+        };
+        let omega = (stiffness / self.mass).sqrt();
+        let relaxation = Relaxation {
+            system: self,
+            ctx,
+            damping: 2.0 * self.mass * omega,
+        };
+        let settings = NewmarkSettings {
+            time_step: 0.2 / omega,
+            tolerance: 1e-15,
+            max_iterations: 100,
+        };
+        let mut state = initial_state(&relaxation, guess, [0.0, 0.0], 0.0);
+        let mut stats = SolverStats::default();
+        let mut iterations = 0;
+        for chunk in 0..400u64 {
+            let settled = integrate(
+                &relaxation,
+                state,
+                chunk * 250,
+                250,
+                &settings,
+                &mut stats,
+                |_, _, _, _| {},
+            );
+            state = match settled {
+                Ok(s) => s,
+                Err(SolverError::Rub { state: at, .. }) => return Err(fail(format!(
+                    "the rotor settles against the stator (x = {:.2} µm, y = {:.2} µm passes {} \
+                         of the {:.2} µm air gap): the bearings cannot hold the rotor there",
+                    at.x_um,
+                    at.y_um,
+                    self.max_eccentricity_ratio,
+                    self.air_gap * 1e6
+                ))),
+                Err(e) => return Err(fail(format!("the relaxation toward it failed: {e}"))),
+            };
+            iterations += 250;
+            if norm(self.static_residual(state.q, &ctx).0) < 1e-6 * scale {
+                break;
+            }
+        }
+        // Newton polish, keeping the best iterate.
+        let mut q = state.q;
+        for _ in 0..50 {
+            let (r, j) = self.static_residual(q, &ctx);
+            if norm(r) < 1e-11 * scale {
+                break;
+            }
+            let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
             let dq = [
                 (r[0] * j[1][1] - r[1] * j[0][1]) / det,
                 (r[1] * j[0][0] - r[0] * j[1][0]) / det,
             ];
-            // Backtrack until the residual falls: the bearing law has kinks where balls engage.
-            let mut lambda = 1.0;
-            let base = norm(r);
-            let (mut trial, mut next) = (q, (r, j));
-            for _ in 0..40 {
-                trial = [q[0] - lambda * dq[0], q[1] - lambda * dq[1]];
-                next = residual(trial);
-                if norm(next.0) < base {
-                    break;
-                }
-                lambda *= 0.5;
+            let trial = [q[0] - dq[0], q[1] - dq[1]];
+            if !(norm(self.static_residual(trial, &ctx).0) < norm(r)) {
+                break;
             }
             q = trial;
-            (r, j) = next;
-            if lambda * dq[0].hypot(dq[1]) < 1e-16 || norm(r) < 1e-10 * scale {
-                return Ok(q);
-            }
+            iterations += 1;
         }
-        Err(fail(format!(
-            "no convergence in 200 Newton steps; residual {:.3e} N at x = {:.4} µm, y = {:.4} µm",
-            norm(r),
-            q[0] * 1e6,
-            q[1] * 1e6
-        )))
+        let result = finish(q, iterations);
+        if result.residual_n > 1e-6 * scale {
+            return Err(fail(format!(
+                "the residual is still {:.3e} N at x = {:.4} µm, y = {:.4} µm",
+                result.residual_n,
+                q[0] * 1e6,
+                q[1] * 1e6
+            )));
+        }
+        Ok(result)
+    }
+}
+
+/// The solved static equilibrium.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StaticEquilibrium {
+    /// q_static, m.
+    pub position: [f64; 2],
+    /// |R| left, N.
+    pub residual_n: f64,
+    /// Whether ∂R/∂q is positive definite there (false e.g. at the centre of a clearance with no
+    /// load, or where the pull outweighs the bearings).
+    pub stable: bool,
+    /// Relaxation steps plus Newton steps.
+    pub iterations: u32,
+}
+
+/// The rotor under its static forces with critical-scale damping: the dynamics of dynamic
+/// relaxation (Underwood 1983), integrated by the same Newmark scheme.
+struct Relaxation<'a> {
+    system: &'a RotorSystem,
+    ctx: StepContext,
+    damping: f64,
+}
+
+impl DynamicSystem for Relaxation<'_> {
+    type Context = ();
+    fn mass(&self) -> f64 {
+        self.system.mass
+    }
+    fn damping(&self) -> f64 {
+        self.damping
+    }
+    fn context(&self, _t: f64) {}
+    fn internal_force(&self, q: [f64; 2], _: &()) -> ForceAndStiffness {
+        self.system.static_residual(q, &self.ctx)
+    }
+    fn check_accepted(&self, t: f64, state: &State) -> Result<(), SolverError> {
+        self.system.check_accepted(t, state)
     }
 }
 

@@ -10,11 +10,11 @@ use crate::analysis::{
 };
 use crate::bearing::{BearingGeometry, EquivalentSprings, NbbBearing};
 use crate::config::{Config, UmpModelKind};
-use crate::error::{ConfigError, Error};
+use crate::error::{ConfigError, Error, SolverError};
 use crate::integrator::{initial_state, integrate, DynamicSystem, NewmarkSettings, SolverStats};
 use crate::magnetic::MagneticPull;
 use crate::operating::OperatingPoint;
-use crate::rotor::{RotorSystem, Support};
+use crate::rotor::{RotorSystem, StaticEquilibrium, Support};
 use crate::summary::Summary;
 use crate::thermal::ThermalState;
 
@@ -31,7 +31,7 @@ pub struct Model {
     /// The motor's pull at the current gap, reported in every case.
     pub magnetic: MagneticPull,
     pub system: RotorSystem,
-    pub static_position: [f64; 2],
+    pub equilibrium: StaticEquilibrium,
     pub settings: NewmarkSettings,
     /// Steps before the first sample.
     pub transient_steps: u64,
@@ -76,6 +76,9 @@ pub struct RunResult {
     pub spectrum: Spectrum,
     pub stats: SolverStats,
 }
+
+/// Fewest time steps per period of the fastest excitation that a run accepts.
+pub const MIN_STEPS_PER_PERIOD: f64 = 20.0;
 
 /// Run one operating point.
 pub fn run(config: &Config) -> Result<RunResult, Error> {
@@ -131,17 +134,30 @@ impl Model {
             )),
             gap0,
         );
-        let q_ref = reference.static_equilibrium()?;
-        let ctx0 = reference.context(0.0);
-        let reaction = reference.bearing_force(q_ref, &ctx0).0;
-        let radial_load = reaction[0].hypot(reaction[1]) / b.count as f64;
-        let Support::Nbb(reference_bearing) = &reference.support else {
-            unreachable!("built with NBB")
+        let reference_loads = || -> Result<(f64, f64), Error> {
+            let q = reference
+                .static_equilibrium()
+                .map_err(|e| match e {
+                    SolverError::Static { detail, .. } => SolverError::Static {
+                        what: "static equilibrium of the reference geometry (for the bearing load P0, §2.3)"
+                            .into(),
+                        detail,
+                    },
+                    other => other,
+                })?
+                .position;
+            let ctx0 = reference.context(0.0);
+            let reaction = reference.bearing_force(q, &ctx0).0;
+            let Support::Nbb(bearing) = &reference.support else {
+                unreachable!("built with NBB")
+            };
+            Ok((
+                reaction[0].hypot(reaction[1]) / b.count as f64,
+                bearing.max_ball_load(q, ctx0.cage),
+            ))
         };
-        let max_ball_load = reference_bearing.max_ball_load(q_ref, ctx0.cage);
-
         let thermal_state =
-            ThermalState::resolve(config, &geometry, op.speed_rpm, radial_load, max_ball_load)?;
+            ThermalState::resolve(config, &geometry, op.speed_rpm, reference_loads)?;
         let expansion = thermal_state.expansion;
 
         let bearing = nbb(expansion.clearance_per_side);
@@ -176,11 +192,26 @@ impl Model {
             None
         };
         let system = system(support, ump, expansion.air_gap);
-        let static_position = system.static_equilibrium()?;
+        let equilibrium = system.static_equilibrium()?;
 
         let s = &config.solver;
         let substeps = s.substeps as u64;
         let time_step = 1.0 / (s.sample_rate_hz * s.substeps as f64);
+        // The step must resolve the fastest excitation: the pull's 2 f_s or the ball passage f_vc.
+        let fastest_hz = (2.0 * op.supply_hz).max(op.rotor_hz * geometry.ball_pass_ratio());
+        let steps_per_period = 1.0 / (fastest_hz * time_step);
+        if steps_per_period < MIN_STEPS_PER_PERIOD {
+            return Err(ConfigError::Inconsistent {
+                keys: "solver.sample_rate_hz, solver.substeps".into(),
+                message: format!(
+                    "Δt = {time_step:.3e} s gives {steps_per_period:.1} steps per period of the fastest \
+                     excitation ({fastest_hz:.1} Hz); at least {MIN_STEPS_PER_PERIOD} are needed: raise \
+                     solver.substeps to {} or more",
+                    (MIN_STEPS_PER_PERIOD * fastest_hz / s.sample_rate_hz).ceil()
+                ),
+            }
+            .into());
+        }
         Ok(Model {
             config: config.clone(),
             operating: op,
@@ -190,7 +221,7 @@ impl Model {
             linear_stiffness,
             magnetic,
             system,
-            static_position,
+            equilibrium,
             settings: NewmarkSettings {
                 time_step,
                 tolerance: s.newton_tolerance_m,
@@ -226,7 +257,7 @@ impl Model {
     /// Integrate from the static equilibrium and record every `substeps`-th step after the transient.
     pub fn integrate_record(&self) -> Result<(Record, SolverStats), Error> {
         let sys = &self.system;
-        let state = initial_state(sys, self.static_position, [0.0, 0.0], 0.0);
+        let state = initial_state(sys, self.equilibrium.position, [0.0, 0.0], 0.0);
         let mut record = Record::with_capacity(self.samples);
         let mut stats = SolverStats::default();
         let first = self.transient_steps;

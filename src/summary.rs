@@ -22,7 +22,16 @@ pub struct Summary {
     #[serde(serialize_with = "components_as_map")]
     pub components: Vec<ComponentSummary>,
     pub forces: ForceSummary,
+    pub fit: FitSummary,
     pub solver: SolverSummary,
+}
+
+/// Quality of the joint fit (§7).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FitSummary {
+    pub condition_number: f64,
+    pub residual_rms_x_um: f64,
+    pub residual_rms_y_um: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -84,6 +93,9 @@ pub struct UmpSummary {
 pub struct StaticSummary {
     pub x_um: f64,
     pub y_um: f64,
+    /// Whether the equilibrium is stable (positive definite static stiffness).
+    pub stable: bool,
+    pub residual_n: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -230,8 +242,10 @@ impl Summary {
                 active: model.system.ump.is_some(),
             },
             static_position: StaticSummary {
-                x_um: model.static_position[0] * 1e6,
-                y_um: model.static_position[1] * 1e6,
+                x_um: model.equilibrium.position[0] * 1e6,
+                y_um: model.equilibrium.position[1] * 1e6,
+                stable: model.equilibrium.stable,
+                residual_n: model.equilibrium.residual_n,
             },
             response: ResponseSummary {
                 x_mean_um: x.mean * 1e6,
@@ -253,6 +267,11 @@ impl Summary {
                 ump_y_amplitude_n: fuy.amplitude(),
                 bearing_x_max_n: fbx.max_abs(),
                 ump_x_max_n: fux.max_abs(),
+            },
+            fit: FitSummary {
+                condition_number: fit.condition_number,
+                residual_rms_x_um: fit.residual_rms[0] * 1e6,
+                residual_rms_y_um: fit.residual_rms[1] * 1e6,
             },
             solver: SolverSummary {
                 time_step_s: model.settings.time_step,

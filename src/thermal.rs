@@ -7,7 +7,7 @@ use serde::Serialize;
 use std::f64::consts::PI;
 
 use crate::bearing::BearingGeometry;
-use crate::config::{Config, ThermalMode};
+use crate::config::{check_derived, Config, ThermalMode};
 use crate::error::{ConfigError, Error, SolverError};
 
 /// Steady temperature rises (K) of the rotor windings and core (§2.1):
@@ -278,17 +278,13 @@ impl ThermalState {
         config: &Config,
         geometry: &BearingGeometry,
         speed_rpm: f64,
-        radial_load: f64,
-        max_ball_load: f64,
+        reference_loads: impl FnOnce() -> Result<(f64, f64), Error>,
     ) -> Result<Self, Error> {
         let (t, b) = (&config.thermal, &config.bearing);
-        let (bearing_rise, core_rise, winding_temperature_c, bearing_heat) = match t.mode {
-            ThermalMode::Prescribed => (
-                t.bearing_temperature_c - t.reference_temperature_c,
-                t.core_temperature_c - t.reference_temperature_c,
-                None,
-                None,
-            ),
+        let motor = &config.motor;
+        // The core first: the air gap depends on it alone, and a closed gap needs no further solve.
+        let (core_rise, winding_temperature_c) = match t.mode {
+            ThermalMode::Prescribed => (t.core_temperature_c - t.reference_temperature_c, None),
             ThermalMode::Computed => {
                 let (theta_w, theta_fe) = rotor_network(
                     t.winding_loss_w,
@@ -297,6 +293,30 @@ impl ThermalState {
                     t.r_core_k_per_w,
                     t.r_winding_core_k_per_w,
                 );
+                let core = t.reference_temperature_c + theta_fe;
+                check_derived("thermal.core_temperature_c", core, "computed")?;
+                (theta_fe, Some(t.reference_temperature_c + theta_w))
+            }
+        };
+        let air_gap = motor.air_gap_mm * 1e-3
+            - motor.core_expansion_per_k * motor.rotor_radius_mm * 1e-3 * core_rise;
+        if air_gap <= 0.0 {
+            return Err(ConfigError::Inconsistent {
+                keys: "motor.air_gap_mm, motor.core_expansion_per_k, core temperature".into(),
+                message: format!(
+                    "the air gap {} mm closes to {:.4} mm at a core temperature of {:.2} °C: \
+                     the rotor touches the stator",
+                    motor.air_gap_mm,
+                    air_gap * 1e3,
+                    t.reference_temperature_c + core_rise
+                ),
+            }
+            .into());
+        }
+        let (radial_load, max_ball_load) = reference_loads()?;
+        let (bearing_rise, bearing_heat) = match t.mode {
+            ThermalMode::Prescribed => (t.bearing_temperature_c - t.reference_temperature_c, None),
+            ThermalMode::Computed => {
                 let heat = BearingHeatInputs {
                     speed_rpm,
                     lubricant: Walther::fit(config.lubricant.nu40_cst, config.lubricant.nu100_cst),
@@ -316,8 +336,9 @@ impl ThermalState {
                     reference_temperature_c: t.reference_temperature_c,
                 }
                 .solve()?;
-                let winding = Some(t.reference_temperature_c + theta_w);
-                (heat.temperature_rise_k, theta_fe, winding, Some(heat))
+                let bearing = t.reference_temperature_c + heat.temperature_rise_k;
+                check_derived("thermal.bearing_temperature_c", bearing, "computed")?;
+                (heat.temperature_rise_k, Some(heat))
             }
         };
         let expansion = expansion(
@@ -325,24 +346,11 @@ impl ThermalState {
             b.radial_clearance_um * 1e-6,
             b.ball_expansion_per_k,
             bearing_rise,
-            config.motor.rotor_radius_mm * 1e-3,
-            config.motor.air_gap_mm * 1e-3,
-            config.motor.core_expansion_per_k,
+            motor.rotor_radius_mm * 1e-3,
+            motor.air_gap_mm * 1e-3,
+            motor.core_expansion_per_k,
             core_rise,
         );
-        if expansion.air_gap <= 0.0 {
-            return Err(ConfigError::Inconsistent {
-                keys: "motor.air_gap_mm, motor.core_expansion_per_k, core temperature".into(),
-                message: format!(
-                    "the air gap {} mm closes to {:.4} mm at a core temperature of {:.2} °C: \
-                     the rotor touches the stator",
-                    config.motor.air_gap_mm,
-                    expansion.air_gap * 1e3,
-                    t.reference_temperature_c + core_rise
-                ),
-            }
-            .into());
-        }
         let rotor_speed = 2.0 * PI * speed_rpm / 60.0;
         Ok(ThermalState {
             mode: t.mode,

@@ -25,7 +25,7 @@ static GLOBAL: Counting = Counting;
 #[test]
 fn newmark_steps_do_not_allocate() {
     let model = Model::prepare(&Config::default()).unwrap();
-    let state = initial_state(&model.system, model.static_position, [0.0, 0.0], 0.0);
+    let state = initial_state(&model.system, model.equilibrium.position, [0.0, 0.0], 0.0);
     let mut stats = SolverStats::default();
     let mut sum = 0.0;
     let before = ALLOCATIONS.load(Ordering::SeqCst);

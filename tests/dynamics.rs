@@ -41,6 +41,10 @@ fn halving_the_time_step_changes_the_answer_by_less_than_half_a_percent() {
         );
         for (u, v) in [(a.y_um, b.y_um), (a.x_um, b.x_um)] {
             let (u, v) = (u.unwrap(), v.unwrap());
+            println!(
+                "{name}: {u:.6} µm (25 substeps) vs {v:.6} µm (50): {:.3e} relative",
+                (u - v) / v
+            );
             assert!(close(u, v), "{name}: {u} µm at 25 substeps vs {v} µm at 50");
         }
     }

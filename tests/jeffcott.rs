@@ -36,6 +36,7 @@ fn linear_case_matches_the_closed_form_steady_state() {
         for (got, want, axis) in [(p[0], xx, "x"), (p[1], xy, "y")] {
             let amp_err = got.norm() / want.norm() - 1.0;
             let phase_err = (got / want).arg();
+            println!("{speed_rpm} rpm {axis}: |X| {:.6} µm, amplitude error {amp_err:.2e}, phase error {phase_err:.2e} rad", want.norm() * 1e6);
             assert!(
                 amp_err.abs() < 1e-3,
                 "{speed_rpm} rpm {axis}: amplitude {} vs {} µm",

@@ -82,6 +82,7 @@ fn undamped_energy_is_conserved_to_round_off() {
         },
     )
     .unwrap();
+    println!("worst relative energy error over 200,000 steps: {worst:e}");
     // Round-off accumulates at about one ulp per step: 2e5 steps × 2.2e-16 ≈ 4e-11.
     assert!(worst < 1e-10, "relative energy drift {worst:e}");
     assert_eq!(stats.steps, 200_000);
@@ -100,6 +101,7 @@ fn error_is_second_order_in_the_time_step() {
             (q[0] - exact[0]).hypot(q[1] - exact[1])
         })
         .collect();
+    println!("errors at Δt, Δt/2, Δt/4: {errors:?}");
     for w in errors.windows(2) {
         let ratio = w[0] / w[1];
         assert!(

@@ -55,6 +55,45 @@ pub fn maxwell_stress_pull(
     ]
 }
 
+/// The pull by quadrature of the Maxwell stress with the permeance series cut after Λ3 (the
+/// `guo4` form of MODEL.md §4): Λ = Λ0 + Σ_{n=1..3} Λn cos n(α - γ), Λ0 = μ0/(δ0 s),
+/// Λn = 2μ0 ρⁿ/(δ0 s), s = √(1-ε²), ρ = (1 - s)/ε.
+#[allow(clippy::too_many_arguments)]
+pub fn truncated_permeance_pull(
+    rotor_radius: f64,
+    core_length: f64,
+    air_gap: f64,
+    mmf: f64,
+    pole_pairs: u32,
+    omega_t: f64,
+    q: [f64; 2],
+    points: usize,
+) -> [f64; 2] {
+    let eps = q[0].hypot(q[1]) / air_gap;
+    let gamma = q[1].atan2(q[0]);
+    let s = (1.0 - eps * eps).sqrt();
+    let rho = (1.0 - s) / eps;
+    let lambda0 = VACUUM_PERMEABILITY / (air_gap * s);
+    let h = 2.0 * PI / points as f64;
+    let (mut fx, mut fy) = (0.0, 0.0);
+    for i in 0..points {
+        let alpha = i as f64 * h;
+        let permeance = lambda0
+            * (1.0
+                + (1..=3)
+                    .map(|n| 2.0 * rho.powi(n) * (n as f64 * (alpha - gamma)).cos())
+                    .sum::<f64>());
+        let b = permeance * mmf * (omega_t - pole_pairs as f64 * alpha).cos();
+        let stress = b * b / (2.0 * VACUUM_PERMEABILITY);
+        fx += stress * alpha.cos();
+        fy += stress * alpha.sin();
+    }
+    [
+        rotor_radius * core_length * fx * h,
+        rotor_radius * core_length * fy * h,
+    ]
+}
+
 /// MODEL.md §2.1 worked example: P_w = 20 W, P_fe = 15 W, R_w = 1.2, R_fe = 0.9, R_ic = 0.3 K/W
 /// gives θ_w = 18.75 K and θ_fe = 17.44 K.
 pub const NETWORK_EXAMPLE: ([f64; 5], [f64; 2]) = ([20.0, 15.0, 1.2, 0.9, 0.3], [18.75, 17.44]);

@@ -147,14 +147,16 @@ impl RotorSystem {
             );
             state = match settled {
                 Ok(s) => s,
-                Err(SolverError::Rub { state: at, .. }) => return Err(fail(format!(
+                Err(SolverError::Rub { state: at, .. }) => {
+                    return Err(fail(format!(
                     "the rotor settles against the stator (x = {:.2} µm, y = {:.2} µm passes {} \
                          of the {:.2} µm air gap): the bearings cannot hold the rotor there",
                     at.x_um,
                     at.y_um,
                     self.max_eccentricity_ratio,
                     self.air_gap * 1e6
-                ))),
+                )))
+                }
                 Err(e) => return Err(fail(format!("the relaxation toward it failed: {e}"))),
             };
             iterations += 250;

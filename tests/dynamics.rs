@@ -77,3 +77,58 @@ fn the_default_static_equilibrium_and_record_contract() {
     let imbalance = mean(&r.record.bearing_y) - mean(&r.record.ump_y) + 5.0 * 9.81;
     assert!(imbalance.abs() < 0.05, "mean force imbalance {imbalance} N");
 }
+
+/// Off the default point (larger clearances, more bearings, a stiffer contact) the static
+/// equilibrium must still be found; its residual is checked with an independent force sum: the
+/// Hertz ball loads summed directly and the pull by time-averaged Maxwell-stress quadrature.
+#[test]
+fn static_equilibrium_balances_forces_away_from_the_default() {
+    use motordyn::reference::maxwell_stress_pull;
+    use motordyn::Model;
+    for sets in [
+        &["bearing.radial_clearance_um=25"][..],
+        &[
+            "bearing.radial_clearance_um=40",
+            "operating.case=\"nbb-only\"",
+        ],
+        &["bearing.count=8"],
+        &["bearing.contact_stiffness_n_per_m1_5=5e10"],
+        &["bearing.radial_clearance_um=-20"],
+    ] {
+        let mut b = ConfigBuilder::new();
+        for s in sets {
+            b = b.with_set(s).unwrap();
+        }
+        let c = b.build().unwrap();
+        let m = Model::prepare(&c).unwrap();
+        let q = m.equilibrium.position;
+        assert!(m.equilibrium.stable, "{sets:?}");
+        let k_n = m.geometry.contact_stiffness;
+        let gamma0 = c.bearing.radial_clearance_um * 1e-6 / 2.0;
+        let mut f = [0.0, 0.0];
+        for j in 0..c.bearing.balls {
+            let theta = 2.0 * std::f64::consts::PI * j as f64 / c.bearing.balls as f64;
+            let delta = q[0] * theta.cos() + q[1] * theta.sin() - gamma0;
+            if delta > 0.0 {
+                let load = c.bearing.count as f64 * k_n * delta.powf(1.5);
+                f[0] += load * theta.cos();
+                f[1] += load * theta.sin();
+            }
+        }
+        if m.system.ump.is_some() {
+            let mmf = 0.55 * 0.35e-3 / motordyn::magnetic::VACUUM_PERMEABILITY;
+            let n = 16;
+            for k in 0..n {
+                let wt = std::f64::consts::PI * k as f64 / n as f64;
+                let u = maxwell_stress_pull(35.65e-3, 80e-3, 0.35e-3, mmf, 1, wt, q, 2048);
+                f[0] -= u[0] / n as f64;
+                f[1] -= u[1] / n as f64;
+            }
+        }
+        f[1] += 5.0 * 9.81;
+        assert!(
+            f[0].hypot(f[1]) < 1e-6,
+            "{sets:?}: residual {f:?} N at {q:?}"
+        );
+    }
+}

@@ -46,7 +46,8 @@ fn bearing_heat_balance_closes_at_the_fixed_point() {
 
 #[test]
 fn computed_temperatures_match_the_spec_figures() {
-    // MODEL.md §2.3: 21.48 K and 6.11 W at 2695 rpm; 0.9 W and about 6 K at 597 rpm.
+    // MODEL.md §2.3: 21.48 K and 6.11 W at 2695 rpm, 0.9 W and about 6 K at 597 rpm. An
+    // independent Python solve (scipy brentq, same formulas) gave 5.9286 K and 0.9142 W there.
     let hot = computed(2695.0).thermal.bearing_heat.unwrap();
     assert!(
         (hot.temperature_rise_k - 21.48).abs() < 0.05,

@@ -4,7 +4,7 @@
 
 use motordyn::config::UmpModelKind;
 use motordyn::magnetic::MagneticPull;
-use motordyn::reference::maxwell_stress_pull;
+use motordyn::reference::{maxwell_stress_pull, truncated_permeance_pull};
 
 const R: f64 = 35.65e-3;
 const L: f64 = 80e-3;
@@ -84,6 +84,47 @@ fn guo4_truncation_error_grows_with_eccentricity() {
     };
     assert!(diff(0.3) < 1e-4, "ε = 0.3: {}", diff(0.3));
     assert!(diff(0.56) > 1e-4, "ε = 0.56: {}", diff(0.56));
+}
+
+#[test]
+fn guo4_equals_quadrature_of_the_truncated_permeance() {
+    // Every term (c₁, c₃, c₅ and the pulsation) against an independent quadrature.
+    let mmf = MagneticPull::mmf_for_flux(0.55, GAP);
+    for p in [1, 2, 3] {
+        let guo = pull(UmpModelKind::Guo4, p);
+        for eps in [0.05, 0.3, 0.56, 0.8] {
+            for (gamma, t) in [(0.4, 0.0), (-2.0, 0.007), (1.3, 0.031)] {
+                let q = [eps * GAP * f64::cos(gamma), eps * GAP * f64::sin(gamma)];
+                let closed = guo.force_and_stiffness(q, guo.pulsation(t)).0;
+                let quad = truncated_permeance_pull(R, L, GAP, mmf, p, OMEGA * t, q, 4096);
+                assert!(
+                    rel(closed, quad) < 1e-10,
+                    "p={p} ε={eps}: {closed:?} vs {quad:?}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn constant_mmf_gives_k_m_inversely_proportional_to_the_gap_cubed() {
+    // K_B = π R L μ0 F_j²/(4 δ0²) with F_j held: k_m = 2 K_B/δ0 ∝ 1/δ0³ (§4).
+    let f = 153.2;
+    let a = MagneticPull::new(UmpModelKind::Exact, 1, R, L, GAP, f, OMEGA);
+    let b = MagneticPull::new(UmpModelKind::Exact, 1, R, L, 0.8 * GAP, f, OMEGA);
+    assert!((b.stiffness() / a.stiffness() - 0.8f64.powi(-3)).abs() < 1e-12);
+    // With the flux held instead (F_j = B0 δ0/μ0), k_m ∝ 1/δ0.
+    let c = pull(UmpModelKind::Exact, 1);
+    let d = MagneticPull::new(
+        UmpModelKind::Exact,
+        1,
+        R,
+        L,
+        0.8 * GAP,
+        MagneticPull::mmf_for_flux(0.55, 0.8 * GAP),
+        OMEGA,
+    );
+    assert!((d.stiffness() / c.stiffness() - 1.0 / 0.8).abs() < 1e-12);
 }
 
 #[test]

@@ -177,7 +177,8 @@ impl RotorSystem {
                 (r[1] * j[0][0] - r[0] * j[1][0]) / det,
             ];
             let trial = [q[0] - dq[0], q[1] - dq[1]];
-            if !(norm(self.static_residual(trial, &ctx).0) < norm(r)) {
+            let improved = norm(self.static_residual(trial, &ctx).0) < norm(r); // false on NaN too
+            if !improved {
                 break;
             }
             q = trial;

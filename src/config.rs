@@ -595,10 +595,19 @@ impl ConfigBuilder {
     }
 
     /// `--temperature-c T`: prescribe T for both the bearing balls and the rotor core.
-    pub fn with_temperature(mut self, t_c: f64) -> Self {
+    pub fn with_temperature(self, t_c: f64) -> Self {
+        self.with_prescribed(Some(t_c), Some(t_c))
+    }
+
+    /// Prescribe the ball and/or the core temperature (°C), leaving the other as configured.
+    pub fn with_prescribed(mut self, bearing_c: Option<f64>, core_c: Option<f64>) -> Self {
         self.set("thermal", "mode", Value::String("prescribed".into()));
-        self.set("thermal", "bearing_temperature_c", Value::Float(t_c));
-        self.set("thermal", "core_temperature_c", Value::Float(t_c));
+        if let Some(t) = bearing_c {
+            self.set("thermal", "bearing_temperature_c", Value::Float(t));
+        }
+        if let Some(t) = core_c {
+            self.set("thermal", "core_temperature_c", Value::Float(t));
+        }
         self
     }
 

@@ -18,9 +18,12 @@ pub mod operating;
 pub mod output;
 pub mod plots;
 pub mod reference;
+pub mod report;
 pub mod rotor;
 pub mod run;
+pub mod study;
 pub mod summary;
+pub mod sweep;
 pub mod thermal;
 
 pub use config::{Case, Config, ConfigBuilder};

@@ -9,6 +9,10 @@ use serde::Serialize;
 
 use motordyn::bearing::{static_deflection, BearingGeometry};
 use motordyn::config::{OperatingOverride, Window, DEFAULT_TOML};
+use motordyn::sweep::{
+    inclusive_range, run_sweep, speed_points, temperature_points, Heated, SpeedList, SweepOptions,
+    SweepOutcome,
+};
 use motordyn::{Case, Config, ConfigBuilder, RunResult};
 
 #[derive(Parser)]
@@ -34,6 +38,133 @@ enum Command {
     Init,
     /// The bearing calculator: Hertz constant, kinematic ratios, static deflection under a load.
     Bearing(BearingArgs),
+    /// Run many operating points in parallel: speed or temperature sweeps, and merging shards.
+    #[command(subcommand)]
+    Sweep(SweepCommand),
+    /// The whole study: speed and temperature sweeps of the three cases, figures, tables, index.html.
+    Study(StudyArgs),
+}
+
+#[derive(Subcommand)]
+enum SweepCommand {
+    /// Sweep the speed (default: the study's eight speeds, 597-2695 rpm, with their supply frequencies).
+    Speed(SpeedArgs),
+    /// Sweep the prescribed temperature (default 30-50 °C in 2 K steps at 1196 rpm).
+    Temperature(TemperatureArgs),
+    /// Join the outputs of shards (--shard I/N) or partial runs of one sweep.
+    Merge(MergeArgs),
+}
+
+#[derive(Args)]
+struct SweepArgs {
+    #[command(flatten)]
+    config: ConfigArgs,
+    /// Cases to run, comma-separated: coupled, ump-only, nbb-only, linear.
+    #[arg(
+        long = "cases",
+        visible_alias = "case",
+        value_delimiter = ',',
+        default_value = "ump-only,nbb-only,coupled"
+    )]
+    cases: Vec<Case>,
+    /// Worker threads (0: one per core). Results do not depend on it.
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// Continue a killed sweep in the same --out folder, skipping finished points.
+    #[arg(long)]
+    resume: bool,
+    /// Run only every N-th point, starting at I (0-based), for cluster array jobs; join with `sweep merge`.
+    #[arg(long, value_name = "I/N", value_parser = parse_shard)]
+    shard: Option<(usize, usize)>,
+    /// Also write each point's whole record as records/NNNNN-case.csv.
+    #[arg(long)]
+    keep_records: bool,
+}
+
+#[derive(Args)]
+struct SpeedArgs {
+    #[command(flatten)]
+    sweep: SweepArgs,
+    /// Speeds in rpm, comma-separated (a speed of the study's table also takes its supply frequency).
+    #[arg(
+        long = "speeds-rpm",
+        value_delimiter = ',',
+        conflicts_with = "supply_hz"
+    )]
+    speeds_rpm: Option<Vec<f64>>,
+    /// Supply frequencies FROM:TO:STEP in Hz (the speed follows from the slip).
+    #[arg(long = "supply-hz", value_name = "FROM:TO:STEP")]
+    supply_hz: Option<String>,
+    /// Output folder.
+    #[arg(long, default_value = "sweep-speed")]
+    out: PathBuf,
+}
+
+#[derive(Args)]
+struct TemperatureArgs {
+    #[command(flatten)]
+    sweep: SweepArgs,
+    #[arg(long = "from-c", default_value_t = 30.0, allow_negative_numbers = true)]
+    from_c: f64,
+    #[arg(long = "to-c", default_value_t = 50.0, allow_negative_numbers = true)]
+    to_c: f64,
+    #[arg(long = "step-c", default_value_t = 2.0)]
+    step_c: f64,
+    /// Which temperature to prescribe: both (balls and core), bearing (balls) or core.
+    #[arg(long, default_value = "both", value_parser = parse_heated)]
+    which: Heated,
+    /// Speeds in rpm, comma-separated.
+    #[arg(long = "speed-rpm", value_delimiter = ',', default_value = "1196")]
+    speed_rpm: Vec<f64>,
+    /// Output folder.
+    #[arg(long, default_value = "sweep-temperature")]
+    out: PathBuf,
+}
+
+#[derive(Args)]
+struct MergeArgs {
+    /// Sweep folders to join.
+    #[arg(required = true)]
+    dirs: Vec<PathBuf>,
+    /// Output folder.
+    #[arg(long, required = true)]
+    out: PathBuf,
+}
+
+#[derive(Args)]
+struct StudyArgs {
+    #[command(flatten)]
+    config: ConfigArgs,
+    /// Output folder.
+    #[arg(long, default_value = "study")]
+    out: PathBuf,
+    /// Worker threads (0: one per core).
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// Continue a killed study in the same --out folder.
+    #[arg(long)]
+    resume: bool,
+}
+
+fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+    let (i, n) = s.split_once('/').ok_or("expected I/N, e.g. 0/4")?;
+    let (i, n): (usize, usize) = (
+        i.trim().parse().map_err(|_| "I must be a whole number")?,
+        n.trim().parse().map_err(|_| "N must be a whole number")?,
+    );
+    if n == 0 || i >= n {
+        return Err(format!("--shard {i}/{n}: need 0 ≤ I < N"));
+    }
+    Ok((i, n))
+}
+
+fn parse_heated(s: &str) -> Result<Heated, String> {
+    match s {
+        "both" => Ok(Heated::Both),
+        "bearing" => Ok(Heated::Bearing),
+        "core" => Ok(Heated::Core),
+        _ => Err(format!("unknown `{s}`; allowed: both | bearing | core")),
+    }
 }
 
 #[derive(Args)]
@@ -122,9 +253,19 @@ fn main() -> ExitCode {
             Ok(())
         }
         Command::Bearing(args) => bearing(args),
+        Command::Sweep(SweepCommand::Speed(args)) => sweep_speed(args),
+        Command::Sweep(SweepCommand::Temperature(args)) => sweep_temperature(args),
+        Command::Sweep(SweepCommand::Merge(args)) => motordyn::sweep::merge(&args.dirs, &args.out)
+            .map_err(Into::into)
+            .and_then(|o| report(&o, &args.out)),
+        Command::Study(args) => study(args),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.downcast_ref::<PointsFailed>().is_some() => {
+            eprintln!("{e}");
+            ExitCode::from(3)
+        }
         Err(e) => {
             eprintln!("error: {e:#}");
             ExitCode::from(2)
@@ -315,6 +456,108 @@ fn bearing(args: BearingArgs) -> anyhow::Result<()> {
             "  stiffness dF/dδ         {:.4e} N/m",
             report.stiffness_n_per_m
         );
+    }
+    Ok(())
+}
+
+/// Some sweep points failed: exit status 3 (the others were written).
+#[derive(Debug)]
+struct PointsFailed(usize, usize);
+
+impl std::fmt::Display for PointsFailed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} of {} points failed; their errors are in the `error` column of sweep.csv",
+            self.0, self.1
+        )
+    }
+}
+
+impl std::error::Error for PointsFailed {}
+
+fn report(outcome: &SweepOutcome, out: &std::path::Path) -> anyhow::Result<()> {
+    eprintln!(
+        "{} points ({} resumed) in {:.2} s → {}",
+        outcome.records.len(),
+        outcome.resumed,
+        outcome.wall_s,
+        out.join("sweep.csv").display()
+    );
+    if outcome.failed > 0 {
+        return Err(PointsFailed(outcome.failed, outcome.records.len()).into());
+    }
+    Ok(())
+}
+
+fn sweep_options(args: &SweepArgs) -> SweepOptions {
+    SweepOptions {
+        threads: args.threads,
+        resume: args.resume,
+        shard: args.shard,
+        keep_records: args.keep_records,
+        plot_data: false,
+        progress: true,
+    }
+}
+
+fn sweep_speed(args: SpeedArgs) -> anyhow::Result<()> {
+    let speeds = match (&args.speeds_rpm, &args.supply_hz) {
+        (Some(n), _) => SpeedList::from_rpm(n),
+        (None, Some(spec)) => {
+            let parts: Vec<f64> = spec
+                .split(':')
+                .map(|p| p.trim().parse::<f64>())
+                .collect::<Result<_, _>>()
+                .map_err(|_| anyhow::anyhow!("--supply-hz {spec}: expected FROM:TO:STEP in Hz"))?;
+            let [from, to, step] = parts[..] else {
+                anyhow::bail!("--supply-hz {spec}: expected FROM:TO:STEP in Hz")
+            };
+            SpeedList::from_supply(
+                &inclusive_range(from, to, step)
+                    .map_err(|e| anyhow::anyhow!("--supply-hz: {e}"))?,
+            )
+        }
+        (None, None) => SpeedList::study_table(),
+    };
+    let points = speed_points(&speeds, &args.sweep.cases);
+    let base = args.sweep.config.builder()?;
+    let outcome = run_sweep(&base, &points, &args.out, &sweep_options(&args.sweep))?;
+    report(&outcome, &args.out)
+}
+
+fn sweep_temperature(args: TemperatureArgs) -> anyhow::Result<()> {
+    let temperatures = inclusive_range(args.from_c, args.to_c, args.step_c)
+        .map_err(|e| anyhow::anyhow!("--from-c/--to-c/--step-c: {e}"))?;
+    let points = temperature_points(
+        &temperatures,
+        args.which,
+        &SpeedList::from_rpm(&args.speed_rpm),
+        &args.sweep.cases,
+    );
+    let base = args.sweep.config.builder()?;
+    let outcome = run_sweep(&base, &points, &args.out, &sweep_options(&args.sweep))?;
+    report(&outcome, &args.out)
+}
+
+fn study(args: StudyArgs) -> anyhow::Result<()> {
+    let base = args.config.builder()?;
+    let options = SweepOptions {
+        threads: args.threads,
+        resume: args.resume,
+        plot_data: true,
+        ..SweepOptions::default()
+    };
+    let study = motordyn::study::run_study(&base, &args.out, &options)?;
+    eprintln!(
+        "study: {} points in {:.2} s ({} failed) → {}",
+        study.points,
+        study.wall_s,
+        study.failed,
+        args.out.join("index.html").display()
+    );
+    if study.failed > 0 {
+        return Err(PointsFailed(study.failed, study.points).into());
     }
     Ok(())
 }

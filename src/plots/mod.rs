@@ -7,16 +7,19 @@ use plotters::prelude::*;
 use crate::analysis::FitStatus;
 use crate::run::RunResult;
 
-type PlotResult = Result<String, Box<dyn std::error::Error>>;
+pub mod study;
+
+pub type PlotResult = Result<String, Box<dyn std::error::Error>>;
+type DrawResult = Result<(), Box<dyn std::error::Error>>;
 
 const SIZE: (u32, u32) = (900, 600);
 
-fn padded(lo: f64, hi: f64) -> (f64, f64) {
+pub(crate) fn padded(lo: f64, hi: f64) -> (f64, f64) {
     let span = (hi - lo).abs().max(1e-9);
     (lo - 0.05 * span, hi + 0.05 * span)
 }
 
-fn min_max(v: impl Iterator<Item = f64>) -> (f64, f64) {
+pub(crate) fn min_max(v: impl Iterator<Item = f64>) -> (f64, f64) {
     v.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
         (lo.min(x), hi.max(x))
     })
@@ -30,12 +33,18 @@ fn title(result: &RunResult, what: &str) -> String {
     )
 }
 
-fn render(
-    draw: impl FnOnce(&DrawingArea<SVGBackend, Shift>) -> Result<(), Box<dyn std::error::Error>>,
+fn render(draw: impl FnOnce(&DrawingArea<SVGBackend, Shift>) -> DrawResult) -> PlotResult {
+    render_sized(SIZE, draw)
+}
+
+/// Draw into an SVG string of the given size.
+pub(crate) fn render_sized(
+    size: (u32, u32),
+    draw: impl FnOnce(&DrawingArea<SVGBackend, Shift>) -> DrawResult,
 ) -> PlotResult {
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
         root.fill(&WHITE)?;
         draw(&root)?;
         root.present()?;

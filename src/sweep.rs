@@ -1,0 +1,621 @@
+//! Sweeps: many operating points, run in parallel (rayon) and persisted point by point, so that
+//! a killed sweep resumes where it stopped, `--shard I/N` splits one sweep over N jobs, and
+//! `merge` joins their outputs. Each point is configured through the same [`ConfigBuilder`]
+//! calls as `motordyn run` with the same flags, so its numbers are bit-identical to that run.
+
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use serde_json::{Map, Value};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::Instant;
+
+use crate::config::{Case, ConfigBuilder, OperatingOverride};
+use crate::error::Error;
+use crate::output::{response_csv, write_atomic};
+use crate::run::RunResult;
+
+/// The study's speed table (MODEL.md §1): supply Hz → rpm.
+pub const SPEED_TABLE: [(f64, f64); 8] = [
+    (10.0, 597.0),
+    (15.0, 897.0),
+    (20.0, 1196.0),
+    (25.0, 1497.0),
+    (30.0, 1795.0),
+    (35.0, 2096.0),
+    (40.0, 2394.0),
+    (45.0, 2695.0),
+];
+
+/// The table's supply frequency for a table speed, so the point carries the measured slip.
+pub fn table_supply_hz(speed_rpm: f64) -> Option<f64> {
+    SPEED_TABLE
+        .iter()
+        .find(|(_, n)| (*n - speed_rpm).abs() < 1e-9)
+        .map(|(f, _)| *f)
+}
+
+/// One operating point of a sweep: the overrides applied over the base configuration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepPoint {
+    pub index: usize,
+    /// Which part of a study or which sweep: "speed" or "temperature".
+    pub part: String,
+    pub case: Case,
+    pub speed_rpm: Option<f64>,
+    pub supply_hz: Option<f64>,
+    pub bearing_temperature_c: Option<f64>,
+    pub core_temperature_c: Option<f64>,
+}
+
+impl SweepPoint {
+    /// The base configuration with this point's overrides, as `motordyn run` applies them.
+    pub fn builder(&self, base: &ConfigBuilder) -> ConfigBuilder {
+        let mut b = base.clone();
+        if self.speed_rpm.is_some() || self.supply_hz.is_some() {
+            b = b.with_operating(&OperatingOverride {
+                speed_rpm: self.speed_rpm,
+                supply_frequency_hz: self.supply_hz,
+                slip: None,
+            });
+        }
+        if self.bearing_temperature_c.is_some() || self.core_temperature_c.is_some() {
+            b = b.with_prescribed(self.bearing_temperature_c, self.core_temperature_c);
+        }
+        b.with_case(self.case)
+    }
+
+    /// A short human label.
+    pub fn label(&self) -> String {
+        let mut parts = vec![self.case.name().to_string()];
+        if let Some(n) = self.speed_rpm {
+            parts.push(format!("{n} rpm"));
+        } else if let Some(f) = self.supply_hz {
+            parts.push(format!("{f} Hz"));
+        }
+        match (self.bearing_temperature_c, self.core_temperature_c) {
+            (Some(b), Some(c)) if b == c => parts.push(format!("{b} °C")),
+            (Some(b), _) => parts.push(format!("balls {b} °C")),
+            (None, Some(c)) => parts.push(format!("core {c} °C")),
+            _ => {}
+        }
+        parts.join(", ")
+    }
+}
+
+/// Points of a speed sweep: every speed for every case. A speed of the study's table also passes
+/// the table's supply frequency (the measured slip).
+pub fn speed_points(speeds: &SpeedList, cases: &[Case]) -> Vec<SweepPoint> {
+    let mut points = Vec::new();
+    for &case in cases {
+        for &(speed_rpm, supply_hz) in &speeds.0 {
+            points.push(SweepPoint {
+                index: points.len(),
+                part: "speed".into(),
+                case,
+                speed_rpm,
+                supply_hz,
+                bearing_temperature_c: None,
+                core_temperature_c: None,
+            });
+        }
+    }
+    points
+}
+
+/// Speeds as (speed, supply) pairs; either may be absent (the slip rule of §1 fills it in).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpeedList(pub Vec<(Option<f64>, Option<f64>)>);
+
+impl SpeedList {
+    /// The study's eight speeds with their supply frequencies.
+    pub fn study_table() -> Self {
+        SpeedList(
+            SPEED_TABLE
+                .iter()
+                .map(|&(f, n)| (Some(n), Some(f)))
+                .collect(),
+        )
+    }
+    pub fn from_rpm(speeds: &[f64]) -> Self {
+        SpeedList(
+            speeds
+                .iter()
+                .map(|&n| (Some(n), table_supply_hz(n)))
+                .collect(),
+        )
+    }
+    pub fn from_supply(supply_hz: &[f64]) -> Self {
+        SpeedList(supply_hz.iter().map(|&f| (None, Some(f))).collect())
+    }
+}
+
+/// Which temperatures a temperature sweep prescribes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Heated {
+    Both,
+    Bearing,
+    Core,
+}
+
+/// Points of a temperature sweep: every temperature at every speed for every case.
+pub fn temperature_points(
+    temperatures_c: &[f64],
+    which: Heated,
+    speeds: &SpeedList,
+    cases: &[Case],
+) -> Vec<SweepPoint> {
+    let mut points = Vec::new();
+    for &case in cases {
+        for &(speed_rpm, supply_hz) in &speeds.0 {
+            for &t in temperatures_c {
+                points.push(SweepPoint {
+                    index: points.len(),
+                    part: "temperature".into(),
+                    case,
+                    speed_rpm,
+                    supply_hz,
+                    bearing_temperature_c: (which != Heated::Core).then_some(t),
+                    core_temperature_c: (which != Heated::Bearing).then_some(t),
+                });
+            }
+        }
+    }
+    points
+}
+
+/// `from..=to` in steps of `step` (inclusive of `to` within round-off).
+pub fn inclusive_range(from: f64, to: f64, step: f64) -> Result<Vec<f64>, String> {
+    if !(step > 0.0 && step.is_finite() && from.is_finite() && to.is_finite() && to >= from) {
+        return Err(format!(
+            "range {from}:{to}:{step} needs finite from ≤ to and a positive step"
+        ));
+    }
+    let n = ((to - from) / step + 1e-9).floor() as usize;
+    if n > 100_000 {
+        return Err(format!(
+            "range {from}:{to}:{step} has {n} points; at most 100,000"
+        ));
+    }
+    Ok((0..=n).map(|i| from + i as f64 * step).collect())
+}
+
+/// Plot data a study keeps per point instead of the whole record.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlotData {
+    /// The first second of the record.
+    pub time_s: Vec<f64>,
+    pub y_um: Vec<f64>,
+    /// The last 2,048 samples.
+    pub orbit_x_um: Vec<f64>,
+    pub orbit_y_um: Vec<f64>,
+    /// The y amplitude spectrum to 5 f_s.
+    pub spectrum_hz: Vec<f64>,
+    pub spectrum_y_um: Vec<f64>,
+    /// Fitted named lines (name, Hz) for markers.
+    pub lines: Vec<(String, f64)>,
+}
+
+impl PlotData {
+    pub fn of(result: &RunResult) -> Self {
+        let r = &result.record;
+        let t0 = r.t[0];
+        let n = r.t.iter().take_while(|&&t| t - t0 <= 1.0).count();
+        let start = r.x.len().saturating_sub(2048);
+        let um = |v: &[f64]| v.iter().map(|x| x * 1e6).collect::<Vec<_>>();
+        PlotData {
+            time_s: r.t[..n].to_vec(),
+            y_um: um(&r.y[..n]),
+            orbit_x_um: um(&r.x[start..]),
+            orbit_y_um: um(&r.y[start..]),
+            spectrum_hz: result.spectrum.frequency_hz.clone(),
+            spectrum_y_um: um(&result.spectrum.amplitudes[1]),
+            lines: result
+                .fit
+                .components
+                .iter()
+                .filter(|c| c.status == crate::analysis::FitStatus::Fitted)
+                .map(|c| (c.name.to_string(), c.hz))
+                .collect(),
+        }
+    }
+}
+
+/// What one point gave: its flattened summary row, or the error that stopped it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PointRecord {
+    pub point: SweepPoint,
+    pub row: Option<Map<String, Value>>,
+    pub error: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plot: Option<PlotData>,
+}
+
+impl PointRecord {
+    /// The row as written to sweep.csv: the point, the summary's scalars, and the error.
+    pub fn table_row(&self) -> Map<String, Value> {
+        let p = &self.point;
+        let mut row = Map::new();
+        row.insert("index".into(), p.index.into());
+        row.insert("part".into(), p.part.clone().into());
+        match &self.row {
+            Some(summary) => row.extend(summary.clone()),
+            None => {
+                row.insert("case".into(), p.case.name().into());
+                row.insert("speed_rpm".into(), p.speed_rpm.into());
+                row.insert("supply_hz".into(), p.supply_hz.into());
+                row.insert(
+                    "bearing_temperature_c".into(),
+                    p.bearing_temperature_c.into(),
+                );
+                row.insert("core_temperature_c".into(), p.core_temperature_c.into());
+            }
+        }
+        row.insert(
+            "error".into(),
+            self.error.clone().unwrap_or_default().into(),
+        );
+        row
+    }
+
+    /// A numeric column of the row (`None` for a failed point or a missing value).
+    pub fn value(&self, column: &str) -> Option<f64> {
+        self.row.as_ref()?.get(column)?.as_f64()
+    }
+}
+
+/// The run summary flattened to one level, units in the names: groups drop their prefix except
+/// `ump_`, `static_` and `fit_`; components become `<name>_x_um` and `<name>_y_um`.
+pub fn flatten_summary(result: &RunResult) -> Map<String, Value> {
+    let Value::Object(groups) = serde_json::to_value(&result.summary).expect("summary serialises")
+    else {
+        unreachable!("the summary is a JSON object")
+    };
+    let mut row = Map::new();
+    for (group, value) in groups {
+        match value {
+            Value::Object(fields) if group == "components" => {
+                for (name, c) in fields {
+                    for axis in ["y_um", "x_um"] {
+                        row.insert(
+                            format!("{name}_{axis}"),
+                            c.get(axis).cloned().unwrap_or(Value::Null),
+                        );
+                    }
+                }
+            }
+            Value::Object(fields) => {
+                let prefix = match group.as_str() {
+                    "ump" | "static" | "fit" => format!("{group}_"),
+                    _ => String::new(),
+                };
+                for (k, v) in fields {
+                    row.insert(format!("{prefix}{k}"), v);
+                }
+            }
+            other => {
+                row.insert(group, other);
+            }
+        }
+    }
+    row
+}
+
+/// How to run a sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepOptions {
+    pub threads: usize,
+    pub resume: bool,
+    /// Run only the points with index % N == I.
+    pub shard: Option<(usize, usize)>,
+    /// Also write each point's whole record (records/NNNNN-case.csv).
+    pub keep_records: bool,
+    /// Keep [`PlotData`] per point (for the study's figures).
+    pub plot_data: bool,
+    pub progress: bool,
+}
+
+impl Default for SweepOptions {
+    fn default() -> Self {
+        SweepOptions {
+            threads: 0,
+            resume: false,
+            shard: None,
+            keep_records: false,
+            plot_data: false,
+            progress: true,
+        }
+    }
+}
+
+/// The sweep's definition, written beside its points so that `--resume` and `merge` can check
+/// that they continue the same sweep.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    pub points: Vec<SweepPoint>,
+    /// The base configuration, resolved, as TOML.
+    pub base_config: String,
+    pub shard: Option<(usize, usize)>,
+}
+
+/// The finished (part of a) sweep.
+#[derive(Debug, Clone)]
+pub struct SweepOutcome {
+    /// This shard's points, in index order.
+    pub records: Vec<PointRecord>,
+    /// Points found finished on disk and not run again.
+    pub resumed: usize,
+    pub failed: usize,
+    pub wall_s: f64,
+}
+
+fn io_error(path: &Path, e: impl std::fmt::Display) -> Error {
+    Error::Output {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
+}
+
+fn point_path(dir: &Path, index: usize) -> PathBuf {
+    dir.join("points").join(format!("{index:05}.json"))
+}
+
+fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T, Error> {
+    let text = std::fs::read_to_string(path).map_err(|e| io_error(path, e))?;
+    serde_json::from_str(&text).map_err(|e| io_error(path, e))
+}
+
+/// Run the points into `out`: `out/points/NNNNN.json` per finished point, then `sweep.csv` and
+/// `sweep.json` for this shard.
+pub fn run_sweep(
+    base: &ConfigBuilder,
+    points: &[SweepPoint],
+    out: &Path,
+    options: &SweepOptions,
+) -> Result<SweepOutcome, Error> {
+    let started = Instant::now();
+    let base_config = base.clone().build()?.to_toml_string();
+    let manifest = Manifest {
+        points: points.to_vec(),
+        base_config,
+        shard: options.shard,
+    };
+    let manifest_path = out.join("sweep-manifest.json");
+    let points_dir = out.join("points");
+    if options.resume && manifest_path.exists() {
+        let old: Manifest = read_json(&manifest_path)?;
+        if old != manifest {
+            return Err(Error::Output {
+                path: out.display().to_string(),
+                message: "--resume: this folder holds a different sweep (points, configuration or shard); \
+                          run without --resume to start over"
+                    .into(),
+            });
+        }
+    } else if points_dir.exists() {
+        std::fs::remove_dir_all(&points_dir).map_err(|e| io_error(&points_dir, e))?;
+    }
+    std::fs::create_dir_all(&points_dir).map_err(|e| io_error(&points_dir, e))?;
+    if options.keep_records {
+        std::fs::create_dir_all(out.join("records")).map_err(|e| io_error(out, e))?;
+    }
+    write_atomic(
+        &manifest_path,
+        &serde_json::to_vec_pretty(&manifest).expect("manifest serialises"),
+    )?;
+
+    let mine: Vec<&SweepPoint> = points
+        .iter()
+        .filter(|p| options.shard.is_none_or(|(i, n)| p.index % n == i))
+        .collect();
+    let mut done: Vec<PointRecord> = Vec::new();
+    let mut todo: Vec<&SweepPoint> = Vec::new();
+    for p in mine {
+        match read_json::<PointRecord>(&point_path(out, p.index)) {
+            Ok(r)
+                if options.resume
+                    && r.point == *p
+                    && (!options.plot_data || r.plot.is_some() || r.error.is_some()) =>
+            {
+                done.push(r)
+            }
+            _ => todo.push(p),
+        }
+    }
+    let resumed = done.len();
+    let bar = if options.progress && std::io::stderr().is_terminal() {
+        let bar = ProgressBar::new((todo.len() + resumed) as u64);
+        bar.set_style(
+            ProgressStyle::with_template("{bar:40} {pos}/{len} points, ETA {eta} — {msg}")
+                .expect("static template"),
+        );
+        bar.set_position(resumed as u64);
+        bar
+    } else {
+        ProgressBar::hidden()
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.threads)
+        .build()
+        .map_err(|e| Error::Physics(format!("cannot start {} threads: {e}", options.threads)))?;
+    let first_io_error: Mutex<Option<Error>> = Mutex::new(None);
+    let fresh: Vec<PointRecord> = pool.install(|| {
+        todo.par_iter()
+            .map(|p| {
+                bar.set_message(p.label());
+                let record = run_point(base, p, out, options);
+                if let Err(e) = write_atomic(
+                    &point_path(out, p.index),
+                    &serde_json::to_vec(&record).expect("record serialises"),
+                ) {
+                    first_io_error
+                        .lock()
+                        .expect("no panic holds the lock")
+                        .get_or_insert(e);
+                }
+                bar.inc(1);
+                record
+            })
+            .collect()
+    });
+    bar.finish_and_clear();
+    if let Some(e) = first_io_error
+        .into_inner()
+        .expect("no panic holds the lock")
+    {
+        return Err(e);
+    }
+    let mut records = done;
+    records.extend(fresh);
+    records.sort_by_key(|r| r.point.index);
+    write_tables(out, &records)?;
+    let failed = records.iter().filter(|r| r.error.is_some()).count();
+    Ok(SweepOutcome {
+        records,
+        resumed,
+        failed,
+        wall_s: started.elapsed().as_secs_f64(),
+    })
+}
+
+fn run_point(
+    base: &ConfigBuilder,
+    p: &SweepPoint,
+    out: &Path,
+    options: &SweepOptions,
+) -> PointRecord {
+    let outcome = p
+        .builder(base)
+        .build()
+        .map_err(Error::from)
+        .and_then(|c| crate::run(&c));
+    match outcome {
+        Ok(result) => {
+            let error = if options.keep_records {
+                let path = out
+                    .join("records")
+                    .join(format!("{:05}-{}.csv", p.index, p.case));
+                let bytes = response_csv(&result).map_err(|e| io_error(&path, e));
+                bytes
+                    .and_then(|b| write_atomic(&path, &b))
+                    .err()
+                    .map(|e| e.to_string())
+            } else {
+                None
+            };
+            PointRecord {
+                point: p.clone(),
+                row: Some(flatten_summary(&result)),
+                error,
+                plot: options.plot_data.then(|| PlotData::of(&result)),
+            }
+        }
+        Err(e) => PointRecord {
+            point: p.clone(),
+            row: None,
+            error: Some(e.to_string()),
+            plot: None,
+        },
+    }
+}
+
+/// `sweep.csv` and `sweep.json`: one row per point, columns in first-appearance order.
+pub fn write_tables(out: &Path, records: &[PointRecord]) -> Result<(), Error> {
+    let rows: Vec<Map<String, Value>> = records.iter().map(PointRecord::table_row).collect();
+    let mut columns: Vec<String> = Vec::new();
+    for row in rows
+        .iter()
+        .filter(|r| r.get("error").and_then(Value::as_str) == Some(""))
+        .chain(&rows)
+    {
+        for k in row.keys() {
+            if !columns.contains(k) {
+                columns.push(k.clone());
+            }
+        }
+    }
+    // The error column last.
+    columns.retain(|c| c != "error");
+    columns.push("error".into());
+    let path = out.join("sweep.csv");
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(&columns).map_err(|e| io_error(&path, e))?;
+    for row in &rows {
+        w.write_record(columns.iter().map(|c| match row.get(c) {
+            None | Some(Value::Null) => String::new(),
+            Some(Value::String(s)) => s.clone(),
+            Some(v) => v.to_string(),
+        }))
+        .map_err(|e| io_error(&path, e))?;
+    }
+    let bytes = w.into_inner().map_err(|e| io_error(&path, e.error()))?;
+    write_atomic(&path, &bytes)?;
+    write_atomic(
+        &out.join("sweep.json"),
+        &serde_json::to_vec_pretty(&rows).expect("rows serialise"),
+    )
+}
+
+/// Join the outputs of shards (or of any partial runs of one sweep) into `out`.
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
+    let started = Instant::now();
+    let mut manifest: Option<Manifest> = None;
+    let mut records: Vec<PointRecord> = Vec::new();
+    for dir in dirs {
+        let mut m: Manifest = read_json(&dir.join("sweep-manifest.json"))?;
+        m.shard = None;
+        match &manifest {
+            Some(first) if *first != m => {
+                return Err(Error::Output {
+                    path: dir.display().to_string(),
+                    message:
+                        "holds a different sweep (points or configuration) from the first folder"
+                            .into(),
+                })
+            }
+            _ => manifest = Some(m),
+        }
+        for p in &manifest.as_ref().expect("set above").points {
+            let path = point_path(dir, p.index);
+            if path.exists() && !records.iter().any(|r| r.point.index == p.index) {
+                records.push(read_json(&path)?);
+            }
+        }
+    }
+    let manifest = manifest.ok_or_else(|| Error::Output {
+        path: out.display().to_string(),
+        message: "no folders to merge".into(),
+    })?;
+    std::fs::create_dir_all(out.join("points")).map_err(|e| io_error(out, e))?;
+    for r in &records {
+        write_atomic(
+            &point_path(out, r.point.index),
+            &serde_json::to_vec(r).expect("record serialises"),
+        )?;
+    }
+    write_atomic(
+        &out.join("sweep-manifest.json"),
+        &serde_json::to_vec_pretty(&manifest).expect("manifest serialises"),
+    )?;
+    records.sort_by_key(|r| r.point.index);
+    let missing = manifest.points.len() - records.len();
+    if missing > 0 {
+        return Err(Error::Output {
+            path: out.display().to_string(),
+            message: format!(
+                "{missing} of {} points are in none of the folders",
+                manifest.points.len()
+            ),
+        });
+    }
+    write_tables(out, &records)?;
+    let failed = records.iter().filter(|r| r.error.is_some()).count();
+    Ok(SweepOutcome {
+        records,
+        resumed: 0,
+        failed,
+        wall_s: started.elapsed().as_secs_f64(),
+    })
+}

@@ -398,6 +398,15 @@ pub fn run_sweep(
         std::fs::remove_dir_all(&points_dir).map_err(|e| io_error(&points_dir, e))?;
     }
     std::fs::create_dir_all(&points_dir).map_err(|e| io_error(&points_dir, e))?;
+    // A killed run may leave the temporary file of a point it was writing.
+    for entry in std::fs::read_dir(&points_dir)
+        .map_err(|e| io_error(&points_dir, e))?
+        .flatten()
+    {
+        if entry.file_name().to_string_lossy().starts_with(".tmp") {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
     if options.keep_records {
         std::fs::create_dir_all(out.join("records")).map_err(|e| io_error(out, e))?;
     }

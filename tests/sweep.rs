@@ -1,0 +1,288 @@
+//! The sweep engine: points equal `motordyn run` at the same point bit for bit, do not depend on
+//! the thread count, survive a kill and resume, keep failing points, and shard and merge.
+
+use serde_json::Value;
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn motordyn(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_motordyn"))
+        .args(args)
+        .output()
+        .expect("binary runs")
+}
+
+fn rows(dir: &Path) -> Vec<serde_json::Map<String, Value>> {
+    let text = std::fs::read_to_string(dir.join("sweep.json")).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+/// Rows without the wall time, which is the one column that differs from run to run.
+fn numbers(dir: &Path) -> Vec<serde_json::Map<String, Value>> {
+    rows(dir)
+        .into_iter()
+        .map(|mut r| {
+            r.remove("wall_s");
+            r
+        })
+        .collect()
+}
+
+/// Assert two tables equal, naming the first differing cell.
+fn assert_same(
+    a: &[serde_json::Map<String, Value>],
+    b: &[serde_json::Map<String, Value>],
+    what: &str,
+) {
+    assert_eq!(a.len(), b.len(), "{what}: row counts differ");
+    for (i, (ra, rb)) in a.iter().zip(b).enumerate() {
+        for (k, va) in ra {
+            assert_eq!(Some(va), rb.get(k), "{what}: row {i}, column {k}");
+        }
+        assert_eq!(ra.len(), rb.len(), "{what}: row {i} has other columns");
+    }
+}
+
+const SHORT: [&str; 2] = ["--set", "solver.samples=2049"];
+
+#[test]
+fn a_point_equals_motordyn_run_and_threads_do_not_matter() {
+    let dir = tempfile::tempdir().unwrap();
+    let (one, two) = (dir.path().join("one"), dir.path().join("two"));
+    let mut args = vec![
+        "sweep",
+        "speed",
+        "--speeds-rpm",
+        "1196,2695",
+        "--cases",
+        "coupled,nbb-only",
+    ];
+    args.extend(SHORT);
+    let run = |out: &Path, threads: &str| {
+        let mut a = args.clone();
+        a.extend(["--threads", threads, "--out", out.to_str().unwrap()]);
+        let o = motordyn(&a);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    run(&one, "1");
+    run(&two, "2");
+    assert_same(&numbers(&one), &numbers(&two), "1 and 2 threads");
+    assert_eq!(rows(&one).len(), 4);
+    // The 2695 rpm coupled point against `motordyn run` with the same flags.
+    let o = motordyn(&[
+        "run",
+        "--speed-rpm",
+        "2695",
+        "--supply-hz",
+        "45",
+        "--case",
+        "coupled",
+        "--json",
+        SHORT[0],
+        SHORT[1],
+    ]);
+    assert!(o.status.success());
+    let summary: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let row = rows(&one)
+        .into_iter()
+        .find(|r| r["case"] == "coupled" && r["speed_rpm"] == 2695.0)
+        .unwrap();
+    for (column, value) in [
+        ("fr_y_um", &summary["components"]["fr"]["y_um"]),
+        ("fvc_x_um", &summary["components"]["fvc"]["x_um"]),
+        ("y_max_abs_um", &summary["response"]["y_max_abs_um"]),
+        ("bearing_y_max_n", &summary["forces"]["bearing_y_max_n"]),
+        ("static_x_um", &summary["static"]["x_um"]),
+        ("steps", &summary["solver"]["steps"]),
+        ("supply_hz", &summary["operating_point"]["supply_hz"]),
+    ] {
+        assert_eq!(&row[column], value, "{column}");
+    }
+}
+
+#[test]
+fn a_killed_sweep_resumes_to_the_same_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let (killed, whole) = (dir.path().join("killed"), dir.path().join("whole"));
+    let base = [
+        "sweep",
+        "speed",
+        "--cases",
+        "ump-only,nbb-only,coupled",
+        "--set",
+        "solver.samples=8192",
+    ];
+    let with_out = |out: &Path, extra: &[&str]| {
+        let mut a: Vec<String> = base.iter().map(|s| s.to_string()).collect();
+        a.extend(extra.iter().map(|s| s.to_string()));
+        a.extend(["--out".to_string(), out.to_str().unwrap().to_string()]);
+        a
+    };
+    let finished = |out: &Path| {
+        std::fs::read_dir(out.join("points")).map_or(0, |d| {
+            d.filter(|e| {
+                e.as_ref()
+                    .is_ok_and(|e| e.path().extension().is_some_and(|x| x == "json"))
+            })
+            .count()
+        })
+    };
+    // Kill twice: SIGINT, then SIGKILL, each after at least two more points are on disk.
+    for signal in ["-INT", "-KILL"] {
+        let before = finished(&killed);
+        let resume: &[&str] = if before > 0 {
+            &["--threads", "1", "--resume"]
+        } else {
+            &["--threads", "1"]
+        };
+        let mut child = Command::new(env!("CARGO_BIN_EXE_motordyn"))
+            .args(with_out(&killed, resume))
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        let started = Instant::now();
+        while finished(&killed) < before + 2 {
+            assert!(started.elapsed() < Duration::from_secs(60), "no progress");
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        Command::new("kill")
+            .args([signal, &child.id().to_string()])
+            .status()
+            .unwrap();
+        let status = child.wait().unwrap();
+        assert!(!status.success(), "the sweep finished before it was killed");
+    }
+    let partial = finished(&killed);
+    assert!(
+        partial >= 4 && partial < 24,
+        "{partial} points before the final resume"
+    );
+    let o = Command::new(env!("CARGO_BIN_EXE_motordyn"))
+        .args(with_out(&killed, &["--resume"]))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains(&format!("({} resumed)", partial)),
+        "finished points were run again: {err}"
+    );
+    let o = Command::new(env!("CARGO_BIN_EXE_motordyn"))
+        .args(with_out(&whole, &[]))
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    assert_same(
+        &numbers(&killed),
+        &numbers(&whole),
+        "killed and resumed against whole",
+    );
+    let strip = |p: &Path| {
+        let text = std::fs::read_to_string(p.join("sweep.csv")).unwrap();
+        let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+        let wall = header.iter().position(|c| *c == "wall_s").unwrap();
+        text.lines()
+            .map(|l| {
+                l.split(',')
+                    .enumerate()
+                    .filter(|(i, _)| *i != wall)
+                    .map(|(_, v)| v)
+                    .collect::<Vec<_>>()
+                    .join(",")
+            })
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(strip(&killed), strip(&whole), "sweep.csv differs");
+    let leftovers = std::fs::read_dir(killed.join("points")).unwrap().count();
+    assert_eq!(
+        leftovers, 24,
+        "temporary files of the killed runs are left in points/"
+    );
+}
+
+#[test]
+fn failing_points_are_kept_and_the_status_says_so() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s");
+    // At 2695 rpm a tight rub limit stops the coupled point; 597 rpm stays inside it.
+    let o = motordyn(&[
+        "sweep",
+        "speed",
+        "--speeds-rpm",
+        "597,2695",
+        "--cases",
+        "coupled",
+        "--set",
+        "motor.max_eccentricity_ratio=0.0235",
+        SHORT[0],
+        SHORT[1],
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let r = rows(&out);
+    assert_eq!(r.len(), 2);
+    assert_eq!(r[0]["error"], "");
+    assert!(
+        r[1]["error"].as_str().unwrap().contains("rub"),
+        "{:?}",
+        r[1]["error"]
+    );
+}
+
+#[test]
+fn shards_merge_into_the_whole_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = |n: &str| dir.path().join(n);
+    let common = [
+        "sweep",
+        "temperature",
+        "--from-c",
+        "30",
+        "--to-c",
+        "40",
+        "--step-c",
+        "5",
+        "--cases",
+        "coupled,ump-only",
+        SHORT[0],
+        SHORT[1],
+    ];
+    for (shard, out) in [("0/2", "a"), ("1/2", "b")] {
+        let mut a = common.to_vec();
+        let o_path = d(out);
+        a.extend(["--shard", shard, "--out", o_path.to_str().unwrap()]);
+        let o = motordyn(&a);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        assert_eq!(rows(&o_path).len(), 3);
+    }
+    let o = motordyn(&[
+        "sweep",
+        "merge",
+        d("a").to_str().unwrap(),
+        d("b").to_str().unwrap(),
+        "--out",
+        d("m").to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut a = common.to_vec();
+    let whole = d("w");
+    a.extend(["--out", whole.to_str().unwrap()]);
+    assert!(motordyn(&a).status.success());
+    assert_same(
+        &numbers(&d("m")),
+        &numbers(&whole),
+        "merged shards against whole",
+    );
+    let t: Vec<f64> = rows(&whole)
+        .iter()
+        .map(|r| r["core_temperature_c"].as_f64().unwrap())
+        .collect();
+    assert_eq!(t, [30.0, 35.0, 40.0, 30.0, 35.0, 40.0]);
+}

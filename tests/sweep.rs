@@ -155,7 +155,7 @@ fn a_killed_sweep_resumes_to_the_same_files() {
     }
     let partial = finished(&killed);
     assert!(
-        partial >= 4 && partial < 24,
+        (4..24).contains(&partial),
         "{partial} points before the final resume"
     );
     let o = Command::new(env!("CARGO_BIN_EXE_motordyn"))

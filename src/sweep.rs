@@ -450,8 +450,12 @@ pub fn run_sweep(
         .build()
         .map_err(|e| Error::Physics(format!("cannot start {} threads: {e}", options.threads)))?;
     let first_io_error: Mutex<Option<Error>> = Mutex::new(None);
+    // Longest first, handed out one at a time (greedy LPT), so no thread idles on a long tail.
+    // The order of execution does not touch the results: each point is independent.
+    todo.sort_by(|a, b| estimated_cost(b).total_cmp(&estimated_cost(a)));
     let fresh: Vec<PointRecord> = pool.install(|| {
-        todo.par_iter()
+        todo.into_iter()
+            .par_bridge()
             .map(|p| {
                 bar.set_message(p.label());
                 let record = run_point(base, p, out, options);
@@ -487,6 +491,17 @@ pub fn run_sweep(
         failed,
         wall_s: started.elapsed().as_secs_f64(),
     })
+}
+
+/// A rough relative cost of a point for scheduling: the discrete-ball law costs more than linear
+/// springs, and Newton needs more iterations at higher speed.
+fn estimated_cost(p: &SweepPoint) -> f64 {
+    let law = if p.case.has_nbb() { 2.0 } else { 1.0 };
+    let speed = p
+        .speed_rpm
+        .or(p.supply_hz.map(|f| 60.0 * f))
+        .unwrap_or(1196.0);
+    law * (1.0 + speed / 3000.0)
 }
 
 fn run_point(

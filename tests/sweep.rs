@@ -286,3 +286,49 @@ fn shards_merge_into_the_whole_sweep() {
         .collect();
     assert_eq!(t, [30.0, 35.0, 40.0, 30.0, 35.0, 40.0]);
 }
+
+#[test]
+fn the_study_writes_every_figure_and_table() {
+    use motordyn::study::run_study;
+    use motordyn::sweep::SweepOptions;
+    let dir = tempfile::tempdir().unwrap();
+    let base = motordyn::ConfigBuilder::new()
+        .with_set("solver.samples=2049")
+        .unwrap();
+    let options = SweepOptions {
+        threads: 2,
+        progress: false,
+        ..SweepOptions::default()
+    };
+    let outcome = run_study(&base, dir.path(), &options).unwrap();
+    assert_eq!((outcome.points, outcome.failed), (123, 0));
+    let html = std::fs::read_to_string(dir.path().join("index.html")).unwrap();
+    assert_eq!(html.matches("<figure").count(), 18);
+    assert_eq!(html.matches("<svg").count(), 18, "every figure is inlined");
+    assert!(
+        !html.contains("src=\"http") && !html.contains("<script"),
+        "the page is self-contained"
+    );
+    for t in [
+        "amplitudes_vs_speed",
+        "amplitudes_vs_temperature",
+        "ymax_vs_temperature",
+        "superposition_ratio",
+        "solver",
+    ] {
+        let csv =
+            std::fs::read_to_string(dir.path().join("tables").join(format!("{t}.csv"))).unwrap();
+        assert!(csv.lines().count() > 8, "{t}");
+        assert!(!csv.contains('—'), "{t} has missing cells");
+    }
+    let figures = std::fs::read_dir(dir.path().join("figures"))
+        .unwrap()
+        .count();
+    assert_eq!(figures, 18);
+    // Each case appears in every per-case figure's legend.
+    let fig2 =
+        std::fs::read_to_string(dir.path().join("figures/fig2_amplitudes_vs_speed.svg")).unwrap();
+    for case in ["ump-only", "nbb-only", "coupled"] {
+        assert!(fig2.contains(case), "{case} is not in figure 2");
+    }
+}

@@ -24,9 +24,34 @@ pub fn jeffcott_response(
     (fx * receptance, fy * receptance)
 }
 
-/// The UMP by direct quadrature of the Maxwell stress (MODEL.md §4), the trapezoidal rule on
-/// `points` gap angles (spectrally accurate for this periodic integrand):
-/// F = R L ∮ B²/(2μ0) (cos α, sin α) dα, B = μ0 F_j cos(ωt - pα) / (δ0 - x cos α - y sin α).
+/// R L ∮ B²/(2μ0) (cos α, sin α) dα with B = Λ(α) F_j cos(ωt - pα), by the trapezoidal rule on
+/// `points` gap angles (spectrally accurate for this periodic integrand).
+fn maxwell_stress_quadrature(
+    rotor_radius: f64,
+    core_length: f64,
+    mmf: f64,
+    pole_pairs: u32,
+    omega_t: f64,
+    points: usize,
+    permeance: impl Fn(f64) -> f64,
+) -> [f64; 2] {
+    let h = 2.0 * PI / points as f64;
+    let (mut fx, mut fy) = (0.0, 0.0);
+    for i in 0..points {
+        let alpha = i as f64 * h;
+        let b = permeance(alpha) * mmf * (omega_t - pole_pairs as f64 * alpha).cos();
+        let stress = b * b / (2.0 * VACUUM_PERMEABILITY);
+        fx += stress * alpha.cos();
+        fy += stress * alpha.sin();
+    }
+    [
+        rotor_radius * core_length * fx * h,
+        rotor_radius * core_length * fy * h,
+    ]
+}
+
+/// The UMP by direct quadrature of the Maxwell stress (MODEL.md §4) with the exact permeance
+/// Λ = μ0 / (δ0 - x cos α - y sin α).
 #[allow(clippy::too_many_arguments)]
 pub fn maxwell_stress_pull(
     rotor_radius: f64,
@@ -38,21 +63,15 @@ pub fn maxwell_stress_pull(
     q: [f64; 2],
     points: usize,
 ) -> [f64; 2] {
-    let h = 2.0 * PI / points as f64;
-    let (mut fx, mut fy) = (0.0, 0.0);
-    for i in 0..points {
-        let alpha = i as f64 * h;
-        let (s, c) = alpha.sin_cos();
-        let gap = air_gap - q[0] * c - q[1] * s;
-        let b = VACUUM_PERMEABILITY * mmf * (omega_t - pole_pairs as f64 * alpha).cos() / gap;
-        let stress = b * b / (2.0 * VACUUM_PERMEABILITY);
-        fx += stress * c;
-        fy += stress * s;
-    }
-    [
-        rotor_radius * core_length * fx * h,
-        rotor_radius * core_length * fy * h,
-    ]
+    maxwell_stress_quadrature(
+        rotor_radius,
+        core_length,
+        mmf,
+        pole_pairs,
+        omega_t,
+        points,
+        |alpha| VACUUM_PERMEABILITY / (air_gap - q[0] * alpha.cos() - q[1] * alpha.sin()),
+    )
 }
 
 /// The pull by quadrature of the Maxwell stress with the permeance series cut after Λ3 (the
@@ -74,24 +93,20 @@ pub fn truncated_permeance_pull(
     let s = (1.0 - eps * eps).sqrt();
     let rho = (1.0 - s) / eps;
     let lambda0 = VACUUM_PERMEABILITY / (air_gap * s);
-    let h = 2.0 * PI / points as f64;
-    let (mut fx, mut fy) = (0.0, 0.0);
-    for i in 0..points {
-        let alpha = i as f64 * h;
-        let permeance = lambda0
-            * (1.0
-                + (1..=3)
-                    .map(|n| 2.0 * rho.powi(n) * (n as f64 * (alpha - gamma)).cos())
-                    .sum::<f64>());
-        let b = permeance * mmf * (omega_t - pole_pairs as f64 * alpha).cos();
-        let stress = b * b / (2.0 * VACUUM_PERMEABILITY);
-        fx += stress * alpha.cos();
-        fy += stress * alpha.sin();
-    }
-    [
-        rotor_radius * core_length * fx * h,
-        rotor_radius * core_length * fy * h,
-    ]
+    maxwell_stress_quadrature(
+        rotor_radius,
+        core_length,
+        mmf,
+        pole_pairs,
+        omega_t,
+        points,
+        |alpha| {
+            let harmonics: f64 = (1..=3)
+                .map(|n| 2.0 * rho.powi(n) * (n as f64 * (alpha - gamma)).cos())
+                .sum();
+            lambda0 * (1.0 + harmonics)
+        },
+    )
 }
 
 /// MODEL.md §2.1 worked example: P_w = 20 W, P_fe = 15 W, R_w = 1.2, R_fe = 0.9, R_ic = 0.3 K/W

@@ -113,6 +113,8 @@ pub enum Error {
     Config(#[from] ConfigError),
     #[error(transparent)]
     Solver(#[from] SolverError),
+    #[error(transparent)]
+    Record(#[from] crate::measured::RecordError),
     #[error("{0}")]
     Physics(String),
     #[error("cannot write {path}: {message}")]

@@ -9,11 +9,14 @@
 
 pub mod analysis;
 pub mod bearing;
+pub mod calibrate;
+pub mod compare;
 pub mod config;
 pub mod error;
 pub mod hertz;
 pub mod integrator;
 pub mod magnetic;
+pub mod measured;
 pub mod operating;
 pub mod output;
 pub mod plots;

@@ -9,6 +9,8 @@ use serde::Serialize;
 
 use motordyn::bearing::{static_deflection, BearingGeometry};
 use motordyn::config::{OperatingOverride, Window, DEFAULT_TOML};
+use motordyn::measured::Sidecar;
+use motordyn::output::write_atomic;
 use motordyn::sweep::{
     inclusive_range, run_sweep, speed_points, temperature_points, Heated, SpeedList, SweepOptions,
     SweepOutcome,
@@ -43,6 +45,105 @@ enum Command {
     Sweep(SweepCommand),
     /// The whole study: speed and temperature sweeps of the three cases, figures, tables, index.html.
     Study(StudyArgs),
+    /// Analyse a measured record (CSV/TSV or MATLAB .mat) as a simulated one is analysed.
+    Analyze(AnalyzeArgs),
+    /// Compare a measured record with the model at the same operating point, length and rate.
+    Compare(CompareArgs),
+    /// Fit model parameters to the component amplitudes of one or more measured records.
+    Calibrate(CalibrateArgs),
+}
+
+#[derive(Args)]
+struct RecordArgs {
+    /// Sample rate in Hz (when the record has no time column).
+    #[arg(long = "sample-rate-hz", value_name = "HZ")]
+    sample_rate_hz: Option<f64>,
+    /// Displacement column (default y; a unit suffix such as y_um is found too).
+    #[arg(long)]
+    column: Option<String>,
+    /// Displacement unit when the column name does not carry it: mm, um or m.
+    #[arg(long)]
+    unit: Option<String>,
+    /// Nominal rotor speed in rpm (the running speed is estimated within ±3 % of it).
+    #[arg(long = "speed-rpm", value_name = "RPM")]
+    speed_rpm: Option<f64>,
+    /// Supply frequency in Hz.
+    #[arg(long = "supply-hz", value_name = "HZ")]
+    supply_hz: Option<f64>,
+    /// Line spacing the record must resolve, Hz (default 2 s f_s: fr against its UMP sidebands; 0: none).
+    #[arg(long = "resolution-hz", value_name = "HZ")]
+    resolution_hz: Option<f64>,
+}
+
+impl RecordArgs {
+    fn flags(&self, temperature_c: Option<f64>) -> Sidecar {
+        Sidecar {
+            speed_rpm: self.speed_rpm,
+            supply_frequency_hz: self.supply_hz,
+            temperature_c,
+            sample_rate_hz: self.sample_rate_hz,
+            column: self.column.clone(),
+            unit: self.unit.clone(),
+        }
+    }
+}
+
+#[derive(Args)]
+struct AnalyzeArgs {
+    /// The record; FILE.toml beside it may give speed_rpm, supply_frequency_hz, temperature_c,
+    /// sample_rate_hz, column and unit (flags override it).
+    file: PathBuf,
+    #[command(flatten)]
+    record: RecordArgs,
+    #[command(flatten)]
+    config: ConfigArgs,
+    /// Write analysis.json and spectrum.csv into this folder.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Print the analysis as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+struct CompareArgs {
+    file: PathBuf,
+    #[command(flatten)]
+    record: RecordArgs,
+    #[command(flatten)]
+    config: ConfigArgs,
+    /// Prescribe this temperature (°C) for the balls and the core (default: the sidecar's).
+    #[arg(
+        long = "temperature-c",
+        value_name = "C",
+        allow_negative_numbers = true
+    )]
+    temperature_c: Option<f64>,
+    /// Write compare.json, compare.csv and overlay plots into this folder.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+struct CalibrateArgs {
+    /// Records, each with its sidecar FILE.toml giving its operating point.
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Keys to fit, comma-separated.
+    #[arg(long, value_delimiter = ',', required = true)]
+    fit: Vec<String>,
+    /// Bounds of a key: KEY=LOW:HIGH (repeatable; defaults exist for the usual keys).
+    #[arg(long = "bounds", value_name = "KEY=LOW:HIGH")]
+    bounds: Vec<String>,
+    #[command(flatten)]
+    config: ConfigArgs,
+    /// Write calibrate.json, residuals.csv and calibrated.toml into this folder.
+    #[arg(long, value_name = "DIR", default_value = "calibration")]
+    out: PathBuf,
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Subcommand)]
@@ -259,6 +360,9 @@ fn main() -> ExitCode {
             .map_err(Into::into)
             .and_then(|o| report(&o, &args.out)),
         Command::Study(args) => study(args),
+        Command::Analyze(args) => analyze(args),
+        Command::Compare(args) => compare(args),
+        Command::Calibrate(args) => calibrate(args),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
@@ -558,6 +662,244 @@ fn study(args: StudyArgs) -> anyhow::Result<()> {
     );
     if study.failed > 0 {
         return Err(PointsFailed(study.failed, study.points).into());
+    }
+    Ok(())
+}
+
+fn print_readings(a: &motordyn::compare::RecordAnalysis) {
+    println!(
+        "record: {} samples at {} Hz; nominal {:.2} rpm, running speed {:.3} rpm (estimated), supply {:.4} Hz",
+        a.samples, a.sample_rate_hz, a.nominal_speed_rpm, a.speed_rpm, a.supply_hz
+    );
+    match a.quantization_um {
+        Some(q) => println!(
+            "quantisation step {q:.4} µm; noise floor {:.5} µm",
+            a.noise_floor_um
+        ),
+        None => println!(
+            "no quantisation detected; noise floor {:.5} µm",
+            a.noise_floor_um
+        ),
+    }
+    println!("  name        f (Hz)     y (µm)     x (µm)   floor (µm)  above noise");
+    for c in &a.components {
+        let f = |v: Option<f64>| v.map_or("        —".into(), |v| format!("{v:9.5}"));
+        println!(
+            "  {:<9} {:>9.4} {} {} {:>11.5}  {}",
+            c.name,
+            c.hz,
+            f(c.y_um),
+            f(c.x_um),
+            c.noise_floor_um,
+            if c.above_noise { "yes" } else { "no" }
+        );
+    }
+}
+
+fn analyze(args: AnalyzeArgs) -> anyhow::Result<()> {
+    let config = args.config.builder()?.build()?;
+    let record = motordyn::measured::load(&args.file, &args.record.flags(None))?;
+    let a = motordyn::compare::analyze(&record, &config, args.record.resolution_hz)?;
+    if let Some(dir) = &args.out {
+        std::fs::create_dir_all(dir)?;
+        write_atomic(
+            &dir.join("analysis.json"),
+            &serde_json::to_vec_pretty(&a.to_json())?,
+        )?;
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.write_record(["f_hz", "y_um"])?;
+        for (f, y) in a
+            .spectrum
+            .frequency_hz
+            .iter()
+            .zip(&a.spectrum.amplitudes[0])
+        {
+            w.write_record([format!("{f:.9e}"), format!("{:.9e}", y * 1e6)])?;
+        }
+        write_atomic(&dir.join("spectrum.csv"), &w.into_inner()?)?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&a.to_json())?);
+    } else {
+        print_readings(&a);
+    }
+    Ok(())
+}
+
+fn compare(args: CompareArgs) -> anyhow::Result<()> {
+    let base = args.config.builder()?;
+    let config = base.clone().build()?;
+    let record = motordyn::measured::load(&args.file, &args.record.flags(args.temperature_c))?;
+    let measured = motordyn::compare::analyze(&record, &config, args.record.resolution_hz)?;
+    let simulated = motordyn::compare::simulate_like(&base, &record, &measured)?;
+    let rows = motordyn::compare::compare_components(&measured, &simulated);
+    let json = motordyn::compare::comparison_json(&measured, &rows);
+    if let Some(dir) = &args.out {
+        std::fs::create_dir_all(dir)?;
+        write_atomic(
+            &dir.join("compare.json"),
+            &serde_json::to_vec_pretty(&json)?,
+        )?;
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.write_record([
+            "component",
+            "hz",
+            "measured_y_um",
+            "simulated_y_um",
+            "deviation_pct",
+            "above_noise",
+        ])?;
+        let f = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
+        for r in &rows {
+            w.write_record([
+                r.name.to_string(),
+                format!("{:.6}", r.hz),
+                f(r.measured_y_um),
+                f(r.simulated_y_um),
+                f(r.deviation_pct),
+                r.above_noise.to_string(),
+            ])?;
+        }
+        write_atomic(&dir.join("compare.csv"), &w.into_inner()?)?;
+        for (name, svg) in motordyn::compare::overlay_plots(&record, &measured, &simulated)
+            .map_err(|e| anyhow::anyhow!("plots: {e}"))?
+        {
+            write_atomic(&dir.join(name), svg.as_bytes())?;
+        }
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&json)?);
+    } else {
+        print_readings(&measured);
+        println!("  name       measured y   simulated y   deviation");
+        for r in &rows {
+            let f = |v: Option<f64>| v.map_or("        —".into(), |v| format!("{v:9.5}"));
+            let d = r
+                .deviation_pct
+                .map_or("     —".into(), |d| format!("{d:+7.1} %"));
+            println!(
+                "  {:<9} {} µm {} µm  {}{}",
+                r.name,
+                f(r.measured_y_um),
+                f(r.simulated_y_um),
+                d,
+                if r.above_noise { "" } else { "  (below noise)" }
+            );
+        }
+    }
+    Ok(())
+}
+
+fn calibrate(args: CalibrateArgs) -> anyhow::Result<()> {
+    use motordyn::calibrate::{calibrate, calibrated_config, default_bounds, FitParameter};
+    let base = args.config.builder()?;
+    let config = base.clone().build()?;
+    let table: toml::Table = config.to_toml_string().parse()?;
+    let mut parameters = Vec::new();
+    for key in &args.fit {
+        let (group, name) = key
+            .split_once('.')
+            .ok_or_else(|| anyhow::anyhow!("--fit {key}: expected group.key"))?;
+        let initial = table
+            .get(group)
+            .and_then(|g| g.get(name))
+            .and_then(|v| v.as_float().or(v.as_integer().map(|i| i as f64)));
+        let initial = initial.ok_or_else(|| {
+            anyhow::anyhow!("--fit {key}: not a numeric key of the configuration")
+        })?;
+        let explicit = args.bounds.iter().find_map(|b| {
+            let (k, r) = b.split_once('=')?;
+            (k.trim() == key).then_some(r)
+        });
+        let (lower, upper) = match explicit {
+            Some(r) => {
+                let (lo, hi) = r
+                    .split_once(':')
+                    .ok_or_else(|| anyhow::anyhow!("--bounds {key}={r}: expected LOW:HIGH"))?;
+                (lo.trim().parse::<f64>()?, hi.trim().parse::<f64>()?)
+            }
+            None => default_bounds(key)
+                .ok_or_else(|| anyhow::anyhow!("--fit {key}: give --bounds {key}=LOW:HIGH"))?,
+        };
+        if !(lower < upper && initial > lower && initial < upper) {
+            anyhow::bail!("--fit {key}: the start value {initial} must lie inside the bounds ({lower}, {upper})");
+        }
+        parameters.push(FitParameter {
+            key: key.clone(),
+            lower,
+            upper,
+            initial,
+        });
+    }
+    let records = args
+        .files
+        .iter()
+        .map(|f| motordyn::measured::load(f, &Sidecar::default()))
+        .collect::<Result<Vec<_>, _>>()?;
+    let started = std::time::Instant::now();
+    let c = calibrate(&base, &records, &parameters, true)?;
+    let wall = started.elapsed().as_secs_f64();
+    let mut fitted = serde_json::Map::new();
+    for ((p, v), e) in c.parameters.iter().zip(&c.values).zip(&c.std_errors) {
+        fitted.insert(p.key.clone(), serde_json::json!({ "value": v, "std_error": e, "initial": p.initial, "lower": p.lower, "upper": p.upper }));
+    }
+    let json = serde_json::json!({
+        "fitted": fitted,
+        "residual_before": c.residual_before,
+        "residual_after": c.residual_after,
+        "iterations": c.iterations,
+        "simulations": c.simulations,
+        "termination": c.termination,
+        "wall_s": wall,
+        "residuals": c.rows,
+    });
+    std::fs::create_dir_all(&args.out)?;
+    write_atomic(
+        &args.out.join("calibrate.json"),
+        &serde_json::to_vec_pretty(&json)?,
+    )?;
+    write_atomic(
+        &args.out.join("calibrated.toml"),
+        calibrated_config(&base, &c)?.as_bytes(),
+    )?;
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record([
+        "record",
+        "component",
+        "axis",
+        "measured_um",
+        "before_um",
+        "after_um",
+    ])?;
+    for r in &c.rows {
+        w.write_record([
+            r.record.clone(),
+            r.component.clone(),
+            r.axis.to_string(),
+            format!("{:.6}", r.measured_um),
+            format!("{:.6}", r.before_um),
+            format!("{:.6}", r.after_um),
+        ])?;
+    }
+    write_atomic(&args.out.join("residuals.csv"), &w.into_inner()?)?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&json)?);
+    } else {
+        for ((p, v), e) in c.parameters.iter().zip(&c.values).zip(&c.std_errors) {
+            println!(
+                "{:<40} {v:>12.6} ± {e:.3e}  (start {}, bounds [{}, {}])",
+                p.key, p.initial, p.lower, p.upper
+            );
+        }
+        println!(
+            "relative residual RMS {:.4} → {:.4}; {} evaluations, {} simulations, {:.1} s; wrote {}",
+            c.residual_before,
+            c.residual_after,
+            c.iterations,
+            c.simulations,
+            wall,
+            args.out.join("calibrated.toml").display()
+        );
     }
     Ok(())
 }

@@ -198,6 +198,7 @@ fn panel(title: impl Into<String>, x_desc: &str, y_desc: &str, series: Vec<Serie
         y_desc: y_desc.into(),
         series,
         orbit: false,
+        markers: true,
     }
 }
 
@@ -208,6 +209,7 @@ fn orbit_panel(title: impl Into<String>, series: Vec<Series>) -> Panel {
         y_desc: "y (µm)".into(),
         series,
         orbit: true,
+        markers: false,
     }
 }
 

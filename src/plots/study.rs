@@ -21,6 +21,7 @@ pub fn case_color(case: Case) -> RGBColor {
 /// One curve of a panel.
 #[derive(Debug, Clone)]
 pub struct Series {
+    /// The case whose colour, dash pattern and marker the curve takes.
     pub case: Case,
     pub label: String,
     pub points: Vec<(f64, f64)>,
@@ -33,8 +34,10 @@ pub struct Panel {
     pub x_desc: String,
     pub y_desc: String,
     pub series: Vec<Series>,
-    /// Equal x and y scales (orbits), drawn without markers.
+    /// Equal x and y scales (orbits).
     pub orbit: bool,
+    /// Mark every point with the case's marker.
+    pub markers: bool,
 }
 
 fn draw_case_line<DB: DrawingBackend>(
@@ -111,7 +114,7 @@ fn draw_panel(area: &DrawingArea<SVGBackend, Shift>, panel: &Panel) -> DrawResul
         .light_line_style(WHITE.mix(0.0))
         .draw()?;
     for s in &panel.series {
-        draw_case_line(&mut chart, s, !panel.orbit)?;
+        draw_case_line(&mut chart, s, panel.markers)?;
     }
     chart
         .configure_series_labels()

@@ -1,0 +1,512 @@
+//! Analysis of measured records exactly as simulated ones are analysed (MODEL.md §7), and their
+//! comparison with the model at the same operating point, record length and sample rate.
+
+use serde::Serialize;
+use serde_json::{json, Map, Value};
+use std::f64::consts::PI;
+
+use crate::analysis::{
+    amplitude_spectrum, joint_fit, named_frequencies, FitStatus, JointFit, Spectrum,
+};
+use crate::bearing::BearingGeometry;
+use crate::config::{Config, ConfigBuilder, OperatingConfig, OperatingOverride};
+use crate::error::Error;
+use crate::measured::{quantization_step, MeasuredRecord, RecordError};
+use crate::operating::OperatingPoint;
+use crate::run::RunResult;
+
+/// Half-width of the speed search around the nominal rotor frequency.
+pub const SPEED_SEARCH: f64 = 0.03;
+
+/// One named line read off a record.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ComponentReading {
+    pub name: &'static str,
+    pub hz: f64,
+    pub y_um: Option<f64>,
+    pub x_um: Option<f64>,
+    /// Median spectrum amplitude of y near the line, away from every named line, µm.
+    pub noise_floor_um: f64,
+    /// Whether the y amplitude exceeds three times the local noise floor.
+    pub above_noise: bool,
+    pub merged_into: Option<&'static str>,
+}
+
+/// A record analysed as in §7.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RecordAnalysis {
+    pub nominal_speed_rpm: f64,
+    /// The running speed: the largest y peak within ±3 % of the nominal f_r, refined.
+    pub speed_rpm: f64,
+    pub rotor_hz: f64,
+    pub supply_hz: f64,
+    pub sample_rate_hz: f64,
+    pub samples: usize,
+    /// The sensor's quantisation step, when the values sit on a grid, µm.
+    pub quantization_um: Option<f64>,
+    /// Median amplitude of the y spectrum up to 5 f_s, µm.
+    pub noise_floor_um: f64,
+    pub components: Vec<ComponentReading>,
+    #[serde(skip)]
+    pub spectrum: Spectrum,
+}
+
+impl RecordAnalysis {
+    /// The JSON contract of `analyze --json`.
+    pub fn to_json(&self) -> Value {
+        let mut components = Map::new();
+        for c in &self.components {
+            let mut o = Map::new();
+            o.insert("hz".into(), c.hz.into());
+            o.insert("y_um".into(), c.y_um.into());
+            if c.x_um.is_some() {
+                o.insert("x_um".into(), c.x_um.into());
+            }
+            o.insert("noise_floor_um".into(), c.noise_floor_um.into());
+            o.insert("above_noise".into(), c.above_noise.into());
+            if let Some(m) = c.merged_into {
+                o.insert("merged_into".into(), m.into());
+            }
+            components.insert(c.name.into(), Value::Object(o));
+        }
+        json!({
+            "speed_rpm": self.speed_rpm,
+            "nominal_speed_rpm": self.nominal_speed_rpm,
+            "rotor_hz": self.rotor_hz,
+            "supply_hz": self.supply_hz,
+            "sample_rate_hz": self.sample_rate_hz,
+            "samples": self.samples,
+            "quantization_um": self.quantization_um,
+            "noise_floor_um": self.noise_floor_um,
+            "components": components,
+        })
+    }
+
+    pub fn component(&self, name: &str) -> Option<&ComponentReading> {
+        self.components.iter().find(|c| c.name == name)
+    }
+}
+
+/// |Σ (s_n - mean) e^{-i2πf t_n}|, the single-frequency DFT magnitude.
+fn dft_magnitude(signal: &[f64], mean: f64, rate: f64, f: f64) -> f64 {
+    let w = 2.0 * PI * f / rate;
+    let (mut re, mut im) = (0.0, 0.0);
+    for (n, &s) in signal.iter().enumerate() {
+        let (sn, cn) = (w * n as f64).sin_cos();
+        re += (s - mean) * cn;
+        im -= (s - mean) * sn;
+    }
+    re.hypot(im)
+}
+
+/// The largest spectral peak within ±3 % of `nominal_hz`, refined by golden-section search of
+/// the DFT magnitude within ±1 bin.
+pub fn estimate_rotor_hz(signal: &[f64], rate: f64, spectrum: &Spectrum, nominal_hz: f64) -> f64 {
+    let amps = &spectrum.amplitudes[0];
+    let bin = rate / signal.len() as f64;
+    let (lo, hi) = (
+        nominal_hz * (1.0 - SPEED_SEARCH),
+        nominal_hz * (1.0 + SPEED_SEARCH),
+    );
+    let Some(k) = (0..amps.len())
+        .filter(|&k| spectrum.frequency_hz[k] >= lo && spectrum.frequency_hz[k] <= hi)
+        .max_by(|&a, &b| amps[a].total_cmp(&amps[b]))
+    else {
+        return nominal_hz;
+    };
+    let mean = signal.iter().sum::<f64>() / signal.len() as f64;
+    let f0 = spectrum.frequency_hz[k];
+    golden_minimum(f0 - bin, f0 + bin, 1e-9 * nominal_hz, |f| {
+        -dft_magnitude(signal, mean, rate, f)
+    })
+}
+
+/// The minimum of a unimodal `f` on [a, b] by golden-section search, to `tolerance`.
+fn golden_minimum(mut a: f64, mut b: f64, tolerance: f64, f: impl Fn(f64) -> f64) -> f64 {
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    let mut c = b - g * (b - a);
+    let mut d = a + g * (b - a);
+    let (mut fc, mut fd) = (f(c), f(d));
+    while b - a > tolerance {
+        if fc < fd {
+            (b, d, fd) = (d, c, fc);
+            c = b - g * (b - a);
+            fc = f(c);
+        } else {
+            (a, c, fc) = (c, d, fd);
+            d = a + g * (b - a);
+            fd = f(d);
+        }
+    }
+    0.5 * (a + b)
+}
+
+/// The nominal operating point of a record: its speed and/or supply frequency (§1's rules).
+pub fn nominal_operating_point(
+    record: &MeasuredRecord,
+    config: &Config,
+) -> Result<OperatingPoint, Error> {
+    let m = &record.meta;
+    if m.speed_rpm.is_none() && m.supply_frequency_hz.is_none() {
+        return Err(RecordError::Format {
+            path: record.path.display().to_string(),
+            message: "the running speed is unknown: give --speed-rpm or --supply-hz, or speed_rpm in the sidecar TOML".into(),
+        }
+        .into());
+    }
+    let op = OperatingConfig {
+        speed_rpm: m.speed_rpm,
+        supply_frequency_hz: m.supply_frequency_hz,
+        slip: None,
+        case: config.operating.case,
+    };
+    Ok(OperatingPoint::from_config(&op, config.motor.pole_pairs)?)
+}
+
+/// The median of `values` (empty: 0).
+fn median(mut values: Vec<f64>) -> f64 {
+    if values.is_empty() {
+        return 0.0;
+    }
+    values.sort_by(f64::total_cmp);
+    values[values.len() / 2]
+}
+
+/// Analyse a record: the mean-removed spectrum, the running speed, and the named lines by the
+/// joint fit. `resolution_hz` is the line spacing the record must resolve (1/(4T) ≤ it).
+pub fn analyze(
+    record: &MeasuredRecord,
+    config: &Config,
+    resolution_hz: Option<f64>,
+) -> Result<RecordAnalysis, Error> {
+    let nominal = nominal_operating_point(record, config)?;
+    let rate = record.sample_rate_hz;
+    let n = record.y.len();
+    let record_s = n as f64 / rate;
+    let min_samples = 64;
+    let p = || record.path.display().to_string();
+    if n < min_samples {
+        return Err(RecordError::TooShort {
+            path: p(),
+            message: format!("{n} samples; at least {min_samples} are needed"),
+        }
+        .into());
+    }
+    // The UMP sidebands sit 2 s f_s from fr: resolving them is the default requirement.
+    let wanted = resolution_hz.unwrap_or(if nominal.pole_pairs == 1 {
+        2.0 * nominal.slip * nominal.supply_hz
+    } else {
+        0.0
+    });
+    if wanted > 0.0 && 1.0 / (4.0 * record_s) > wanted {
+        return Err(RecordError::TooShort {
+            path: p(),
+            message: format!(
+                "a {record_s:.3} s record resolves lines 1/(4T) = {:.4} Hz apart, not the {wanted:.4} Hz requested \
+                 (fr against its UMP sidebands); it needs at least {:.0} samples at {rate} Hz, or give --resolution-hz",
+                1.0 / (4.0 * record_s),
+                (rate / (4.0 * wanted)).ceil()
+            ),
+        }
+        .into());
+    }
+    let geometry = BearingGeometry::from_config(&config.bearing)?;
+    let max_hz = 5.0 * nominal.supply_hz;
+    let signals: Vec<&[f64]> = std::iter::once(record.y.as_slice())
+        .chain(record.x.as_deref())
+        .collect();
+    // The whole band to Nyquist, so every named line has a noise floor around it.
+    let spectrum = amplitude_spectrum(&signals, rate, config.analysis.window, rate / 2.0);
+    let supply_of = |rotor_hz: f64| match record.meta.supply_frequency_hz {
+        Some(f) => f,
+        None => nominal.pole_pairs as f64 * rotor_hz / (1.0 - nominal.slip),
+    };
+    let names_at = |rotor_hz: f64| {
+        named_frequencies(
+            rotor_hz,
+            supply_of(rotor_hz),
+            rotor_hz * geometry.cage_ratio(),
+            rotor_hz * geometry.ball_pass_ratio(),
+            nominal.pole_pairs,
+        )
+    };
+    // The peak gives f_r to a fraction of a bin; the joint fit's residual, minimised over f_r,
+    // gives it free of the leakage of the lines 2 s f_s beside it.
+    let peak_hz = estimate_rotor_hz(&record.y, rate, &spectrum, nominal.rotor_hz);
+    let bin = rate / n as f64;
+    let rotor_hz = golden_minimum(
+        peak_hz - 0.5 * bin,
+        peak_hz + 0.5 * bin,
+        1e-7 * peak_hz,
+        |f| {
+            joint_fit(
+                &[record.y.as_slice()],
+                rate,
+                record.start_time_s,
+                &names_at(f),
+            )
+            .residual_rms[0]
+        },
+    );
+    let supply_hz = supply_of(rotor_hz);
+    let names = names_at(rotor_hz);
+    let fit = joint_fit(&signals, rate, record.start_time_s, &names);
+    let components = readings(&fit, &spectrum, record.x.is_some());
+    let in_band: Vec<f64> = spectrum
+        .frequency_hz
+        .iter()
+        .zip(&spectrum.amplitudes[0])
+        .skip(1)
+        .filter(|(f, _)| **f <= max_hz)
+        .map(|(_, a)| a * 1e6)
+        .collect();
+    Ok(RecordAnalysis {
+        nominal_speed_rpm: nominal.speed_rpm,
+        speed_rpm: rotor_hz * 60.0,
+        rotor_hz,
+        supply_hz,
+        sample_rate_hz: rate,
+        samples: n,
+        quantization_um: quantization_step(&record.y).map(|q| q * 1e6),
+        noise_floor_um: median(in_band),
+        components,
+        spectrum,
+    })
+}
+
+/// Amplitudes and local noise floors of the fitted lines.
+fn readings(fit: &JointFit, spectrum: &Spectrum, has_x: bool) -> Vec<ComponentReading> {
+    let f = &spectrum.frequency_hz;
+    let bin = f.get(1).copied().unwrap_or(1.0);
+    let lines: Vec<f64> = fit.components.iter().map(|c| c.hz).collect();
+    fit.components
+        .iter()
+        .map(|c| {
+            let near: Vec<f64> = f
+                .iter()
+                .zip(&spectrum.amplitudes[0])
+                .filter(|(fk, _)| {
+                    (**fk - c.hz).abs() <= (20.0 * bin).max(1.0)
+                        && lines.iter().all(|l| (**fk - l).abs() > 3.0 * bin)
+                })
+                .map(|(_, a)| a * 1e6)
+                .collect();
+            let noise_floor_um = median(near);
+            let amp = |i: usize| c.phasors.as_ref().map(|p| p[i].norm() * 1e6);
+            let y_um = amp(0);
+            ComponentReading {
+                name: c.name,
+                hz: c.hz,
+                y_um,
+                x_um: if has_x { amp(1) } else { None },
+                noise_floor_um,
+                above_noise: noise_floor_um > 0.0 && y_um.is_some_and(|a| a > 3.0 * noise_floor_um),
+                merged_into: match c.status {
+                    FitStatus::MergedInto(m) => Some(m),
+                    _ => None,
+                },
+            }
+        })
+        .collect()
+}
+
+/// The model at the record's operating point, length and sample rate.
+pub fn simulate_like(
+    base: &ConfigBuilder,
+    record: &MeasuredRecord,
+    analysis: &RecordAnalysis,
+) -> Result<RunResult, Error> {
+    let mut b = base
+        .clone()
+        .with_operating(&OperatingOverride {
+            speed_rpm: Some(analysis.speed_rpm),
+            supply_frequency_hz: record.meta.supply_frequency_hz,
+            slip: None,
+        })
+        .with_set(&format!(
+            "solver.sample_rate_hz={:?}",
+            record.sample_rate_hz
+        ))?
+        .with_set(&format!("solver.samples={}", record.y.len()))?;
+    if let Some(t) = record.meta.temperature_c {
+        b = b.with_temperature(t);
+    }
+    crate::run(&b.build()?)
+}
+
+/// One line of a comparison.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ComponentComparison {
+    pub name: &'static str,
+    pub hz: f64,
+    pub measured_y_um: Option<f64>,
+    pub simulated_y_um: Option<f64>,
+    pub deviation_pct: Option<f64>,
+    pub measured_x_um: Option<f64>,
+    pub simulated_x_um: Option<f64>,
+    pub above_noise: bool,
+}
+
+/// Measured against simulated, line by line.
+pub fn compare_components(
+    measured: &RecordAnalysis,
+    simulated: &RunResult,
+) -> Vec<ComponentComparison> {
+    measured
+        .components
+        .iter()
+        .map(|m| {
+            let s = simulated.summary.component(m.name);
+            let sim_y = s.and_then(|s| s.y_um);
+            ComponentComparison {
+                name: m.name,
+                hz: m.hz,
+                measured_y_um: m.y_um,
+                simulated_y_um: sim_y,
+                deviation_pct: match (m.y_um, sim_y) {
+                    (Some(a), Some(b)) if a > 0.0 => Some(100.0 * (b - a) / a),
+                    _ => None,
+                },
+                measured_x_um: m.x_um,
+                simulated_x_um: m.x_um.and(s.and_then(|s| s.x_um)),
+                above_noise: m.above_noise,
+            }
+        })
+        .collect()
+}
+
+/// The JSON contract of `compare --json`: the analysis, with `simulated` and `deviation_pct` per line.
+pub fn comparison_json(measured: &RecordAnalysis, rows: &[ComponentComparison]) -> Value {
+    let mut v = measured.to_json();
+    if let Some(Value::Object(components)) = v.get_mut("components") {
+        for r in rows {
+            if let Some(Value::Object(c)) = components.get_mut(r.name) {
+                c.insert(
+                    "simulated".into(),
+                    json!({ "y_um": r.simulated_y_um, "x_um": r.simulated_x_um }),
+                );
+                c.insert("deviation_pct".into(), r.deviation_pct.into());
+            }
+        }
+    }
+    v
+}
+
+/// Overlay plots: the y spectra, the first half second of y, and the orbits where x exists.
+pub fn overlay_plots(
+    record: &MeasuredRecord,
+    measured: &RecordAnalysis,
+    simulated: &RunResult,
+) -> Result<Vec<(String, String)>, Box<dyn std::error::Error>> {
+    use crate::config::Case;
+    use crate::plots::study::{panels_svg, Panel, Series};
+    let series = |label: &str, case: Case, points: Vec<(f64, f64)>| Series {
+        case,
+        label: label.into(),
+        points,
+    };
+    let max_hz = measured
+        .spectrum
+        .frequency_hz
+        .last()
+        .copied()
+        .unwrap_or(0.0);
+    let sim_spectrum: Vec<(f64, f64)> = simulated
+        .spectrum
+        .frequency_hz
+        .iter()
+        .zip(&simulated.spectrum.amplitudes[1])
+        .filter(|(f, _)| **f <= max_hz)
+        .map(|(f, a)| (*f, a * 1e6))
+        .collect();
+    let meas_spectrum = measured
+        .spectrum
+        .frequency_hz
+        .iter()
+        .zip(&measured.spectrum.amplitudes[0])
+        .map(|(f, a)| (*f, a * 1e6))
+        .collect();
+    let mut out = Vec::new();
+    let spectra = Panel {
+        title: "amplitude spectra of y".into(),
+        x_desc: "frequency f (Hz)".into(),
+        y_desc: "amplitude (µm)".into(),
+        series: vec![
+            series("measured", Case::Coupled, meas_spectrum),
+            series("simulated", Case::NbbOnly, sim_spectrum),
+        ],
+        orbit: false,
+        markers: false,
+    };
+    out.push((
+        "spectra.svg".to_string(),
+        panels_svg("Measured and simulated spectra", &[spectra], 1, (1000, 520))?,
+    ));
+    let window = ((0.5 * record.sample_rate_hz) as usize).min(record.y.len());
+    let rate = record.sample_rate_hz;
+    let r = &simulated.record;
+    let time = Panel {
+        title: "the first 0.5 s of y, each from its own start".into(),
+        x_desc: "time from the record's start (s)".into(),
+        y_desc: "y (µm)".into(),
+        series: vec![
+            series(
+                "measured",
+                Case::Coupled,
+                (0..window)
+                    .map(|i| (i as f64 / rate, record.y[i] * 1e6))
+                    .collect(),
+            ),
+            series(
+                "simulated",
+                Case::NbbOnly,
+                (0..window.min(r.y.len()))
+                    .map(|i| (i as f64 / rate, r.y[i] * 1e6))
+                    .collect(),
+            ),
+        ],
+        orbit: false,
+        markers: false,
+    };
+    out.push((
+        "time.svg".to_string(),
+        panels_svg(
+            "Measured and simulated time histories",
+            &[time],
+            1,
+            (1000, 520),
+        )?,
+    ));
+    if let Some(x) = &record.x {
+        let tail = x.len().saturating_sub(2048);
+        let sim_tail = r.x.len().saturating_sub(2048);
+        let orbit = Panel {
+            title: "orbits, the last 2,048 samples".into(),
+            x_desc: "x (µm)".into(),
+            y_desc: "y (µm)".into(),
+            series: vec![
+                series(
+                    "measured",
+                    Case::Coupled,
+                    (tail..x.len())
+                        .map(|i| (x[i] * 1e6, record.y[i] * 1e6))
+                        .collect(),
+                ),
+                series(
+                    "simulated",
+                    Case::NbbOnly,
+                    (sim_tail..r.x.len())
+                        .map(|i| (r.x[i] * 1e6, r.y[i] * 1e6))
+                        .collect(),
+                ),
+            ],
+            orbit: true,
+            markers: false,
+        };
+        out.push((
+            "orbit.svg".to_string(),
+            panels_svg("Measured and simulated orbits", &[orbit], 1, (800, 700))?,
+        ));
+    }
+    Ok(out)
+}

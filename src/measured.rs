@@ -1,0 +1,476 @@
+//! Measured displacement records (issue 4): CSV/TSV with or without a header, MATLAB .mat v5,
+//! and the sidecar `FILE.toml` with the record's operating point. Values are converted to SI (m)
+//! on import; a record that cannot be analysed is a clear error, never a guess.
+
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// A bad record.
+#[derive(Debug, Clone, Error, PartialEq)]
+pub enum RecordError {
+    #[error("cannot read {path}: {message}")]
+    Io { path: String, message: String },
+    #[error("{path}: {message}")]
+    Format { path: String, message: String },
+    #[error("{path}: row {row}, column `{column}` is `{value}`, not a finite number")]
+    NotFinite {
+        path: String,
+        row: usize,
+        column: String,
+        value: String,
+    },
+    #[error("{path}: column `{column}` not found; columns here: {available}")]
+    MissingColumn {
+        path: String,
+        column: String,
+        available: String,
+    },
+    #[error("{path}: the time column is not increasing at row {row} ({previous} s then {next} s)")]
+    NonMonotonicTime {
+        path: String,
+        row: usize,
+        previous: f64,
+        next: f64,
+    },
+    #[error("unit `{unit}` is not known; allowed: m, mm, um (µm)")]
+    Unit { unit: String },
+    #[error("{path}: {message}")]
+    TooShort { path: String, message: String },
+}
+
+/// Length units a record may carry.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LengthUnit {
+    M,
+    Mm,
+    Um,
+}
+
+impl LengthUnit {
+    pub fn parse(s: &str) -> Result<Self, RecordError> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "m" => Ok(LengthUnit::M),
+            "mm" => Ok(LengthUnit::Mm),
+            "um" | "µm" | "micron" | "microns" => Ok(LengthUnit::Um),
+            _ => Err(RecordError::Unit {
+                unit: s.to_string(),
+            }),
+        }
+    }
+
+    /// Metres per unit.
+    pub fn to_si(self) -> f64 {
+        match self {
+            LengthUnit::M => 1.0,
+            LengthUnit::Mm => 1e-3,
+            LengthUnit::Um => 1e-6,
+        }
+    }
+
+    /// The unit a column name carries: `y_um`, `y_mm`, `y (mm)`, `y[um]`.
+    fn from_name(name: &str) -> Option<Self> {
+        let n = name
+            .to_ascii_lowercase()
+            .replace(['(', ')', '[', ']', ' '], "_");
+        let last = n.trim_end_matches('_').rsplit('_').next()?;
+        ["um", "µm", "mm", "m"]
+            .contains(&last)
+            .then(|| Self::parse(last).ok())
+            .flatten()
+            .filter(|_| n.contains('_'))
+    }
+}
+
+/// Metadata beside a record: `FILE.csv` pairs with `FILE.toml`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sidecar {
+    pub speed_rpm: Option<f64>,
+    pub supply_frequency_hz: Option<f64>,
+    pub temperature_c: Option<f64>,
+    pub sample_rate_hz: Option<f64>,
+    pub column: Option<String>,
+    pub unit: Option<String>,
+}
+
+impl Sidecar {
+    /// The sidecar of `record`, if one exists.
+    pub fn for_record(record: &Path) -> Result<Option<Sidecar>, RecordError> {
+        let path = record.with_extension("toml");
+        if !path.exists() || path == record {
+            return Ok(None);
+        }
+        let text = std::fs::read_to_string(&path).map_err(|e| RecordError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        toml::from_str(&text)
+            .map(Some)
+            .map_err(|e| RecordError::Format {
+                path: path.display().to_string(),
+                message: e.message().to_string(),
+            })
+    }
+
+    /// Flags override the sidecar: fields of `over` that are set win.
+    pub fn overridden_by(self, over: &Sidecar) -> Sidecar {
+        Sidecar {
+            speed_rpm: over.speed_rpm.or(self.speed_rpm),
+            supply_frequency_hz: over.supply_frequency_hz.or(self.supply_frequency_hz),
+            temperature_c: over.temperature_c.or(self.temperature_c),
+            sample_rate_hz: over.sample_rate_hz.or(self.sample_rate_hz),
+            column: over.column.clone().or(self.column),
+            unit: over.unit.clone().or(self.unit),
+        }
+    }
+}
+
+/// A measured record in SI units.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MeasuredRecord {
+    pub path: PathBuf,
+    pub sample_rate_hz: f64,
+    /// Time of the first sample, s (0 without a time column).
+    pub start_time_s: f64,
+    /// Vertical displacement, m.
+    pub y: Vec<f64>,
+    /// Horizontal displacement, m, when the record has it.
+    pub x: Option<Vec<f64>>,
+    /// The record's metadata after flags overrode the sidecar.
+    pub meta: Sidecar,
+}
+
+struct Table {
+    names: Option<Vec<String>>,
+    columns: Vec<Vec<f64>>,
+}
+
+fn parse_delimited(path: &Path, text: &str) -> Result<Table, RecordError> {
+    let p = || path.display().to_string();
+    let first = text
+        .lines()
+        .find(|l| !l.trim().is_empty())
+        .ok_or_else(|| RecordError::Format {
+            path: p(),
+            message: "the file is empty".into(),
+        })?;
+    let delimiter = if first.contains('\t') {
+        b'\t'
+    } else if first.contains(',') {
+        b','
+    } else if first.contains(';') {
+        b';'
+    } else {
+        b' '
+    };
+    let mut reader = csv::ReaderBuilder::new()
+        .delimiter(delimiter)
+        .has_headers(false)
+        .flexible(false)
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .from_reader(text.as_bytes());
+    let mut rows = reader.records();
+    let head = rows
+        .next()
+        .ok_or_else(|| RecordError::Format {
+            path: p(),
+            message: "the file is empty".into(),
+        })?
+        .map_err(|e| RecordError::Format {
+            path: p(),
+            message: e.to_string(),
+        })?;
+    let head: Vec<String> = head
+        .iter()
+        .filter(|f| !(delimiter == b' ' && f.is_empty()))
+        .map(String::from)
+        .collect();
+    let numeric = |s: &str| s.parse::<f64>().is_ok();
+    let has_header = head
+        .iter()
+        .any(|f| !numeric(f) && !["nan", "inf", "-inf"].contains(&f.to_ascii_lowercase().as_str()));
+    let names = has_header.then(|| head.clone());
+    let width = head.len();
+    let mut columns = vec![Vec::new(); width];
+    let name_of = |i: usize| {
+        names
+            .as_ref()
+            .map_or(format!("{}", i + 1), |n| n[i].clone())
+    };
+    let mut push = |row_number: usize, fields: Vec<String>| -> Result<(), RecordError> {
+        if fields.len() != width {
+            return Err(RecordError::Format {
+                path: p(),
+                message: format!(
+                    "row {row_number} has {} fields, the first row {width}",
+                    fields.len()
+                ),
+            });
+        }
+        for (i, f) in fields.iter().enumerate() {
+            match f.parse::<f64>() {
+                Ok(v) if v.is_finite() => columns[i].push(v),
+                _ => {
+                    return Err(RecordError::NotFinite {
+                        path: p(),
+                        row: row_number,
+                        column: name_of(i),
+                        value: f.clone(),
+                    })
+                }
+            }
+        }
+        Ok(())
+    };
+    if !has_header {
+        push(1, head)?;
+    }
+    for (i, row) in rows.enumerate() {
+        let row = row.map_err(|e| RecordError::Format {
+            path: p(),
+            message: e.to_string(),
+        })?;
+        let fields: Vec<String> = row
+            .iter()
+            .filter(|f| !(delimiter == b' ' && f.is_empty()))
+            .map(String::from)
+            .collect();
+        push(i + 2, fields)?;
+    }
+    if columns.first().is_none_or(|c| c.is_empty()) {
+        return Err(RecordError::Format {
+            path: p(),
+            message: "the file holds no data rows".into(),
+        });
+    }
+    Ok(Table { names, columns })
+}
+
+fn parse_mat(path: &Path) -> Result<Table, RecordError> {
+    let p = || path.display().to_string();
+    let file = std::fs::File::open(path).map_err(|e| RecordError::Io {
+        path: p(),
+        message: e.to_string(),
+    })?;
+    let mat = matfile::MatFile::parse(std::io::BufReader::new(file)).map_err(|e| {
+        RecordError::Format {
+            path: p(),
+            message: format!("not a MATLAB v5 file: {e:?}"),
+        }
+    })?;
+    let mut names = Vec::new();
+    let mut columns = Vec::new();
+    for array in mat.arrays() {
+        let values: Vec<f64> = match array.data() {
+            matfile::NumericData::Double { real, .. } => real.clone(),
+            matfile::NumericData::Single { real, .. } => real.iter().map(|&v| v as f64).collect(),
+            matfile::NumericData::Int16 { real, .. } => real.iter().map(|&v| v as f64).collect(),
+            matfile::NumericData::Int32 { real, .. } => real.iter().map(|&v| v as f64).collect(),
+            _ => continue,
+        };
+        let size = array.size();
+        if size.len() == 2 && size[0] > 1 && size[1] > 1 {
+            // A matrix: each column a signal, named NAME_1, NAME_2, ...
+            for c in 0..size[1] {
+                names.push(format!("{}_{}", array.name(), c + 1));
+                columns.push(values[c * size[0]..(c + 1) * size[0]].to_vec());
+            }
+        } else {
+            names.push(array.name().to_string());
+            columns.push(values);
+        }
+    }
+    if columns.is_empty() {
+        return Err(RecordError::Format {
+            path: p(),
+            message: "no numeric arrays in the file".into(),
+        });
+    }
+    for (name, column) in names.iter().zip(&columns) {
+        if let Some(row) = column.iter().position(|v| !v.is_finite()) {
+            return Err(RecordError::NotFinite {
+                path: p(),
+                row: row + 1,
+                column: name.clone(),
+                value: column[row].to_string(),
+            });
+        }
+    }
+    Ok(Table {
+        names: Some(names),
+        columns,
+    })
+}
+
+const TIME_NAMES: [&str; 6] = ["t", "t_s", "time", "time_s", "t_ms", "time_ms"];
+
+fn normalized(name: &str) -> String {
+    name.trim()
+        .to_ascii_lowercase()
+        .replace(['(', ')', '[', ']', ' '], "_")
+        .trim_end_matches('_')
+        .replace("__", "_")
+}
+
+/// Load a record. `flags` override its sidecar; units come from the column name, else `unit`.
+pub fn load(path: &Path, flags: &Sidecar) -> Result<MeasuredRecord, RecordError> {
+    let p = || path.display().to_string();
+    let meta = Sidecar::for_record(path)?
+        .unwrap_or_default()
+        .overridden_by(flags);
+    let is_mat = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("mat"));
+    let table = if is_mat {
+        parse_mat(path)?
+    } else {
+        let text = std::fs::read_to_string(path).map_err(|e| RecordError::Io {
+            path: p(),
+            message: e.to_string(),
+        })?;
+        parse_delimited(path, &text)?
+    };
+    let flag_unit = meta.unit.as_deref().map(LengthUnit::parse).transpose()?;
+    let wanted = meta.column.clone().unwrap_or_else(|| "y".into());
+    let (t, y, x, y_unit) = match &table.names {
+        Some(names) => {
+            let n: Vec<String> = names.iter().map(|s| normalized(s)).collect();
+            let find = |want: &str| {
+                let want = normalized(want);
+                n.iter().position(|c| *c == want).or_else(|| {
+                    n.iter().position(|c| {
+                        c.strip_prefix(&want).is_some_and(|rest| {
+                            rest.starts_with('_') && LengthUnit::from_name(c).is_some()
+                        })
+                    })
+                })
+            };
+            let yi = find(&wanted).ok_or_else(|| RecordError::MissingColumn {
+                path: p(),
+                column: wanted.clone(),
+                available: names.join(", "),
+            })?;
+            let y_name = &n[yi];
+            // x pairs with y: the same name with its leading "y" replaced by "x".
+            let xi = y_name
+                .strip_prefix('y')
+                .and_then(|rest| n.iter().position(|c| *c == format!("x{rest}")));
+            let ti = n.iter().position(|c| TIME_NAMES.contains(&c.as_str()));
+            let unit = LengthUnit::from_name(&names[yi]).or(flag_unit);
+            let time = ti.map(|i| {
+                let scale = if n[i].ends_with("ms") { 1e-3 } else { 1.0 };
+                table.columns[i]
+                    .iter()
+                    .map(|v| v * scale)
+                    .collect::<Vec<f64>>()
+            });
+            (
+                time,
+                table.columns[yi].clone(),
+                xi.map(|i| table.columns[i].clone()),
+                unit,
+            )
+        }
+        None => {
+            // Without a header: y [x] with a given sample rate, else t y [x].
+            let c = &table.columns;
+            let offset = usize::from(meta.sample_rate_hz.is_none());
+            if c.len() <= offset {
+                return Err(RecordError::MissingColumn {
+                    path: p(),
+                    column: "y".into(),
+                    available: format!(
+                        "{} unnamed column(s): give a header (t_s, y_um, x_um) or --sample-rate-hz",
+                        c.len()
+                    ),
+                });
+            }
+            let time = (offset == 1).then(|| c[0].clone());
+            (
+                time,
+                c[offset].clone(),
+                c.get(offset + 1).cloned(),
+                flag_unit,
+            )
+        }
+    };
+    let unit = y_unit.ok_or_else(|| RecordError::Format {
+        path: p(),
+        message: "the displacement unit is unknown: name the column with its unit (y_um, y_mm, y_m) or give --unit".into(),
+    })?;
+    let (sample_rate_hz, start_time_s) = match (&t, meta.sample_rate_hz) {
+        (Some(t), rate) => {
+            for i in 1..t.len() {
+                if t[i] <= t[i - 1] {
+                    return Err(RecordError::NonMonotonicTime {
+                        path: p(),
+                        row: i + 1,
+                        previous: t[i - 1],
+                        next: t[i],
+                    });
+                }
+            }
+            if t.len() < 2 {
+                return Err(RecordError::TooShort {
+                    path: p(),
+                    message: "one sample is not a record".into(),
+                });
+            }
+            let from_time = (t.len() - 1) as f64 / (t[t.len() - 1] - t[0]);
+            let dt = 1.0 / from_time;
+            if let Some(i) = (1..t.len()).find(|&i| ((t[i] - t[i - 1]) - dt).abs() > 0.01 * dt) {
+                return Err(RecordError::Format {
+                    path: p(),
+                    message: format!(
+                        "the time column is not evenly spaced at row {} ({} s step against {dt} s)",
+                        i + 1,
+                        t[i] - t[i - 1]
+                    ),
+                });
+            }
+            (rate.unwrap_or(from_time), t[0])
+        }
+        (None, Some(rate)) => (rate, 0.0),
+        (None, None) => {
+            return Err(RecordError::Format {
+                path: p(),
+                message: "no time column and no sample rate: give --sample-rate-hz or a t_s column"
+                    .into(),
+            })
+        }
+    };
+    if !(sample_rate_hz.is_finite() && sample_rate_hz > 0.0) {
+        return Err(RecordError::Format {
+            path: p(),
+            message: format!("sample rate {sample_rate_hz} Hz must be positive"),
+        });
+    }
+    let si = unit.to_si();
+    Ok(MeasuredRecord {
+        path: path.to_path_buf(),
+        sample_rate_hz,
+        start_time_s,
+        y: y.iter().map(|v| v * si).collect(),
+        x: x.map(|x| x.iter().map(|v| v * si).collect()),
+        meta,
+    })
+}
+
+/// The quantisation step of a signal: the smallest gap between its distinct values, when the
+/// values sit on a grid (few distinct values); `None` for continuous data.
+pub fn quantization_step(signal: &[f64]) -> Option<f64> {
+    let mut v: Vec<f64> = signal.to_vec();
+    v.sort_by(f64::total_cmp);
+    v.dedup();
+    if v.len() < 2 || v.len() * 4 > signal.len() {
+        return None;
+    }
+    let span = v[v.len() - 1] - v[0];
+    v.windows(2)
+        .map(|w| w[1] - w[0])
+        .filter(|d| *d > 1e-9 * span)
+        .reduce(f64::min)
+}

@@ -1,7 +1,11 @@
 //! Calibration (issue 4): a bounded Levenberg-Marquardt fit of model parameters to the component
-//! amplitudes of measured records. Each residual is the relative deviation of a simulated line
-//! from the measured one, for the lines that stand above the record's noise floor. Bounds are
-//! kept by the map p = lo + (hi - lo)(1 + tanh θ)/2, and the fit runs in θ.
+//! amplitudes of measured records. Each residual is ln((A_sim + n)/(A_meas + n)) for a line that
+//! stands above the record's noise floor n: symmetric in over- and under-prediction, so a line
+//! the model overshoots tenfold does not swamp the others. Bounds are kept by the map
+//! p = lo + (hi - lo)(1 + tanh θ)/2, and the fit runs in θ. The amplitudes of a bearing with
+//! clearance depend on the parameters in a strongly nonlinear, multimodal way (a 1 µm change of
+//! G_r can change the dynamics), so LM starts from the best point of a zooming quasi-random
+//! (Halton) scan of the bounds, and only a record's strong lines enter the fit.
 
 use indicatif::{ProgressBar, ProgressStyle};
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
@@ -30,7 +34,7 @@ pub fn default_bounds(key: &str) -> Option<(f64, f64)> {
     match key {
         "rotor.unbalance_eccentricity_um" => Some((0.1, 2000.0)),
         "rotor.damping_ns_per_m" => Some((10.0, 1e4)),
-        "bearing.radial_clearance_um" => Some((-20.0, 60.0)),
+        "bearing.radial_clearance_um" => Some((-10.0, 40.0)),
         "motor.airgap_flux_density_t" => Some((0.05, 1.5)),
         "bearing.contact_stiffness_n_per_m1_5" => Some((1e9, 1e11)),
         _ => None,
@@ -54,7 +58,7 @@ pub struct Calibration {
     pub parameters: Vec<FitParameter>,
     pub values: Vec<f64>,
     pub std_errors: Vec<f64>,
-    /// RMS of the relative residuals before and after.
+    /// RMS of the log-amplitude residuals before and after.
     pub residual_before: f64,
     pub residual_after: f64,
     pub iterations: usize,
@@ -66,16 +70,19 @@ pub struct Calibration {
 struct Target<'a> {
     record: &'a MeasuredRecord,
     analysis: RecordAnalysis,
-    /// (component, axis 0 = y / 1 = x, measured µm)
-    lines: Vec<(&'static str, usize, f64)>,
+    /// (component, axis 0 = y / 1 = x, measured µm, noise floor µm)
+    lines: Vec<(&'static str, usize, f64, f64)>,
 }
+
+/// Residuals at one parameter set, or why a simulation failed.
+type Residuals = Result<Vec<f64>, String>;
 
 struct Problem<'a> {
     base: &'a ConfigBuilder,
     parameters: &'a [FitParameter],
     targets: &'a [Target<'a>],
     theta: DVector<f64>,
-    cache: RefCell<Vec<(Vec<f64>, Result<Vec<f64>, String>)>>,
+    cache: RefCell<Vec<(Vec<f64>, Residuals)>>,
     bar: ProgressBar,
     failure: RefCell<Option<String>>,
 }
@@ -121,7 +128,7 @@ fn simulate(
             let rows = compare_components(&t.analysis, &sim);
             Ok(t.lines
                 .iter()
-                .map(|(name, axis, _)| {
+                .map(|(name, axis, _, _)| {
                     let r = rows
                         .iter()
                         .find(|r| r.name == *name)
@@ -172,7 +179,12 @@ impl Problem<'_> {
                 Ok(targets
                     .iter()
                     .zip(&sims)
-                    .flat_map(|(t, s)| t.lines.iter().zip(s).map(|((_, _, m), v)| (v - m) / m))
+                    .flat_map(|(t, s)| {
+                        t.lines
+                            .iter()
+                            .zip(s)
+                            .map(|((_, _, m, n), v)| ((v + n) / (m + n)).ln())
+                    })
                     .collect())
             })
             .collect()
@@ -232,6 +244,24 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
     }
 }
 
+/// Rounds of the scan before Levenberg-Marquardt.
+const SCAN_ROUNDS: usize = 3;
+/// Lines weaker than this fraction of a record's strongest are left out of the fit.
+const STRONG_LINE: f64 = 0.05;
+
+const PRIMES: [usize; 8] = [2, 3, 5, 7, 11, 13, 17, 19];
+
+/// The i-th element of the van der Corput sequence in `base` (Halton's construction).
+fn halton(mut i: usize, base: usize) -> f64 {
+    let (mut f, mut r) = (1.0, 0.0);
+    while i > 0 {
+        f /= base as f64;
+        r += f * (i % base) as f64;
+        i /= base;
+    }
+    r
+}
+
 fn rms(v: &[f64]) -> f64 {
     (v.iter().map(|r| r * r).sum::<f64>() / v.len().max(1) as f64).sqrt()
 }
@@ -247,15 +277,30 @@ pub fn calibrate(
     let mut targets = Vec::new();
     for record in records {
         let analysis = analyze(record, &config, None)?;
-        let mut lines = Vec::new();
-        for c in analysis
+        // Weak lines of a bearing with clearance are the sensitive, nearly chaotic ones: fit to the
+        // lines of at least STRONG_LINE times the record's strongest.
+        let strongest = analysis
             .components
             .iter()
-            .filter(|c| c.above_noise && c.merged_into.is_none())
-        {
-            lines.push((c.name, 0, c.y_um.expect("above noise has an amplitude")));
-            if let Some(x) = c.x_um.filter(|x| *x > 3.0 * c.noise_floor_um) {
-                lines.push((c.name, 1, x));
+            .filter_map(|c| c.y_um)
+            .fold(0.0, f64::max);
+        let mut lines = Vec::new();
+        for c in analysis.components.iter().filter(|c| {
+            c.above_noise
+                && c.merged_into.is_none()
+                && c.y_um.unwrap_or(0.0) >= STRONG_LINE * strongest
+        }) {
+            lines.push((
+                c.name,
+                0,
+                c.y_um.expect("above noise has an amplitude"),
+                c.noise_floor_um,
+            ));
+            if let Some(x) = c
+                .x_um
+                .filter(|x| *x > 3.0 * c.noise_floor_um && *x >= STRONG_LINE * strongest)
+            {
+                lines.push((c.name, 1, x, c.noise_floor_um));
             }
         }
         targets.push(Target {
@@ -282,7 +327,7 @@ pub fn calibrate(
         ProgressBar::hidden()
     };
     let theta0: Vec<f64> = parameters.iter().map(|p| theta_of(p, p.initial)).collect();
-    let problem = Problem {
+    let mut problem = Problem {
         base,
         parameters,
         targets: &targets,
@@ -294,6 +339,54 @@ pub fn calibrate(
     let before = problem
         .residual_vector(&problem.theta)
         .map_err(Error::Physics)?;
+    // The scan: rounds of 8n + 8 Halton points (log-uniform where the bounds span decades), each
+    // round in a box a quarter the size of the last around the best point so far.
+    let mut best_values: Vec<f64> = parameters.iter().map(|p| p.initial).collect();
+    let mut best_ssr = before.iter().map(|r| r * r).sum::<f64>();
+    let mut boxes: Vec<(f64, f64)> = parameters.iter().map(|p| (p.lower, p.upper)).collect();
+    for round in 0..SCAN_ROUNDS {
+        let starts: Vec<Vec<f64>> = (1..=8 * parameters.len() + 8)
+            .map(|i| {
+                boxes
+                    .iter()
+                    .enumerate()
+                    .map(|(d, &(lo, hi))| {
+                        let u = halton(i + round * 97, PRIMES[d % PRIMES.len()]);
+                        if lo > 0.0 && hi / lo > 100.0 {
+                            lo * (hi / lo).powf(u)
+                        } else {
+                            lo + u * (hi - lo)
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        for (values, score) in starts.iter().zip(problem.evaluate_many(&starts)) {
+            if let Ok(r) = score {
+                let ssr = r.iter().map(|r| r * r).sum::<f64>();
+                if ssr < best_ssr {
+                    (best_ssr, best_values) = (ssr, values.clone());
+                }
+            }
+        }
+        for ((lo_hi, p), v) in boxes.iter_mut().zip(parameters).zip(&best_values) {
+            let (lo, hi) = *lo_hi;
+            *lo_hi = if lo > 0.0 && hi / lo > 100.0 {
+                let r = (hi / lo).powf(0.125);
+                ((v / r).max(p.lower), (v * r).min(p.upper))
+            } else {
+                let half = (hi - lo) / 8.0;
+                ((v - half).max(p.lower), (v + half).min(p.upper))
+            };
+        }
+    }
+    problem.theta = DVector::from_vec(
+        parameters
+            .iter()
+            .zip(&best_values)
+            .map(|(p, v)| theta_of(p, *v))
+            .collect(),
+    );
     let (problem, report) = LevenbergMarquardt::new()
         .with_patience(30)
         .minimize(problem);
@@ -331,14 +424,15 @@ pub fn calibrate(
     let mut rows = Vec::new();
     let mut k = 0;
     for t in &targets {
-        for (name, axis, measured) in &t.lines {
+        for (name, axis, measured, floor) in &t.lines {
+            let simulated = |r: f64| (measured + floor) * r.exp() - floor;
             rows.push(ResidualRow {
                 record: t.record.path.display().to_string(),
                 component: name.to_string(),
                 axis: if *axis == 0 { "y" } else { "x" },
                 measured_um: *measured,
-                before_um: measured * (1.0 + before[k]),
-                after_um: measured * (1.0 + after[k]),
+                before_um: simulated(before[k]),
+                after_um: simulated(after[k]),
             });
             k += 1;
         }

@@ -230,23 +230,36 @@ pub fn analyze(
             nominal.pole_pairs,
         )
     };
-    // The peak gives f_r to a fraction of a bin; the joint fit's residual, minimised over f_r,
-    // gives it free of the leakage of the lines 2 s f_s beside it.
+    // The peak gives f_r to a fraction of a bin, biased by the lines 2 s f_s beside it, or it may
+    // be one of those lines. The joint fit of all named lines separates them: its residual over
+    // f_r has shallow local minima bins apart, so it is scanned on a grid of a tenth of a bin
+    // across the peak and its sidebands, and the best grid point is refined by golden section.
     let peak_hz = estimate_rotor_hz(&record.y, rate, &spectrum, nominal.rotor_hz);
     let bin = rate / n as f64;
+    let sideband = if nominal.pole_pairs == 1 {
+        2.0 * nominal.slip * nominal.supply_hz
+    } else {
+        0.0
+    };
+    let residual = |f: f64| {
+        joint_fit(&signals, rate, record.start_time_s, &names_at(f))
+            .residual_rms
+            .iter()
+            .map(|r| r * r)
+            .sum::<f64>()
+    };
+    let step = bin / 10.0;
+    let reach = ((0.5 * bin).max(1.5 * sideband) / step).ceil() as i64;
+    let grid_best = (-reach..=reach)
+        .map(|i| peak_hz + i as f64 * step)
+        .map(|f| (f, residual(f)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map_or(peak_hz, |(f, _)| f);
     let rotor_hz = golden_minimum(
-        peak_hz - 0.5 * bin,
-        peak_hz + 0.5 * bin,
-        1e-7 * peak_hz,
-        |f| {
-            joint_fit(
-                &[record.y.as_slice()],
-                rate,
-                record.start_time_s,
-                &names_at(f),
-            )
-            .residual_rms[0]
-        },
+        grid_best - step,
+        grid_best + step,
+        1e-7 * grid_best,
+        residual,
     );
     let supply_hz = supply_of(rotor_hz);
     let names = names_at(rotor_hz);

@@ -145,6 +145,8 @@ pub struct MeasuredRecord {
 struct Table {
     names: Option<Vec<String>>,
     columns: Vec<Vec<f64>>,
+    /// The file row (1-based) of the first value, so errors name the row a user sees.
+    first_row: usize,
 }
 
 fn parse_delimited(path: &Path, text: &str) -> Result<Table, RecordError> {
@@ -246,7 +248,13 @@ fn parse_delimited(path: &Path, text: &str) -> Result<Table, RecordError> {
             message: "the file holds no data rows".into(),
         });
     }
-    Ok(Table { names, columns })
+    let first_row =
+        text.lines().position(|l| !l.trim().is_empty()).unwrap_or(0) + 1 + usize::from(has_header);
+    Ok(Table {
+        names,
+        columns,
+        first_row,
+    })
 }
 
 fn parse_mat(path: &Path) -> Result<Table, RecordError> {
@@ -302,6 +310,7 @@ fn parse_mat(path: &Path) -> Result<Table, RecordError> {
     Ok(Table {
         names: Some(names),
         columns,
+        first_row: 1,
     })
 }
 
@@ -407,7 +416,7 @@ pub fn load(path: &Path, flags: &Sidecar) -> Result<MeasuredRecord, RecordError>
                 if t[i] <= t[i - 1] {
                     return Err(RecordError::NonMonotonicTime {
                         path: p(),
-                        row: i + 1,
+                        row: table.first_row + i,
                         previous: t[i - 1],
                         next: t[i],
                     });
@@ -426,7 +435,7 @@ pub fn load(path: &Path, flags: &Sidecar) -> Result<MeasuredRecord, RecordError>
                     path: p(),
                     message: format!(
                         "the time column is not evenly spaced at row {} ({} s step against {dt} s)",
-                        i + 1,
+                        table.first_row + i,
                         t[i] - t[i - 1]
                     ),
                 });

@@ -1,0 +1,433 @@
+//! Measured records (issue 4) on synthetic "measurements": the simulator at known parameters,
+//! with white noise, a DC offset, another sample rate, a speed 0.2 % off nominal and sensor
+//! quantisation added. The analysis must recover the lines within the statistical tolerance of
+//! the added noise; calibration must recover e_u and G_r; bad records are clear errors.
+
+use motordyn::compare::analyze;
+use motordyn::measured::{load, Sidecar};
+use motordyn::{run, Config, ConfigBuilder, RunResult};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn simulate(sets: &[String]) -> RunResult {
+    let mut b = ConfigBuilder::new();
+    for s in sets {
+        b = b.with_set(s).unwrap();
+    }
+    run(&b.build().unwrap()).unwrap()
+}
+
+/// Gaussian noise by Box-Muller from a seeded generator.
+fn gaussian(rng: &mut fastrand::Rng) -> f64 {
+    let (u, v) = (rng.f64().max(1e-300), rng.f64());
+    (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
+}
+
+struct Distortion {
+    noise_um: f64,
+    offset_um: f64,
+    quantum_um: Option<f64>,
+}
+
+/// Write a "measured" CSV (t_s, y_um, x_um) of `result` with noise, offset and quantisation, and
+/// its sidecar. Returns the path.
+fn write_record(
+    dir: &Path,
+    name: &str,
+    result: &RunResult,
+    d: &Distortion,
+    sidecar: &str,
+    seed: u64,
+) -> PathBuf {
+    let mut rng = fastrand::Rng::with_seed(seed);
+    let mut text = String::from("t_s,y_um,x_um\n");
+    let r = &result.record;
+    let mut sensor = |v: f64| {
+        let v = v * 1e6 + d.offset_um + d.noise_um * gaussian(&mut rng);
+        d.quantum_um.map_or(v, |q| (v / q).round() * q)
+    };
+    for i in 0..r.t.len() {
+        let (y, x) = (sensor(r.y[i]), sensor(r.x[i]));
+        text.push_str(&format!("{:.10},{y:.6},{x:.6}\n", r.t[i]));
+    }
+    let path = dir.join(format!("{name}.csv"));
+    std::fs::write(&path, text).unwrap();
+    std::fs::write(dir.join(format!("{name}.toml")), sidecar).unwrap();
+    path
+}
+
+/// |measured - true| ≤ 5 σ √(2/N) + 0.2 % (σ² = noise² + q²/12: the fit's standard error of an
+/// amplitude in white noise, five times, plus the leakage of lines outside the named set).
+fn tolerance_um(d: &Distortion, n: usize, truth_um: f64) -> f64 {
+    let sigma = (d.noise_um.powi(2) + d.quantum_um.map_or(0.0, |q| q * q / 12.0)).sqrt();
+    5.0 * sigma * (2.0 / n as f64).sqrt() + 2e-3 * truth_um
+}
+
+fn check_recovery(truth: &RunResult, path: &Path, d: &Distortion, true_speed_rpm: f64) {
+    let record = load(path, &Sidecar::default()).unwrap();
+    let a = analyze(&record, &Config::default(), None).unwrap();
+    assert!(
+        (a.speed_rpm / true_speed_rpm - 1.0).abs() < 1e-4,
+        "speed {} vs {true_speed_rpm}",
+        a.speed_rpm
+    );
+    let n = record.y.len();
+    for name in ["fr", "2fs", "fvc", "2fr"] {
+        let t = truth.summary.component(name).unwrap();
+        let m = a.component(name).unwrap();
+        for (got, want, axis) in [
+            (m.y_um.unwrap(), t.y_um.unwrap(), "y"),
+            (m.x_um.unwrap(), t.x_um.unwrap(), "x"),
+        ] {
+            let tol = tolerance_um(d, n, want);
+            assert!(
+                (got - want).abs() < tol,
+                "{name} {axis}: {got} µm vs {want} µm (tolerance {tol})"
+            );
+        }
+    }
+    if let Some(q) = d.quantum_um {
+        let got = a.quantization_um.expect("quantisation detected");
+        assert!((got / q - 1.0).abs() < 1e-6, "quantisation {got} vs {q}");
+    }
+}
+
+#[test]
+fn analyze_recovers_lines_through_noise_offset_rate_speed_and_a_coarse_dithered_sensor() {
+    // Large unbalance, lines of several µm: the rig's 1 µm resolution, dithered by 0.6 µm noise,
+    // at 2500 Hz, running 0.2 % above the nominal 1196 rpm.
+    let speed = 1196.0 * 1.002;
+    let truth = simulate(&[
+        "rotor.unbalance_eccentricity_um=400".into(),
+        format!("operating.speed_rpm={speed}"),
+        "solver.sample_rate_hz=2500.0".into(),
+        "solver.samples=20000".into(),
+    ]);
+    let dir = tempfile::tempdir().unwrap();
+    let d = Distortion {
+        noise_um: 0.6,
+        offset_um: 37.5,
+        quantum_um: Some(1.0),
+    };
+    let path = write_record(dir.path(), "coarse", &truth, &d, "speed_rpm = 1196.0\n", 1);
+    check_recovery(&truth, &path, &d, speed);
+}
+
+#[test]
+fn analyze_recovers_sub_micron_lines_on_a_fine_sensor() {
+    // The default motor: sub-µm lines, a 0.01 µm sensor with 0.004 µm noise.
+    let truth = simulate(&["operating.speed_rpm=1795.0".into()]);
+    let dir = tempfile::tempdir().unwrap();
+    let d = Distortion {
+        noise_um: 0.004,
+        offset_um: -3.0,
+        quantum_um: Some(0.01),
+    };
+    let path = write_record(dir.path(), "fine", &truth, &d, "speed_rpm = 1795.0\n", 2);
+    check_recovery(&truth, &path, &d, 1795.0);
+}
+
+#[test]
+fn coarse_steps_without_dither_distort_sub_micron_lines() {
+    // The rig's 1 µm steps on sub-µm lines with little noise: a staircase, not the lines.
+    let truth = simulate(&[
+        "operating.speed_rpm=1795.0".into(),
+        "solver.samples=8192".into(),
+    ]);
+    let dir = tempfile::tempdir().unwrap();
+    let d = Distortion {
+        noise_um: 0.01,
+        offset_um: 0.3,
+        quantum_um: Some(1.0),
+    };
+    let path = write_record(dir.path(), "stair", &truth, &d, "speed_rpm = 1795.0\n", 3);
+    let a = analyze(
+        &load(&path, &Sidecar::default()).unwrap(),
+        &Config::default(),
+        None,
+    )
+    .unwrap();
+    let want = truth.summary.component("fvc").unwrap().y_um.unwrap();
+    let got = a.component("fvc").unwrap().y_um.unwrap();
+    assert!(
+        (got - want).abs()
+            > tolerance_um(
+                &Distortion {
+                    quantum_um: None,
+                    ..d
+                },
+                8192,
+                want
+            ),
+        "{got} vs {want}"
+    );
+}
+
+/// A minimal MATLAB v5 writer for the test: real double column vectors.
+fn write_mat(path: &Path, arrays: &[(&str, &[f64])]) {
+    let mut out = Vec::new();
+    let mut header = b"MATLAB 5.0 MAT-file, written by the motordyn tests".to_vec();
+    header.resize(116, b' ');
+    out.extend(header);
+    out.extend([0u8; 8]);
+    out.extend(0x0100u16.to_le_bytes());
+    out.extend(b"IM");
+    for (name, data) in arrays {
+        let mut body = Vec::new();
+        let tag = |ty: u32, n: u32, b: &mut Vec<u8>| {
+            b.extend(ty.to_le_bytes());
+            b.extend(n.to_le_bytes());
+        };
+        tag(6, 8, &mut body); // array flags, miUINT32
+        body.extend(6u32.to_le_bytes()); // mxDOUBLE_CLASS
+        body.extend(0u32.to_le_bytes());
+        tag(5, 8, &mut body); // dimensions, miINT32
+        body.extend((data.len() as i32).to_le_bytes());
+        body.extend(1i32.to_le_bytes());
+        tag(1, name.len() as u32, &mut body); // name, miINT8
+        body.extend(name.as_bytes());
+        body.resize(body.len().div_ceil(8) * 8, 0);
+        tag(9, (data.len() * 8) as u32, &mut body); // real part, miDOUBLE
+        for v in *data {
+            body.extend(v.to_le_bytes());
+        }
+        tag(14, body.len() as u32, &mut out); // miMATRIX
+        out.extend(body);
+    }
+    std::fs::File::create(path)
+        .unwrap()
+        .write_all(&out)
+        .unwrap();
+}
+
+#[test]
+fn a_mat_file_reads_like_its_csv() {
+    let truth = simulate(&["solver.samples=8192".into()]);
+    let dir = tempfile::tempdir().unwrap();
+    let t = &truth.record.t;
+    let y: Vec<f64> = truth.record.y.iter().map(|v| v * 1e3).collect();
+    let path = dir.path().join("rig.mat");
+    write_mat(&path, &[("t", t), ("y_mm", &y)]);
+    std::fs::write(dir.path().join("rig.toml"), "speed_rpm = 1196.0\n").unwrap();
+    let record = load(&path, &Sidecar::default()).unwrap();
+    assert!((record.sample_rate_hz - 2049.0).abs() < 1e-6 && record.x.is_none());
+    let a = analyze(&record, &Config::default(), None).unwrap();
+    let want = truth.summary.component("2fs").unwrap().y_um.unwrap();
+    let got = a.component("2fs").unwrap().y_um.unwrap();
+    assert!((got / want - 1.0).abs() < 1e-3, "{got} vs {want}");
+}
+
+fn motordyn(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_motordyn"))
+        .args(args)
+        .output()
+        .expect("binary runs")
+}
+
+fn assert_error(args: &[&str], names: &[&str]) {
+    let o = motordyn(args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    for n in names {
+        assert!(err.contains(n), "{args:?}: `{n}` missing from: {err}");
+    }
+}
+
+#[test]
+fn bad_records_give_clear_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = |name: &str, text: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let rows: String = (0..4096)
+        .map(|i| format!("{},{}\n", i as f64 / 2049.0, (i as f64 * 0.06).sin()))
+        .collect();
+    let empty = file("empty.csv", "");
+    assert_error(&["analyze", &empty, "--speed-rpm", "1196"], &["empty"]);
+    let nan = file("nan.csv", &format!("t_s,y_um\n{rows}1.999,nan\n"));
+    assert_error(
+        &["analyze", &nan, "--speed-rpm", "1196"],
+        &["row 4098", "y_um", "nan"],
+    );
+    let back = file(
+        "back.csv",
+        &format!("t_s,y_um\n0.0,1\n0.1,2\n0.05,3\n{rows}"),
+    );
+    assert_error(
+        &["analyze", &back, "--speed-rpm", "1196"],
+        &["not increasing", "row 4"],
+    );
+    let good = file("good.csv", &format!("t_s,y_um\n{rows}"));
+    assert_error(
+        &["analyze", &good, "--speed-rpm", "1196", "--column", "z"],
+        &["column `z` not found", "t_s, y_um"],
+    );
+    // 2 s f_s = 0.133 Hz needs 1/(4 · 0.133) = 1.9 s; this record is 2 s long but asks for 0.05 Hz.
+    assert_error(
+        &[
+            "analyze",
+            &good,
+            "--speed-rpm",
+            "1196",
+            "--resolution-hz",
+            "0.05",
+        ],
+        &["resolves", "0.05"],
+    );
+    let short = file(
+        "short.csv",
+        &format!(
+            "t_s,y_um\n{}",
+            rows.lines().take(2000).collect::<Vec<_>>().join("\n")
+        ),
+    );
+    assert_error(
+        &["analyze", &short, "--speed-rpm", "1196"],
+        &["resolves", "samples"],
+    );
+    let bare = file("bare.csv", &rows.replace(',', "\t"));
+    assert_error(
+        &["analyze", &bare, "--speed-rpm", "1196", "--unit", "inch"],
+        &["unit `inch`", "mm"],
+    );
+    assert_error(
+        &["analyze", &bare, "--speed-rpm", "1196"],
+        &["unit is unknown"],
+    );
+    assert_error(&["analyze", &good], &["running speed is unknown"]);
+    // The headerless TSV with a unit analyses.
+    let o = motordyn(&[
+        "analyze",
+        &bare,
+        "--speed-rpm",
+        "1196",
+        "--unit",
+        "um",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+#[test]
+fn json_contracts_of_analyze_and_compare() {
+    let truth = simulate(&["solver.samples=8192".into()]);
+    let dir = tempfile::tempdir().unwrap();
+    let d = Distortion {
+        noise_um: 0.001,
+        offset_um: 0.0,
+        quantum_um: None,
+    };
+    let path = write_record(
+        dir.path(),
+        "rec",
+        &truth,
+        &d,
+        "speed_rpm = 1196.0\ntemperature_c = 23.0\n",
+        4,
+    );
+    let p = path.to_str().unwrap();
+    let o = motordyn(&["analyze", p, "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for k in [
+        "speed_rpm",
+        "rotor_hz",
+        "sample_rate_hz",
+        "samples",
+        "noise_floor_um",
+    ] {
+        assert!(v[k].is_number(), "analyze lacks {k}");
+    }
+    for k in ["hz", "y_um", "x_um"] {
+        assert!(v["components"]["fr"][k].is_number(), "components.fr.{k}");
+    }
+    let out = dir.path().join("cmp");
+    let o = motordyn(&["compare", p, "--json", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    // The record is the model at this very point: every line above noise deviates < 1 %.
+    for (name, c) in v["components"].as_object().unwrap() {
+        assert!(c["simulated"]["y_um"].is_number(), "{name}");
+        if c["above_noise"] == true {
+            let dev = c["deviation_pct"].as_f64().unwrap();
+            assert!(dev.abs() < 1.0, "{name}: {dev} %");
+        }
+    }
+    for f in [
+        "compare.json",
+        "compare.csv",
+        "spectra.svg",
+        "time.svg",
+        "orbit.svg",
+    ] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+}
+
+#[test]
+fn calibrate_recovers_unbalance_and_clearance_from_three_speeds() {
+    let (e_u, g_r) = (60.0, 14.0);
+    let dir = tempfile::tempdir().unwrap();
+    let mut files = Vec::new();
+    for (i, speed) in [897.0, 1196.0, 1795.0].into_iter().enumerate() {
+        let truth = simulate(&[
+            format!("rotor.unbalance_eccentricity_um={e_u}"),
+            format!("bearing.radial_clearance_um={g_r}"),
+            format!("operating.speed_rpm={speed}"),
+            "solver.samples=8192".into(),
+        ]);
+        let d = Distortion {
+            noise_um: 0.002,
+            offset_um: 1.0,
+            quantum_um: None,
+        };
+        files.push(write_record(
+            dir.path(),
+            &format!("r{i}"),
+            &truth,
+            &d,
+            &format!("speed_rpm = {speed}\n"),
+            10 + i as u64,
+        ));
+    }
+    let out = dir.path().join("cal");
+    let mut args = vec!["calibrate".to_string()];
+    args.extend(files.iter().map(|f| f.to_str().unwrap().to_string()));
+    args.extend(
+        [
+            "--fit",
+            "rotor.unbalance_eccentricity_um,bearing.radial_clearance_um",
+            "--json",
+            "--out",
+            out.to_str().unwrap(),
+        ]
+        .map(String::from),
+    );
+    let o = Command::new(env!("CARGO_BIN_EXE_motordyn"))
+        .args(&args)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let fitted = |k: &str| v["fitted"][k]["value"].as_f64().unwrap();
+    let (fe, fg) = (
+        fitted("rotor.unbalance_eccentricity_um"),
+        fitted("bearing.radial_clearance_um"),
+    );
+    assert!(
+        (fe / e_u - 1.0).abs() < 0.05,
+        "e_u {fe} vs {e_u}: {}",
+        serde_json::to_string(&v).unwrap()
+    );
+    assert!((fg / g_r - 1.0).abs() < 0.05, "G_r {fg} vs {g_r}");
+    assert!(v["residual_after"].as_f64().unwrap() < v["residual_before"].as_f64().unwrap());
+    assert!(v["fitted"]["bearing.radial_clearance_um"]["std_error"].is_number());
+    assert!(v["iterations"].as_u64().unwrap() > 0);
+    let toml = std::fs::read_to_string(out.join("calibrated.toml")).unwrap();
+    let c = Config::from_toml_str(&toml).unwrap();
+    assert!((c.rotor.unbalance_eccentricity_um - fe).abs() < 1e-9);
+}

@@ -418,7 +418,8 @@ pub fn overlay_plots(
         label: label.into(),
         points,
     };
-    let max_hz = measured
+    // Both to the simulated spectrum's range, 5 f_s.
+    let max_hz = simulated
         .spectrum
         .frequency_hz
         .last()
@@ -437,6 +438,7 @@ pub fn overlay_plots(
         .frequency_hz
         .iter()
         .zip(&measured.spectrum.amplitudes[0])
+        .filter(|(f, _)| **f <= max_hz)
         .map(|(f, a)| (*f, a * 1e6))
         .collect();
     let mut out = Vec::new();

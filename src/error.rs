@@ -116,7 +116,7 @@ pub enum Error {
     #[error(transparent)]
     Record(#[from] crate::measured::RecordError),
     #[error("{0}")]
-    Physics(String),
+    Failed(String),
     #[error("cannot write {path}: {message}")]
     Output { path: String, message: String },
 }

@@ -38,11 +38,11 @@ pub struct RaceContact {
 }
 
 fn ellipk(m: f64) -> Result<f64, Error> {
-    ellip::ellipk(m).map_err(|e| Error::Physics(format!("elliptic integral K(m = {m}): {e}")))
+    ellip::ellipk(m).map_err(|e| Error::Failed(format!("elliptic integral K(m = {m}): {e}")))
 }
 
 fn ellipe(m: f64) -> Result<f64, Error> {
-    ellip::ellipe(m).map_err(|e| Error::Physics(format!("elliptic integral E(m = {m}): {e}")))
+    ellip::ellipe(m).map_err(|e| Error::Failed(format!("elliptic integral E(m = {m}): {e}")))
 }
 
 /// Right-hand side of the ellipticity equation: F(ρ) as a function of k.
@@ -88,7 +88,7 @@ impl RaceContact {
             &mut conv,
         )
         .map_err(|e| {
-            Error::Physics(format!(
+            Error::Failed(format!(
                 "ellipticity for F(ρ) = {curvature_difference} did not solve: {e:?}"
             ))
         })?;

@@ -71,15 +71,12 @@ impl LengthUnit {
 
     /// The unit a column name carries: `y_um`, `y_mm`, `y (mm)`, `y[um]`.
     fn from_name(name: &str) -> Option<Self> {
-        let n = name
-            .to_ascii_lowercase()
-            .replace(['(', ')', '[', ']', ' '], "_");
-        let last = n.trim_end_matches('_').rsplit('_').next()?;
+        let n = normalized(name);
+        let (_, suffix) = n.rsplit_once('_')?;
         ["um", "µm", "mm", "m"]
-            .contains(&last)
-            .then(|| Self::parse(last).ok())
+            .contains(&suffix)
+            .then(|| Self::parse(suffix).ok())
             .flatten()
-            .filter(|_| n.contains('_'))
     }
 }
 

@@ -448,7 +448,7 @@ pub fn run_sweep(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.threads)
         .build()
-        .map_err(|e| Error::Physics(format!("cannot start {} threads: {e}", options.threads)))?;
+        .map_err(|e| Error::Failed(format!("cannot start {} threads: {e}", options.threads)))?;
     let first_io_error: Mutex<Option<Error>> = Mutex::new(None);
     // Longest first, handed out one at a time (greedy LPT), so no thread idles on a long tail.
     // The order of execution does not touch the results: each point is independent.

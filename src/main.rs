@@ -17,6 +17,27 @@ use motordyn::sweep::{
 };
 use motordyn::{Case, Config, ConfigBuilder, RunResult};
 
+/// println! that ends the program quietly when stdout is closed (e.g. piped into `head`),
+/// instead of panicking on the broken pipe.
+macro_rules! out {
+    ($($t:tt)*) => {{
+        use std::io::Write;
+        if writeln!(std::io::stdout(), $($t)*).is_err() {
+            std::process::exit(0);
+        }
+    }};
+}
+
+/// print! with the same care.
+macro_rules! out_inline {
+    ($($t:tt)*) => {{
+        use std::io::Write;
+        if write!(std::io::stdout(), $($t)*).is_err() {
+            std::process::exit(0);
+        }
+    }};
+}
+
 #[derive(Parser)]
 #[command(
     name = "motordyn",
@@ -205,10 +226,13 @@ struct SpeedArgs {
 struct TemperatureArgs {
     #[command(flatten)]
     sweep: SweepArgs,
+    /// Lowest temperature, °C.
     #[arg(long = "from-c", default_value_t = 30.0, allow_negative_numbers = true)]
     from_c: f64,
+    /// Highest temperature, °C.
     #[arg(long = "to-c", default_value_t = 50.0, allow_negative_numbers = true)]
     to_c: f64,
+    /// Temperature step, K.
     #[arg(long = "step-c", default_value_t = 2.0)]
     step_c: f64,
     /// Which temperature to prescribe: both (balls and core), bearing (balls) or core.
@@ -350,7 +374,7 @@ fn main() -> ExitCode {
     let outcome = match cli.command {
         Command::Run(args) => run(args),
         Command::Init => {
-            print!("{DEFAULT_TOML}");
+            out_inline!("{DEFAULT_TOML}");
             Ok(())
         }
         Command::Bearing(args) => bearing(args),
@@ -413,7 +437,7 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
         }
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&result.summary)?);
+        out!("{}", serde_json::to_string_pretty(&result.summary)?);
     } else {
         print_summary(&result, wall);
     }
@@ -424,8 +448,8 @@ fn print_summary(result: &RunResult, wall_s: f64) {
     let s = &result.summary;
     let op = &s.operating_point;
     let th = &s.thermal;
-    println!("motordyn run — {} case", s.case);
-    println!(
+    out!("motordyn run — {} case", s.case);
+    out!(
         "  operating point  {:.1} rpm (f_r = {:.4} Hz), supply {:.4} Hz, slip {:.4} %, f_c = {:.3} Hz, f_vc = {:.3} Hz",
         op.speed_rpm,
         op.rotor_hz,
@@ -434,22 +458,22 @@ fn print_summary(result: &RunResult, wall_s: f64) {
         op.cage_hz,
         op.ball_pass_hz
     );
-    print!(
+    out_inline!(
         "  thermal ({:?})  bearing {:.2} °C, core {:.2} °C, clearance {:.3} µm per side, air gap {:.4} mm",
         th.mode, th.bearing_temperature_c, th.core_temperature_c, th.clearance_per_side_um, th.air_gap_mm
     );
     if let Some(h) = th.bearing_heat_w {
-        print!(", bearing heat {h:.3} W");
+        out_inline!(", bearing heat {h:.3} W");
     }
-    println!();
-    println!(
+    out!();
+    out!(
         "  bearing          K_n = {:.4e} N/m^1.5, k_x = {:.4e}, k_y = {:.4e} N/m, gravity sag {:.3} µm",
         s.bearing.contact_stiffness_n_per_m1_5,
         s.bearing.stiffness_x_n_per_m,
         s.bearing.stiffness_y_n_per_m,
         s.bearing.gravity_sag_um
     );
-    println!(
+    out!(
         "  UMP              k_m = {:.4e} N/m ({}), static position x = {:.4} µm, y = {:.4} µm",
         s.ump.stiffness_n_per_m,
         if s.ump.active {
@@ -460,14 +484,14 @@ fn print_summary(result: &RunResult, wall_s: f64) {
         s.static_position.x_um,
         s.static_position.y_um
     );
-    println!("  components (µm)  name       f (Hz)        y         x");
+    out!("  components (µm)  name       f (Hz)        y         x");
     for c in &s.components {
         let fmt = |v: Option<f64>| v.map_or("      —".to_string(), |a| format!("{a:9.4}"));
         let note = c
             .merged_into
             .map(|m| format!("  (merged into {m})"))
             .unwrap_or_default();
-        println!(
+        out!(
             "                   {:<8} {:>9.4} {} {}{}",
             c.name,
             c.hz,
@@ -476,19 +500,20 @@ fn print_summary(result: &RunResult, wall_s: f64) {
             note
         );
     }
-    println!(
+    out!(
         "  response         y: mean {:.4} µm, peak-to-peak {:.4} µm, max |y| {:.4} µm; x: peak-to-peak {:.4} µm",
         s.response.y_mean_um, s.response.y_pp_um, s.response.y_max_abs_um, s.response.x_pp_um
     );
-    println!(
+    out!(
         "  forces           max |F_by| {:.3} N, max |F_uy| {:.3} N",
-        s.forces.bearing_y_max_n, s.forces.ump_y_max_n
+        s.forces.bearing_y_max_n,
+        s.forces.ump_y_max_n
     );
-    println!(
+    out!(
         "  solver           Δt = {:.4e} s, {} steps, Newton iterations mean {:.3} max {}, worst residual {:.3e} N",
         s.solver.time_step_s, s.solver.steps, s.solver.newton_iterations_mean, s.solver.newton_iterations_max, s.solver.worst_residual_n
     );
-    println!("  wall time        {wall_s:.3} s");
+    out!("  wall time        {wall_s:.3} s");
 }
 
 #[derive(Serialize)]
@@ -538,25 +563,27 @@ fn bearing(args: BearingArgs) -> anyhow::Result<()> {
         stiffness_n_per_m: d.stiffness_n_per_m,
     };
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        out!("{}", serde_json::to_string_pretty(&report)?);
     } else {
-        println!("bearing {} ({} balls)", report.designation, b.balls);
-        println!(
+        out!("bearing {} ({} balls)", report.designation, b.balls);
+        out!(
             "  contact stiffness K_n   {:.4e} N/m^1.5 (from geometry {:.4e})",
-            report.contact_stiffness_n_per_m1_5, report.hertz_constant_from_geometry_n_per_m1_5
+            report.contact_stiffness_n_per_m1_5,
+            report.hertz_constant_from_geometry_n_per_m1_5
         );
-        println!(
+        out!(
             "  ellipticity inner/outer {:.4} / {:.4}",
-            report.inner_ellipticity, report.outer_ellipticity
+            report.inner_ellipticity,
+            report.outer_ellipticity
         );
-        println!("  cage ratio f_c/f_r      {:.6}", report.cage_ratio);
-        println!("  ball-pass ratio f_vc/f_r {:.6}", report.ball_pass_ratio);
-        println!(
+        out!("  cage ratio f_c/f_r      {:.6}", report.cage_ratio);
+        out!("  ball-pass ratio f_vc/f_r {:.6}", report.ball_pass_ratio);
+        out!(
             "  under {:.3} N on one bearing (clearance {:.3} µm per side, one ball on the load line):",
             report.load_n, report.clearance_per_side_um
         );
-        println!("  deflection              {:.4} µm", report.deflection_um);
-        println!(
+        out!("  deflection              {:.4} µm", report.deflection_um);
+        out!(
             "  stiffness dF/dδ         {:.4e} N/m",
             report.stiffness_n_per_m
         );
@@ -667,24 +694,24 @@ fn study(args: StudyArgs) -> anyhow::Result<()> {
 }
 
 fn print_readings(a: &motordyn::compare::RecordAnalysis) {
-    println!(
+    out!(
         "record: {} samples at {} Hz; nominal {:.2} rpm, running speed {:.3} rpm (estimated), supply {:.4} Hz",
         a.samples, a.sample_rate_hz, a.nominal_speed_rpm, a.speed_rpm, a.supply_hz
     );
     match a.quantization_um {
-        Some(q) => println!(
+        Some(q) => out!(
             "quantisation step {q:.4} µm; noise floor {:.5} µm",
             a.noise_floor_um
         ),
-        None => println!(
+        None => out!(
             "no quantisation detected; noise floor {:.5} µm",
             a.noise_floor_um
         ),
     }
-    println!("  name        f (Hz)     y (µm)     x (µm)   floor (µm)  above noise");
+    out!("  name        f (Hz)     y (µm)     x (µm)   floor (µm)  above noise");
     for c in &a.components {
         let f = |v: Option<f64>| v.map_or("        —".into(), |v| format!("{v:9.5}"));
-        println!(
+        out!(
             "  {:<9} {:>9.4} {} {} {:>11.5}  {}",
             c.name,
             c.hz,
@@ -719,7 +746,7 @@ fn analyze(args: AnalyzeArgs) -> anyhow::Result<()> {
         write_atomic(&dir.join("spectrum.csv"), &w.into_inner()?)?;
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&a.to_json())?);
+        out!("{}", serde_json::to_string_pretty(&a.to_json())?);
     } else {
         print_readings(&a);
     }
@@ -768,16 +795,16 @@ fn compare(args: CompareArgs) -> anyhow::Result<()> {
         }
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&json)?);
+        out!("{}", serde_json::to_string_pretty(&json)?);
     } else {
         print_readings(&measured);
-        println!("  name       measured y   simulated y   deviation");
+        out!("  name       measured y   simulated y   deviation");
         for r in &rows {
             let f = |v: Option<f64>| v.map_or("        —".into(), |v| format!("{v:9.5}"));
             let d = r
                 .deviation_pct
                 .map_or("     —".into(), |d| format!("{d:+7.1} %"));
-            println!(
+            out!(
                 "  {:<9} {} µm {} µm  {}{}",
                 r.name,
                 f(r.measured_y_um),
@@ -883,15 +910,18 @@ fn calibrate(args: CalibrateArgs) -> anyhow::Result<()> {
     }
     write_atomic(&args.out.join("residuals.csv"), &w.into_inner()?)?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&json)?);
+        out!("{}", serde_json::to_string_pretty(&json)?);
     } else {
         for ((p, v), e) in c.parameters.iter().zip(&c.values).zip(&c.std_errors) {
-            println!(
+            out!(
                 "{:<40} {v:>12.6} ± {e:.3e}  (start {}, bounds [{}, {}])",
-                p.key, p.initial, p.lower, p.upper
+                p.key,
+                p.initial,
+                p.lower,
+                p.upper
             );
         }
-        println!(
+        out!(
             "relative residual RMS {:.4} → {:.4}; {} evaluations, {} simulations, {:.1} s; wrote {}",
             c.residual_before,
             c.residual_after,

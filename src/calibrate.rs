@@ -389,6 +389,8 @@ pub fn calibrate(
     );
     let (problem, report) = LevenbergMarquardt::new()
         .with_patience(30)
+        .with_xtol(1e-10)
+        .with_ftol(1e-10)
         .minimize(problem);
     problem.bar.finish_and_clear();
     if let Some(e) = problem.failure.borrow().clone() {

@@ -47,6 +47,8 @@ pub struct RecordAnalysis {
     /// Median amplitude of the y spectrum up to 5 f_s, µm.
     pub noise_floor_um: f64,
     pub components: Vec<ComponentReading>,
+    /// What limits this record's analysis (e.g. lines beyond the Nyquist frequency).
+    pub warnings: Vec<String>,
     #[serde(skip)]
     pub spectrum: Spectrum,
 }
@@ -78,6 +80,7 @@ impl RecordAnalysis {
             "samples": self.samples,
             "quantization_um": self.quantization_um,
             "noise_floor_um": self.noise_floor_um,
+            "warnings": self.warnings,
             "components": components,
         })
     }
@@ -101,24 +104,31 @@ fn dft_magnitude(signal: &[f64], mean: f64, rate: f64, f: f64) -> f64 {
 
 /// The largest spectral peak within ±3 % of `nominal_hz`, refined by golden-section search of
 /// the DFT magnitude within ±1 bin.
-pub fn estimate_rotor_hz(signal: &[f64], rate: f64, spectrum: &Spectrum, nominal_hz: f64) -> f64 {
+/// `None` when no line in the band stands above three times the band's median level.
+pub fn estimate_rotor_hz(
+    signal: &[f64],
+    rate: f64,
+    spectrum: &Spectrum,
+    nominal_hz: f64,
+) -> Option<f64> {
     let amps = &spectrum.amplitudes[0];
     let bin = rate / signal.len() as f64;
     let (lo, hi) = (
         nominal_hz * (1.0 - SPEED_SEARCH),
         nominal_hz * (1.0 + SPEED_SEARCH),
     );
-    let Some(k) = (0..amps.len())
+    let band: Vec<usize> = (0..amps.len())
         .filter(|&k| spectrum.frequency_hz[k] >= lo && spectrum.frequency_hz[k] <= hi)
-        .max_by(|&a, &b| amps[a].total_cmp(&amps[b]))
-    else {
-        return nominal_hz;
-    };
+        .collect();
+    let k = *band.iter().max_by(|&&a, &&b| amps[a].total_cmp(&amps[b]))?;
+    if amps[k] <= 3.0 * median(band.iter().map(|&i| amps[i]).collect()) {
+        return None;
+    }
     let mean = signal.iter().sum::<f64>() / signal.len() as f64;
     let f0 = spectrum.frequency_hz[k];
-    golden_minimum(f0 - bin, f0 + bin, 1e-9 * nominal_hz, |f| {
+    Some(golden_minimum(f0 - bin, f0 + bin, 1e-9 * nominal_hz, |f| {
         -dft_magnitude(signal, mean, rate, f)
-    })
+    }))
 }
 
 /// The minimum of a unimodal `f` on [a, b] by golden-section search, to `tolerance`.
@@ -150,7 +160,7 @@ pub fn nominal_operating_point(
     if m.speed_rpm.is_none() && m.supply_frequency_hz.is_none() {
         return Err(RecordError::Format {
             path: record.path.display().to_string(),
-            message: "the running speed is unknown: give --speed-rpm or --supply-hz, or speed_rpm in the sidecar TOML".into(),
+            message: "the running speed is unknown: give speed_rpm (or supply_frequency_hz) in the sidecar FILE.toml, or --speed-rpm / --supply-hz to analyze and compare".into(),
         }
         .into());
     }
@@ -189,6 +199,13 @@ pub fn analyze(
         return Err(RecordError::TooShort {
             path: p(),
             message: format!("{n} samples; at least {min_samples} are needed"),
+        }
+        .into());
+    }
+    if let Some(r) = resolution_hz.filter(|r| !(r.is_finite() && *r >= 0.0)) {
+        return Err(RecordError::Format {
+            path: p(),
+            message: format!("--resolution-hz {r} must be a finite frequency ≥ 0 Hz"),
         }
         .into());
     }
@@ -234,7 +251,17 @@ pub fn analyze(
     // be one of those lines. The joint fit of all named lines separates them: its residual over
     // f_r has shallow local minima bins apart, so it is scanned on a grid of a tenth of a bin
     // across the peak and its sidebands, and the best grid point is refined by golden section.
-    let peak_hz = estimate_rotor_hz(&record.y, rate, &spectrum, nominal.rotor_hz);
+    let Some(peak_hz) = estimate_rotor_hz(&record.y, rate, &spectrum, nominal.rotor_hz) else {
+        return Err(RecordError::Format {
+            path: p(),
+            message: format!(
+                "no line stands out within ±3 % of the nominal f_r = {:.4} Hz ({:.1} rpm): check the speed, \
+                 the sample rate and the time unit",
+                nominal.rotor_hz, nominal.speed_rpm
+            ),
+        }
+        .into());
+    };
     let bin = rate / n as f64;
     let sideband = if nominal.pole_pairs == 1 {
         2.0 * nominal.slip * nominal.supply_hz
@@ -242,25 +269,37 @@ pub fn analyze(
         0.0
     };
     let residual = |f: f64| {
-        joint_fit(&signals, rate, record.start_time_s, &names_at(f))
-            .residual_rms
-            .iter()
-            .map(|r| r * r)
-            .sum::<f64>()
+        let fit = joint_fit(&signals, rate, record.start_time_s, &names_at(f));
+        fit.residual_rms.iter().map(|r| r * r).sum::<f64>()
     };
-    let step = bin / 10.0;
-    let reach = ((0.5 * bin).max(1.5 * sideband) / step).ceil() as i64;
+    // At most 41 grid points, all within the ±3 % band.
+    let half_width = (0.5 * bin)
+        .max(1.5 * sideband)
+        .min(SPEED_SEARCH * nominal.rotor_hz);
+    let step = (bin / 10.0).max(half_width / 20.0);
+    let reach = (half_width / step).ceil() as i64;
     let grid_best = (-reach..=reach)
         .map(|i| peak_hz + i as f64 * step)
         .map(|f| (f, residual(f)))
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .map_or(peak_hz, |(f, _)| f);
+    let band = (
+        nominal.rotor_hz * (1.0 - SPEED_SEARCH),
+        nominal.rotor_hz * (1.0 + SPEED_SEARCH),
+    );
     let rotor_hz = golden_minimum(
-        grid_best - step,
-        grid_best + step,
+        (grid_best - step).max(band.0),
+        (grid_best + step).min(band.1),
         1e-7 * grid_best,
         residual,
     );
+    if rotor_hz >= 0.5 * rate {
+        return Err(RecordError::Format {
+            path: p(),
+            message: format!("f_r = {rotor_hz:.3} Hz is above the record's Nyquist frequency {:.3} Hz: check the sample rate and the time unit", 0.5 * rate),
+        }
+        .into());
+    }
     let supply_hz = supply_of(rotor_hz);
     let names = names_at(rotor_hz);
     let fit = joint_fit(&signals, rate, record.start_time_s, &names);
@@ -282,9 +321,41 @@ pub fn analyze(
         samples: n,
         quantization_um: quantization_step(&record.y).map(|q| q * 1e6),
         noise_floor_um: median(in_band),
+        warnings: warnings(&fit, rate, supply_hz),
         components,
         spectrum,
     })
+}
+
+fn warnings(fit: &JointFit, rate: f64, supply_hz: f64) -> Vec<String> {
+    let mut w = Vec::new();
+    let excluded: Vec<&str> = fit
+        .components
+        .iter()
+        .filter(|c| matches!(c.status, FitStatus::Excluded(_)))
+        .map(|c| c.name)
+        .collect();
+    if !excluded.is_empty() {
+        w.push(format!(
+            "not resolvable in this record (beyond {:.2} Hz, the Nyquist frequency, or at DC): {}",
+            0.5 * rate,
+            excluded.join(", ")
+        ));
+    }
+    if 0.5 * rate < 5.0 * supply_hz {
+        w.push(format!(
+            "the Nyquist frequency {:.2} Hz is below 5 f_s = {:.2} Hz: lines above it alias into the band unless the rig filtered them",
+            0.5 * rate,
+            5.0 * supply_hz
+        ));
+    }
+    if fit.condition_number > 1e3 {
+        w.push(format!(
+            "the named lines are barely separable in this record (fit condition number {:.0})",
+            fit.condition_number
+        ));
+    }
+    w
 }
 
 /// Amplitudes and local noise floors of the fitted lines.

@@ -822,28 +822,42 @@ fn calibrate(args: CalibrateArgs) -> anyhow::Result<()> {
     let base = args.config.builder()?;
     let config = base.clone().build()?;
     let table: toml::Table = config.to_toml_string().parse()?;
+    for b in &args.bounds {
+        let Some((k, _)) = b.split_once('=') else {
+            anyhow::bail!("--bounds {b}: expected KEY=LOW:HIGH")
+        };
+        if !args.fit.iter().any(|f| f == k.trim()) {
+            anyhow::bail!("--bounds {b}: `{}` is not among the --fit keys", k.trim());
+        }
+    }
     let mut parameters = Vec::new();
-    for key in &args.fit {
+    for (i, key) in args.fit.iter().enumerate() {
+        if args.fit[..i].contains(key) {
+            anyhow::bail!("--fit names {key} twice");
+        }
         let (group, name) = key
             .split_once('.')
             .ok_or_else(|| anyhow::anyhow!("--fit {key}: expected group.key"))?;
-        let initial = table
-            .get(group)
-            .and_then(|g| g.get(name))
-            .and_then(|v| v.as_float().or(v.as_integer().map(|i| i as f64)));
-        let initial = initial.ok_or_else(|| {
-            anyhow::anyhow!("--fit {key}: not a numeric key of the configuration")
-        })?;
+        if group == "operating" {
+            anyhow::bail!("--fit {key}: the operating point comes from each record's sidecar, it is not fitted");
+        }
+        let initial = match table.get(group).and_then(|g| g.get(name)) {
+            Some(toml::Value::Float(v)) => *v,
+            Some(toml::Value::Integer(_)) => anyhow::bail!("--fit {key}: a whole-number key cannot be fitted"),
+            _ => anyhow::bail!("--fit {key}: not a numeric key of the configuration (an unset optional key must be given a start value with --set)"),
+        };
         let explicit = args.bounds.iter().find_map(|b| {
             let (k, r) = b.split_once('=')?;
             (k.trim() == key).then_some(r)
         });
         let (lower, upper) = match explicit {
             Some(r) => {
-                let (lo, hi) = r
-                    .split_once(':')
-                    .ok_or_else(|| anyhow::anyhow!("--bounds {key}={r}: expected LOW:HIGH"))?;
-                (lo.trim().parse::<f64>()?, hi.trim().parse::<f64>()?)
+                let bad = || anyhow::anyhow!("--bounds {key}={r}: expected LOW:HIGH, two numbers");
+                let (lo, hi) = r.split_once(':').ok_or_else(bad)?;
+                (
+                    lo.trim().parse::<f64>().map_err(|_| bad())?,
+                    hi.trim().parse::<f64>().map_err(|_| bad())?,
+                )
             }
             None => default_bounds(key)
                 .ok_or_else(|| anyhow::anyhow!("--fit {key}: give --bounds {key}=LOW:HIGH"))?,

@@ -150,24 +150,25 @@ fn parse_delimited(path: &Path, text: &str) -> Result<Table, RecordError> {
     let p = || path.display().to_string();
     let first = text
         .lines()
-        .find(|l| !l.trim().is_empty())
+        .find(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
         .ok_or_else(|| RecordError::Format {
             path: p(),
             message: "the file is empty".into(),
         })?;
+    // A semicolon before a comma: semicolon files often write decimal commas.
     let delimiter = if first.contains('\t') {
         b'\t'
-    } else if first.contains(',') {
-        b','
     } else if first.contains(';') {
         b';'
+    } else if first.contains(',') {
+        b','
     } else {
         b' '
     };
     let mut reader = csv::ReaderBuilder::new()
         .delimiter(delimiter)
         .has_headers(false)
-        .flexible(false)
+        .flexible(true)
         .trim(csv::Trim::All)
         .comment(Some(b'#'))
         .from_reader(text.as_bytes());
@@ -182,12 +183,28 @@ fn parse_delimited(path: &Path, text: &str) -> Result<Table, RecordError> {
             path: p(),
             message: e.to_string(),
         })?;
-    let head: Vec<String> = head
-        .iter()
-        .filter(|f| !(delimiter == b' ' && f.is_empty()))
-        .map(String::from)
-        .collect();
-    let numeric = |s: &str| s.parse::<f64>().is_ok();
+    // Runs of spaces make empty fields, and a trailing delimiter one more: neither is a column.
+    let fields_of = |row: &csv::StringRecord| {
+        let mut f: Vec<String> = row
+            .iter()
+            .filter(|f| !(delimiter == b' ' && f.is_empty()))
+            .map(String::from)
+            .collect();
+        while f.last().is_some_and(|l| l.is_empty()) {
+            f.pop();
+        }
+        f
+    };
+    let head = fields_of(&head);
+    // Semicolon files often carry decimal commas.
+    let value_of = |s: &str| {
+        if delimiter == b';' {
+            s.replace(',', ".").parse::<f64>()
+        } else {
+            s.parse::<f64>()
+        }
+    };
+    let numeric = |s: &str| value_of(s).is_ok();
     let has_header = head
         .iter()
         .any(|f| !numeric(f) && !["nan", "inf", "-inf"].contains(&f.to_ascii_lowercase().as_str()));
@@ -210,7 +227,7 @@ fn parse_delimited(path: &Path, text: &str) -> Result<Table, RecordError> {
             });
         }
         for (i, f) in fields.iter().enumerate() {
-            match f.parse::<f64>() {
+            match value_of(f) {
                 Ok(v) if v.is_finite() => columns[i].push(v),
                 _ => {
                     return Err(RecordError::NotFinite {
@@ -232,12 +249,7 @@ fn parse_delimited(path: &Path, text: &str) -> Result<Table, RecordError> {
             path: p(),
             message: e.to_string(),
         })?;
-        let fields: Vec<String> = row
-            .iter()
-            .filter(|f| !(delimiter == b' ' && f.is_empty()))
-            .map(String::from)
-            .collect();
-        push(i + 2, fields)?;
+        push(i + 2, fields_of(&row))?;
     }
     if columns.first().is_none_or(|c| c.is_empty()) {
         return Err(RecordError::Format {
@@ -365,6 +377,12 @@ pub fn load(path: &Path, flags: &Sidecar) -> Result<MeasuredRecord, RecordError>
                 .strip_prefix('y')
                 .and_then(|rest| n.iter().position(|c| *c == format!("x{rest}")));
             let ti = n.iter().position(|c| TIME_NAMES.contains(&c.as_str()));
+            if ti == Some(yi) {
+                return Err(RecordError::Format {
+                    path: p(),
+                    message: format!("`{}` is the time column, not a displacement", names[yi]),
+                });
+            }
             let unit = LengthUnit::from_name(&names[yi]).or(flag_unit);
             let time = ti.map(|i| {
                 let scale = if n[i].ends_with("ms") { 1e-3 } else { 1.0 };
@@ -437,7 +455,19 @@ pub fn load(path: &Path, flags: &Sidecar) -> Result<MeasuredRecord, RecordError>
                     ),
                 });
             }
-            (rate.unwrap_or(from_time), t[0])
+            if t.len() != y.len() {
+                return Err(RecordError::Format {
+                    path: p(),
+                    message: format!("the time column has {} samples and y {}", t.len(), y.len()),
+                });
+            }
+            if let Some(rate) = rate.filter(|r| (r / from_time - 1.0).abs() > 1e-3) {
+                return Err(RecordError::Format {
+                    path: p(),
+                    message: format!("the time column gives {from_time:.6} Hz but the sample rate is set to {rate} Hz: drop one"),
+                });
+            }
+            (from_time, t[0])
         }
         (None, Some(rate)) => (rate, 0.0),
         (None, None) => {
@@ -455,14 +485,61 @@ pub fn load(path: &Path, flags: &Sidecar) -> Result<MeasuredRecord, RecordError>
         });
     }
     let si = unit.to_si();
+    let y: Vec<f64> = y.iter().map(|v| v * si).collect();
+    let x: Option<Vec<f64>> = x.map(|x| x.iter().map(|v| v * si).collect());
+    check_signal(path, "y", &y)?;
+    if let Some(x) = &x {
+        if x.len() != y.len() {
+            return Err(RecordError::Format {
+                path: p(),
+                message: format!(
+                    "x has {} samples and y {}: the columns must be equally long",
+                    x.len(),
+                    y.len()
+                ),
+            });
+        }
+        check_signal(path, "x", x)?;
+    }
     Ok(MeasuredRecord {
         path: path.to_path_buf(),
         sample_rate_hz,
         start_time_s,
-        y: y.iter().map(|v| v * si).collect(),
-        x: x.map(|x| x.iter().map(|v| v * si).collect()),
+        y,
+        x,
         meta,
     })
+}
+
+/// A displacement signal must vary, and stay below a metre (anything larger is a unit error).
+fn check_signal(path: &Path, name: &str, v: &[f64]) -> Result<(), RecordError> {
+    let p = || path.display().to_string();
+    if let Some(i) = v.iter().position(|a| a.abs() >= 1.0) {
+        return Err(RecordError::Format {
+            path: p(),
+            message: format!(
+                "{name} = {:.3e} m at sample {}: not a shaft displacement; check the unit",
+                v[i],
+                i + 1
+            ),
+        });
+    }
+    let (lo, hi) = v
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &a| {
+            (lo.min(a), hi.max(a))
+        });
+    let varies = hi - lo > 1e-15; // false for NaN too
+    if !varies {
+        return Err(RecordError::Format {
+            path: p(),
+            message: format!(
+                "{name} does not vary (range {:.3e} m): there is no vibration to analyse",
+                hi - lo
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// The quantisation step of a signal: the smallest gap between its distinct values, when the

@@ -299,6 +299,59 @@ fn bad_records_give_clear_errors() {
         &["unit is unknown"],
     );
     assert_error(&["analyze", &good], &["running speed is unknown"]);
+    assert_error(
+        &[
+            "analyze",
+            &good,
+            "--speed-rpm",
+            "1196",
+            "--sample-rate-hz",
+            "1000",
+        ],
+        &["time column gives", "1000"],
+    );
+    assert_error(
+        &[
+            "analyze",
+            &good,
+            "--speed-rpm",
+            "1196",
+            "--column",
+            "t_s",
+            "--unit",
+            "um",
+        ],
+        &["`t_s` is the time column"],
+    );
+    let metres: String = rows.lines().map(|l| format!("{l}e6\n")).collect();
+    let big = file("big.csv", &format!("t_s,y_m\n{metres}"));
+    assert_error(
+        &["analyze", &big, "--speed-rpm", "1196"],
+        &["not a shaft displacement"],
+    );
+    let flat: String = (0..4096)
+        .map(|i| format!("{},0\n", i as f64 / 2049.0))
+        .collect();
+    let zeros = file("zeros.csv", &format!("t_s,y_um\n{flat}"));
+    assert_error(
+        &["analyze", &zeros, "--speed-rpm", "1196"],
+        &["does not vary"],
+    );
+    // A 7 Hz sine: nothing near f_r = 19.9 Hz.
+    let seven: String = (0..4096)
+        .map(|i| {
+            format!(
+                "{},{}\n",
+                i as f64 / 2049.0,
+                (2.0 * std::f64::consts::PI * 7.0 * i as f64 / 2049.0).sin()
+            )
+        })
+        .collect();
+    let off = file("off.csv", &format!("t_s,y_um\n{seven}"));
+    assert_error(
+        &["analyze", &off, "--speed-rpm", "1196"],
+        &["no line stands out within ±3 %"],
+    );
     // The headerless TSV with a unit analyses.
     let o = motordyn(&[
         "analyze",

@@ -1,34 +1,16 @@
 //! The command line as a new user meets it: bad input gives a named error and a non-zero exit
 //! code (never a panic), and the documented commands produce the documented outputs.
 
+mod common;
+use common::{assert_clean_error, motordyn};
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn motordyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_motordyn"))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
+use std::process::Output;
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 const SHORT: &str = "solver.samples=2049";
-
-fn assert_clean_error(args: &[&str], must_name: &[&str]) {
-    let o = motordyn(args);
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
-    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
-    for name in must_name {
-        assert!(
-            err.contains(name),
-            "{args:?}: the error does not name `{name}`: {err}"
-        );
-    }
-}
 
 #[test]
 fn bad_input_gives_a_clear_error() {

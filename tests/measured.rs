@@ -3,12 +3,14 @@
 //! quantisation added. The analysis must recover the lines within the statistical tolerance of
 //! the added noise; calibration must recover e_u and G_r; bad records are clear errors.
 
+mod common;
+use common::{assert_clean_error, motordyn};
 use motordyn::compare::analyze;
 use motordyn::measured::{load, Sidecar};
 use motordyn::{run, Config, ConfigBuilder, RunResult};
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 
 fn simulate(sets: &[String]) -> RunResult {
     let mut b = ConfigBuilder::new();
@@ -218,23 +220,6 @@ fn a_mat_file_reads_like_its_csv() {
     assert!((got / want - 1.0).abs() < 1e-3, "{got} vs {want}");
 }
 
-fn motordyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_motordyn"))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
-
-fn assert_error(args: &[&str], names: &[&str]) {
-    let o = motordyn(args);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
-    assert!(!err.contains("panicked"), "{err}");
-    for n in names {
-        assert!(err.contains(n), "{args:?}: `{n}` missing from: {err}");
-    }
-}
-
 #[test]
 fn bad_records_give_clear_errors() {
     let dir = tempfile::tempdir().unwrap();
@@ -247,9 +232,9 @@ fn bad_records_give_clear_errors() {
         .map(|i| format!("{},{}\n", i as f64 / 2049.0, (i as f64 * 0.06).sin()))
         .collect();
     let empty = file("empty.csv", "");
-    assert_error(&["analyze", &empty, "--speed-rpm", "1196"], &["empty"]);
+    assert_clean_error(&["analyze", &empty, "--speed-rpm", "1196"], &["empty"]);
     let nan = file("nan.csv", &format!("t_s,y_um\n{rows}1.999,nan\n"));
-    assert_error(
+    assert_clean_error(
         &["analyze", &nan, "--speed-rpm", "1196"],
         &["row 4098", "y_um", "nan"],
     );
@@ -257,17 +242,17 @@ fn bad_records_give_clear_errors() {
         "back.csv",
         &format!("t_s,y_um\n0.0,1\n0.1,2\n0.05,3\n{rows}"),
     );
-    assert_error(
+    assert_clean_error(
         &["analyze", &back, "--speed-rpm", "1196"],
         &["not increasing", "row 4"],
     );
     let good = file("good.csv", &format!("t_s,y_um\n{rows}"));
-    assert_error(
+    assert_clean_error(
         &["analyze", &good, "--speed-rpm", "1196", "--column", "z"],
         &["column `z` not found", "t_s, y_um"],
     );
     // 2 s f_s = 0.133 Hz needs 1/(4 · 0.133) = 1.9 s; this record is 2 s long but asks for 0.05 Hz.
-    assert_error(
+    assert_clean_error(
         &[
             "analyze",
             &good,
@@ -285,21 +270,21 @@ fn bad_records_give_clear_errors() {
             rows.lines().take(2000).collect::<Vec<_>>().join("\n")
         ),
     );
-    assert_error(
+    assert_clean_error(
         &["analyze", &short, "--speed-rpm", "1196"],
         &["resolves", "samples"],
     );
     let bare = file("bare.csv", &rows.replace(',', "\t"));
-    assert_error(
+    assert_clean_error(
         &["analyze", &bare, "--speed-rpm", "1196", "--unit", "inch"],
         &["unit `inch`", "mm"],
     );
-    assert_error(
+    assert_clean_error(
         &["analyze", &bare, "--speed-rpm", "1196"],
         &["unit is unknown"],
     );
-    assert_error(&["analyze", &good], &["running speed is unknown"]);
-    assert_error(
+    assert_clean_error(&["analyze", &good], &["running speed is unknown"]);
+    assert_clean_error(
         &[
             "analyze",
             &good,
@@ -310,7 +295,7 @@ fn bad_records_give_clear_errors() {
         ],
         &["time column gives", "1000"],
     );
-    assert_error(
+    assert_clean_error(
         &[
             "analyze",
             &good,
@@ -325,7 +310,7 @@ fn bad_records_give_clear_errors() {
     );
     let metres: String = rows.lines().map(|l| format!("{l}e6\n")).collect();
     let big = file("big.csv", &format!("t_s,y_m\n{metres}"));
-    assert_error(
+    assert_clean_error(
         &["analyze", &big, "--speed-rpm", "1196"],
         &["not a shaft displacement"],
     );
@@ -333,7 +318,7 @@ fn bad_records_give_clear_errors() {
         .map(|i| format!("{},0\n", i as f64 / 2049.0))
         .collect();
     let zeros = file("zeros.csv", &format!("t_s,y_um\n{flat}"));
-    assert_error(
+    assert_clean_error(
         &["analyze", &zeros, "--speed-rpm", "1196"],
         &["does not vary"],
     );
@@ -348,7 +333,7 @@ fn bad_records_give_clear_errors() {
         })
         .collect();
     let off = file("off.csv", &format!("t_s,y_um\n{seven}"));
-    assert_error(
+    assert_clean_error(
         &["analyze", &off, "--speed-rpm", "1196"],
         &["no line stands out within ±3 %"],
     );

@@ -1,17 +1,12 @@
 //! The sweep engine: points equal `motordyn run` at the same point bit for bit, do not depend on
 //! the thread count, survive a kill and resume, keep failing points, and shard and merge.
 
+mod common;
+use common::motordyn;
 use serde_json::Value;
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-
-fn motordyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_motordyn"))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
 
 fn rows(dir: &Path) -> Vec<serde_json::Map<String, Value>> {
     let text = std::fs::read_to_string(dir.join("sweep.json")).unwrap();

@@ -3,7 +3,6 @@
 
 use serde::Serialize;
 use serde_json::{json, Map, Value};
-use std::f64::consts::PI;
 
 use crate::analysis::{
     amplitude_spectrum, joint_fit, named_frequencies, FitStatus, JointFit, Spectrum,
@@ -90,29 +89,10 @@ impl RecordAnalysis {
     }
 }
 
-/// |Σ (s_n - mean) e^{-i2πf t_n}|, the single-frequency DFT magnitude.
-fn dft_magnitude(signal: &[f64], mean: f64, rate: f64, f: f64) -> f64 {
-    let w = 2.0 * PI * f / rate;
-    let (mut re, mut im) = (0.0, 0.0);
-    for (n, &s) in signal.iter().enumerate() {
-        let (sn, cn) = (w * n as f64).sin_cos();
-        re += (s - mean) * cn;
-        im -= (s - mean) * sn;
-    }
-    re.hypot(im)
-}
-
-/// The largest spectral peak within ±3 % of `nominal_hz`, refined by golden-section search of
-/// the DFT magnitude within ±1 bin.
-/// `None` when no line in the band stands above three times the band's median level.
-pub fn estimate_rotor_hz(
-    signal: &[f64],
-    rate: f64,
-    spectrum: &Spectrum,
-    nominal_hz: f64,
-) -> Option<f64> {
+/// The frequency of the largest spectral line within ±3 % of `nominal_hz` (to the bin; the joint
+/// fit refines it). `None` when no line in the band stands above three times its median level.
+pub fn largest_peak_hz(spectrum: &Spectrum, nominal_hz: f64) -> Option<f64> {
     let amps = &spectrum.amplitudes[0];
-    let bin = rate / signal.len() as f64;
     let (lo, hi) = (
         nominal_hz * (1.0 - SPEED_SEARCH),
         nominal_hz * (1.0 + SPEED_SEARCH),
@@ -121,14 +101,8 @@ pub fn estimate_rotor_hz(
         .filter(|&k| spectrum.frequency_hz[k] >= lo && spectrum.frequency_hz[k] <= hi)
         .collect();
     let k = *band.iter().max_by(|&&a, &&b| amps[a].total_cmp(&amps[b]))?;
-    if amps[k] <= 3.0 * median(band.iter().map(|&i| amps[i]).collect()) {
-        return None;
-    }
-    let mean = signal.iter().sum::<f64>() / signal.len() as f64;
-    let f0 = spectrum.frequency_hz[k];
-    Some(golden_minimum(f0 - bin, f0 + bin, 1e-9 * nominal_hz, |f| {
-        -dft_magnitude(signal, mean, rate, f)
-    }))
+    (amps[k] > 3.0 * median(band.iter().map(|&i| amps[i]).collect()))
+        .then(|| spectrum.frequency_hz[k])
 }
 
 /// The minimum of a unimodal `f` on [a, b] by golden-section search, to `tolerance`.
@@ -247,11 +221,11 @@ pub fn analyze(
             nominal.pole_pairs,
         )
     };
-    // The peak gives f_r to a fraction of a bin, biased by the lines 2 s f_s beside it, or it may
-    // be one of those lines. The joint fit of all named lines separates them: its residual over
-    // f_r has shallow local minima bins apart, so it is scanned on a grid of a tenth of a bin
-    // across the peak and its sidebands, and the best grid point is refined by golden section.
-    let Some(peak_hz) = estimate_rotor_hz(&record.y, rate, &spectrum, nominal.rotor_hz) else {
+    // The peak gives f_r to the bin, or it may be one of the UMP sidebands 2 s f_s beside fr.
+    // The joint fit of all named lines separates them: its residual over f_r has shallow local
+    // minima a bin apart, so it is scanned at a tenth of a bin over ±1 bin around each reading of
+    // the peak (as fr, as 2fs-fr, as 3fr-2fs), and the best point is refined by golden section.
+    let Some(peak_hz) = largest_peak_hz(&spectrum, nominal.rotor_hz) else {
         return Err(RecordError::Format {
             path: p(),
             message: format!(
@@ -263,30 +237,37 @@ pub fn analyze(
         .into());
     };
     let bin = rate / n as f64;
-    let sideband = if nominal.pole_pairs == 1 {
-        2.0 * nominal.slip * nominal.supply_hz
-    } else {
-        0.0
-    };
     let residual = |f: f64| {
         let fit = joint_fit(&signals, rate, record.start_time_s, &names_at(f));
         fit.residual_rms.iter().map(|r| r * r).sum::<f64>()
     };
-    // At most 41 grid points, all within the ±3 % band.
-    let half_width = (0.5 * bin)
-        .max(1.5 * sideband)
-        .min(SPEED_SEARCH * nominal.rotor_hz);
-    let step = (bin / 10.0).max(half_width / 20.0);
-    let reach = (half_width / step).ceil() as i64;
-    let grid_best = (-reach..=reach)
-        .map(|i| peak_hz + i as f64 * step)
-        .map(|f| (f, residual(f)))
-        .min_by(|a, b| a.1.total_cmp(&b.1))
-        .map_or(peak_hz, |(f, _)| f);
     let band = (
         nominal.rotor_hz * (1.0 - SPEED_SEARCH),
         nominal.rotor_hz * (1.0 + SPEED_SEARCH),
     );
+    // Each line's frequency is affine in f_r: solve line(f_r) = peak for each reading.
+    let readings_of_peak: Vec<f64> = ["fr", "2fs-fr", "3fr-2fs"]
+        .iter()
+        .filter_map(|name| {
+            let at = |f: f64| {
+                names_at(f)
+                    .into_iter()
+                    .find(|l| l.name == *name)
+                    .map(|l| l.hz)
+            };
+            let (a, b) = (at(peak_hz)?, at(peak_hz * (1.0 + 1e-6))?);
+            let slope = (b - a) / (peak_hz * 1e-6);
+            (slope > 0.0).then(|| peak_hz + (peak_hz - a) / slope)
+        })
+        .filter(|f| *f >= band.0 && *f <= band.1)
+        .collect();
+    let step = bin / 10.0;
+    let grid_best = readings_of_peak
+        .iter()
+        .flat_map(|c| (-10..=10).map(move |i| c + i as f64 * step))
+        .map(|f| (f, residual(f)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map_or(peak_hz, |(f, _)| f);
     let rotor_hz = golden_minimum(
         (grid_best - step).max(band.0),
         (grid_best + step).min(band.1),

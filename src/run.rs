@@ -288,7 +288,7 @@ impl Model {
             &self.settings,
             &mut stats,
             |k, t, st, ctx| {
-                if k >= first && (k - first) % self.substeps == 0 {
+                if k >= first && (k - first).is_multiple_of(self.substeps) {
                     push(t, st.q, ctx);
                 }
             },

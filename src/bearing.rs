@@ -7,6 +7,7 @@ use roots::{find_root_brent, SimpleConvergency};
 use serde::Serialize;
 use std::f64::consts::PI;
 use std::num::NonZeroUsize;
+use std::sync::OnceLock;
 
 use crate::config::BearingConfig;
 use crate::error::{Error, SolverError};
@@ -84,6 +85,13 @@ impl BearingGeometry {
         let r = self.ball_diameter / self.pitch_diameter;
         (1.0 - r * r) / (2.0 * r)
     }
+}
+
+/// The 64-point Gauss-Legendre rule, computed once: the sag solve evaluates the averaged law ~100
+/// times. (An immutable table, not state.)
+fn gauss_legendre_64() -> &'static GaussLegendre {
+    static RULE: OnceLock<GaussLegendre> = OnceLock::new();
+    RULE.get_or_init(|| GaussLegendre::new(NonZeroUsize::new(64).expect("64 > 0")))
 }
 
 /// The discrete-ball bearing law of all `count` bearings together.
@@ -195,7 +203,7 @@ impl NbbBearing {
             };
         }
         let theta_c = if g <= -e { PI } else { (g / e).acos() };
-        let rule = GaussLegendre::new(NonZeroUsize::new(64).expect("64 > 0"));
+        let rule = gauss_legendre_64();
         let (mut force, mut stiffness) = (0.0, 0.0);
         for (t, w) in rule.iter().map(|(t, w)| (0.5 * (t + 1.0), 0.5 * w)) {
             let theta = theta_c * (1.0 - t * t);

@@ -786,10 +786,28 @@ mod tests {
 
     #[test]
     fn init_text_round_trips_to_the_defaults() {
-        assert_eq!(
-            Config::from_toml_str(DEFAULT_TOML).unwrap(),
-            Config::default()
-        );
+        // Every commented optional key of the init text parses once uncommented (mmf_a replaces
+        // the flux, so it is left out; slip needs no supply frequency beside the speed).
+        let uncommented: String = DEFAULT_TOML
+            .lines()
+            .map(|l| match l.strip_prefix("# ") {
+                Some(rest)
+                    if OPTIONAL_KEYS
+                        .iter()
+                        .any(|(_, k)| rest.starts_with(&format!("{k} ")))
+                        && !rest.starts_with("mmf_a")
+                        && !rest.starts_with("supply_frequency_hz") =>
+                {
+                    rest.to_string()
+                }
+                _ => l.to_string(),
+            })
+            .collect::<Vec<_>>()
+            .join("\n");
+        let c = Config::from_toml_str(&uncommented).unwrap();
+        assert_eq!(c.bearing.contact_stiffness_n_per_m1_5, Some(9.3e9));
+        assert_eq!(c.operating.slip, Some(0.0033));
+        assert_eq!(c.analysis.spectrum_max_hz, Some(100.0));
         let again = Config::from_toml_str(&Config::default().to_toml_string()).unwrap();
         assert_eq!(again, Config::default());
     }

@@ -422,15 +422,17 @@ pub fn run_sweep(
     let mut done: Vec<PointRecord> = Vec::new();
     let mut todo: Vec<&SweepPoint> = Vec::new();
     for p in mine {
-        match read_json::<PointRecord>(&point_path(out, p.index)) {
-            Ok(r)
-                if options.resume
-                    && r.point == *p
-                    && (!options.plot_data || r.plot.is_some() || r.error.is_some()) =>
-            {
-                done.push(r)
-            }
-            _ => todo.push(p),
+        // Without --resume the folder was cleared above: nothing to read.
+        let finished = options
+            .resume
+            .then(|| read_json::<PointRecord>(&point_path(out, p.index)).ok())
+            .flatten()
+            .filter(|r| {
+                r.point == *p && (!options.plot_data || r.plot.is_some() || r.error.is_some())
+            });
+        match finished {
+            Some(r) => done.push(r),
+            None => todo.push(p),
         }
     }
     let resumed = done.len();

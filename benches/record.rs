@@ -16,7 +16,7 @@ fn default_model() -> Model {
 }
 
 fn steps(model: &Model) -> usize {
-    (model.transient_steps + (model.samples as u64 - 1) * model.substeps) as usize
+    model.steps() as usize
 }
 
 #[divan::bench(sample_count = 10, sample_size = 1)]

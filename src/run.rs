@@ -35,8 +35,6 @@ pub struct Model {
     pub settings: NewmarkSettings,
     /// Steps before the first sample.
     pub transient_steps: u64,
-    pub substeps: u64,
-    pub samples: usize,
 }
 
 /// The sampled record, SI: s, m, N. Forces are those the rotor exerts on the bearings (F_b) and
@@ -195,7 +193,6 @@ impl Model {
         let equilibrium = system.static_equilibrium()?;
 
         let s = &config.solver;
-        let substeps = s.substeps as u64;
         let time_step = 1.0 / (s.sample_rate_hz * s.substeps as f64);
         // The step must resolve the fastest excitation: the pull's 2 f_s or the ball passage f_vc.
         let fastest_hz = (2.0 * op.supply_hz).max(op.rotor_hz * geometry.ball_pass_ratio());
@@ -229,9 +226,13 @@ impl Model {
             },
             // The first sample lands on the step nearest to transient_s.
             transient_steps: (s.transient_s / time_step).round() as u64,
-            substeps,
-            samples: s.samples as usize,
         })
+    }
+
+    /// Steps of the whole run: the transient, then one sample every `substeps` steps.
+    pub fn steps(&self) -> u64 {
+        let s = &self.config.solver;
+        self.transient_steps + (s.samples - 1) * s.substeps as u64
     }
 
     pub fn cage_hz(&self) -> f64 {
@@ -258,7 +259,11 @@ impl Model {
     pub fn integrate_record(&self) -> Result<(Record, SolverStats), Error> {
         let sys = &self.system;
         let state = initial_state(sys, self.equilibrium.position, [0.0, 0.0], 0.0);
-        let mut record = Record::with_capacity(self.samples);
+        let (samples, substeps) = (
+            self.config.solver.samples,
+            self.config.solver.substeps as u64,
+        );
+        let mut record = Record::with_capacity(samples as usize);
         let mut stats = SolverStats::default();
         let first = self.transient_steps;
         let mut push = |t: f64, q: [f64; 2], ctx: &crate::rotor::StepContext| {
@@ -279,7 +284,7 @@ impl Model {
                 &crate::integrator::DynamicSystem::context(sys, 0.0),
             );
         }
-        let last = first + (self.samples as u64 - 1) * self.substeps;
+        let last = self.steps();
         integrate(
             sys,
             state,
@@ -288,7 +293,7 @@ impl Model {
             &self.settings,
             &mut stats,
             |k, t, st, ctx| {
-                if k >= first && (k - first).is_multiple_of(self.substeps) {
+                if k >= first && (k - first).is_multiple_of(substeps) {
                     push(t, st.q, ctx);
                 }
             },

@@ -2,7 +2,6 @@
 //! substeps, about 1.1 M steps), the same with its analysis, and one force-plus-Jacobian
 //! evaluation. `cargo bench --bench record`; items/s of the record benches are steps per second.
 
-use divan::counter::ItemsCount;
 use divan::{black_box, Bencher};
 use motordyn::integrator::DynamicSystem;
 use motordyn::{Config, Model};
@@ -15,24 +14,16 @@ fn default_model() -> Model {
     Model::prepare(&Config::default()).expect("default motor prepares")
 }
 
-fn steps(model: &Model) -> usize {
-    model.steps() as usize
-}
-
 #[divan::bench(sample_count = 10, sample_size = 1)]
 fn coupled_record_integration(bencher: Bencher) {
     let model = default_model();
-    bencher
-        .counter(ItemsCount::new(steps(&model)))
-        .bench(|| model.integrate_record().expect("record"));
+    bencher.bench(|| model.integrate_record().expect("record"));
 }
 
 #[divan::bench(sample_count = 10, sample_size = 1)]
 fn coupled_record_with_analysis(bencher: Bencher) {
     let model = default_model();
-    bencher
-        .counter(ItemsCount::new(steps(&model)))
-        .bench(|| model.simulate().expect("record"));
+    bencher.bench(|| model.simulate().expect("record"));
 }
 
 #[divan::bench]
@@ -48,4 +39,19 @@ fn force_and_jacobian(bencher: Bencher) {
 fn step_context(bencher: Bencher) {
     let model = default_model();
     bencher.bench(|| model.system.context(black_box(0.0123)));
+}
+
+#[divan::bench]
+fn force_only(bencher: Bencher) {
+    let model = default_model();
+    let sys = &model.system;
+    let ctx = sys.context(0.0123);
+    let q = model.equilibrium.position;
+    bencher.bench(|| sys.internal_force_only(black_box(q), black_box(&ctx)));
+}
+
+#[divan::bench]
+fn step_context_late(bencher: Bencher) {
+    let model = default_model();
+    bencher.bench(|| model.system.context(black_box(15.0123)));
 }

@@ -160,6 +160,17 @@ impl NbbBearing {
     /// δ_j = x cos θ_j + y sin θ_j - γ0 (§3).
     #[inline]
     pub fn force_and_stiffness(&self, q: [f64; 2], cage: [f64; 2]) -> ForceAndStiffness {
+        self.evaluate::<true>(q, cage)
+    }
+
+    /// F_b alone, without the tangent stiffness.
+    #[inline]
+    pub fn force(&self, q: [f64; 2], cage: [f64; 2]) -> [f64; 2] {
+        self.evaluate::<false>(q, cage).0
+    }
+
+    #[inline(always)]
+    fn evaluate<const STIFFNESS: bool>(&self, q: [f64; 2], cage: [f64; 2]) -> ForceAndStiffness {
         let (mut fx, mut fy) = (0.0, 0.0);
         let (mut kxx, mut kxy, mut kyy) = (0.0, 0.0, 0.0);
         for [c, s] in self.ball_unit_vectors(cage) {
@@ -169,9 +180,11 @@ impl NbbBearing {
                 let load = delta * root;
                 fx += load * c;
                 fy += load * s;
-                kxx += root * c * c;
-                kxy += root * c * s;
-                kyy += root * s * s;
+                if STIFFNESS {
+                    kxx += root * c * c;
+                    kxy += root * c * s;
+                    kyy += root * s * s;
+                }
             }
         }
         let f = self.count * self.contact_stiffness;

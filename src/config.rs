@@ -203,12 +203,41 @@ pub struct OperatingConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SolverConfig {
+    pub method: SolverMethod,
     pub sample_rate_hz: f64,
     pub samples: u64,
     pub transient_s: f64,
     pub substeps: u32,
     pub newton_tolerance_m: f64,
     pub max_newton_iterations: u32,
+    pub rtol: f64,
+    pub atol_um: f64,
+    pub max_steps: u64,
+}
+
+/// The time integrator (MODEL.md §6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SolverMethod {
+    /// Newmark average acceleration with Newton-Raphson, fixed step (the study's method).
+    Newmark,
+    /// Dormand-Prince 8(5,3), adaptive step, dense output at the sample times.
+    Dop853,
+}
+
+impl SolverMethod {
+    pub fn name(self) -> &'static str {
+        match self {
+            SolverMethod::Newmark => "newmark",
+            SolverMethod::Dop853 => "dop853",
+        }
+    }
+}
+
+impl std::fmt::Display for SolverMethod {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -406,6 +435,9 @@ const RANGES: &[(&str, Range)] = &[
     ("solver.substeps", Range::closed(1.0, 1e4)),
     ("solver.newton_tolerance_m", Range::open_closed(0.0, 1e-3)),
     ("solver.max_newton_iterations", Range::closed(1.0, 1000.0)),
+    ("solver.rtol", Range::closed(1e-13, 1e-2)),
+    ("solver.atol_um", Range::closed(1e-9, 10.0)),
+    ("solver.max_steps", Range::closed(1.0, 1e12)),
     ("analysis.spectrum_max_hz", Range::open_closed(0.0, 1e7)),
 ];
 

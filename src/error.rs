@@ -102,6 +102,33 @@ pub enum SolverError {
         angle_deg: f64,
         state: StateSnapshot,
     },
+    #[error(
+        "the step size fell to {step_s:.3e} s at t = {time_s:.6} s (the error control cannot meet \
+         solver.rtol and solver.atol_um there); state: {state}"
+    )]
+    StepSizeUnderflow {
+        time_s: f64,
+        step_s: f64,
+        state: StateSnapshot,
+    },
+    #[error(
+        "{max_steps} steps (solver.max_steps) taken by t = {time_s:.6} s before the record ended: \
+         raise solver.max_steps, loosen solver.rtol, or shorten the record; state: {state}"
+    )]
+    TooManySteps {
+        time_s: f64,
+        max_steps: u64,
+        state: StateSnapshot,
+    },
+    #[error(
+        "the run needs about {estimated_steps} steps, more than solver.max_steps = {max_steps}: \
+         {hint}"
+    )]
+    StepBudget {
+        estimated_steps: u64,
+        max_steps: u64,
+        hint: String,
+    },
     #[error("{what} did not converge: {detail}")]
     Static { what: String, detail: String },
 }

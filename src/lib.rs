@@ -1,5 +1,5 @@
 //! motordyn: magnetic-solid-thermal coupled rotordynamics of an induction motor rotor on two
-//! deep-groove ball bearings. The physics follows `shared/MODEL.md`; each module cites its section.
+//! deep-groove ball bearings. The physics follows the model specification (MODEL.md); each module cites its section.
 //!
 //! ```no_run
 //! let config = motordyn::Config::default();           // the embedded default motor
@@ -12,6 +12,7 @@ pub mod bearing;
 pub mod calibrate;
 pub mod compare;
 pub mod config;
+pub mod convergence;
 pub mod error;
 pub mod hertz;
 pub mod integrator;

@@ -102,6 +102,7 @@ impl MagneticPull {
         Complex64::from_polar(1.0, 2.0 * self.supply_angular_speed * t)
     }
 
+    #[inline(always)]
     fn coefficient(&self, k: u32, w: f64, s: f64) -> Coefficient {
         let r = 1.0 / (1.0 + s);
         let ds_dw = -0.5 / s;
@@ -155,7 +156,12 @@ impl MagneticPull {
 
     /// The force on the rotor F_u and its Jacobian ∂F_u/∂q; `pulsation` = e^{2iωt}, or `None` for
     /// the time average (the static pull of §6).
-    fn evaluate(&self, q: [f64; 2], pulsation: Option<Complex64>) -> ForceAndStiffness {
+    #[inline(always)]
+    fn evaluate<const JACOBIAN: bool>(
+        &self,
+        q: [f64; 2],
+        pulsation: Option<Complex64>,
+    ) -> ForceAndStiffness {
         let mut u = Complex64::new(q[0], q[1]) / self.air_gap;
         let mut w = u.norm_sqr();
         if w > TRIAL_CLAMP_W {
@@ -167,8 +173,12 @@ impl MagneticPull {
         let c1 = self.coefficient(1, w, s);
         // Term h₁(w) u.
         let mut z = u * c1.h;
-        let mut dz_du = ub * u * c1.dh + c1.h;
-        let mut dz_dub = u * u * c1.dh;
+        let zero = Complex64::new(0.0, 0.0);
+        let (mut dz_du, mut dz_dub) = if JACOBIAN {
+            (ub * u * c1.dh + c1.h, u * u * c1.dh)
+        } else {
+            (zero, zero)
+        };
         if let Some(e) = pulsation {
             let a = 2 * self.pole_pairs - 1;
             let b = 2 * self.pole_pairs + 1;
@@ -182,17 +192,24 @@ impl MagneticPull {
             let ub_am1 = ub.powu(a - 1);
             let ub_a = ub_am1 * ub;
             z += ub_a * e * (0.5 * ca.h);
-            dz_du += ub_a * ub * e * (0.5 * ca.dh);
-            dz_dub += (u * ub_a * ca.dh + ub_am1 * (a as f64 * ca.h)) * e * 0.5;
+            if JACOBIAN {
+                dz_du += ub_a * ub * e * (0.5 * ca.dh);
+                dz_dub += (u * ub_a * ca.dh + ub_am1 * (a as f64 * ca.h)) * e * 0.5;
+            }
             // ½ h_b u^b e^{-2iωt}.
             let ec = e.conj();
             let u_bm1 = u.powu(b - 1);
             let u_b = u_bm1 * u;
             z += u_b * ec * (0.5 * cb.h);
-            dz_du += (ub * u_b * cb.dh + u_bm1 * (b as f64 * cb.h)) * ec * 0.5;
-            dz_dub += u_b * u * ec * (0.5 * cb.dh);
+            if JACOBIAN {
+                dz_du += (ub * u_b * cb.dh + u_bm1 * (b as f64 * cb.h)) * ec * 0.5;
+                dz_dub += u_b * u * ec * (0.5 * cb.dh);
+            }
         }
         let kb = self.force_scale;
+        if !JACOBIAN {
+            return ([kb * z.re, kb * z.im], [[0.0; 2]; 2]);
+        }
         let scale = kb / self.air_gap;
         let dz_dx = (dz_du + dz_dub) * scale;
         let dz_dy = (dz_du - dz_dub) * Complex64::i() * scale;
@@ -205,11 +222,17 @@ impl MagneticPull {
     /// F_u(q, t) and ∂F_u/∂q with `pulsation` = e^{2iωt} from [`Self::pulsation`].
     #[inline]
     pub fn force_and_stiffness(&self, q: [f64; 2], pulsation: Complex64) -> ForceAndStiffness {
-        self.evaluate(q, Some(pulsation))
+        self.evaluate::<true>(q, Some(pulsation))
+    }
+
+    /// F_u(q, t) alone, without the Jacobian.
+    #[inline]
+    pub fn force(&self, q: [f64; 2], pulsation: Complex64) -> [f64; 2] {
+        self.evaluate::<false>(q, Some(pulsation)).0
     }
 
     /// The time-averaged pull and its Jacobian.
     pub fn mean_force_and_stiffness(&self, q: [f64; 2]) -> ForceAndStiffness {
-        self.evaluate(q, None)
+        self.evaluate::<true>(q, None)
     }
 }

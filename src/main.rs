@@ -8,7 +8,7 @@ use clap::{Args, Parser, Subcommand};
 use serde::Serialize;
 
 use motordyn::bearing::{static_deflection, BearingGeometry};
-use motordyn::config::{OperatingOverride, Window, DEFAULT_TOML};
+use motordyn::config::{OperatingOverride, SolverMethod, Window, DEFAULT_TOML};
 use motordyn::measured::Sidecar;
 use motordyn::output::write_atomic;
 use motordyn::sweep::{
@@ -72,6 +72,44 @@ enum Command {
     Compare(CompareArgs),
     /// Fit model parameters to the component amplitudes of one or more measured records.
     Calibrate(CalibrateArgs),
+    /// Check that every reported scalar is converged: rerun each point with half the Newmark step
+    /// (or a tenfold tighter DOP853 tolerance), or with the other integrator, and print the changes.
+    Convergence(ConvergenceArgs),
+}
+
+#[derive(Args)]
+struct ConvergenceArgs {
+    #[command(flatten)]
+    config: ConfigArgs,
+    /// Cases to check, comma-separated: coupled, ump-only, nbb-only, linear.
+    #[arg(
+        long = "cases",
+        value_delimiter = ',',
+        default_value = "ump-only,nbb-only,coupled"
+    )]
+    cases: Vec<Case>,
+    /// Speeds in rpm, comma-separated (default: the study's eight speeds with their supply frequencies).
+    #[arg(long = "speeds-rpm", value_delimiter = ',')]
+    speeds_rpm: Option<Vec<f64>>,
+    /// What to compare with: `refined` (half the step, or a tenfold tighter tolerance) or
+    /// `other-method` (Newmark against DOP853).
+    #[arg(long, default_value = "refined", value_parser = parse_reference)]
+    against: motordyn::convergence::Reference,
+    /// Relative bound of the criterion (the absolute floors are 1e-4 µm and 1e-3 N).
+    #[arg(long, default_value_t = motordyn::convergence::RELATIVE_BOUND)]
+    relative_bound: f64,
+    /// Worker threads (0: one per core). Results do not depend on it.
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+}
+
+fn parse_reference(s: &str) -> Result<motordyn::convergence::Reference, String> {
+    use motordyn::convergence::Reference;
+    match s {
+        "refined" => Ok(Reference::Refined),
+        "other-method" => Ok(Reference::OtherMethod),
+        _ => Err(format!("unknown `{s}`; allowed: refined | other-method")),
+    }
 }
 
 #[derive(Args)]
@@ -387,6 +425,7 @@ fn main() -> ExitCode {
         Command::Analyze(args) => analyze(args),
         Command::Compare(args) => compare(args),
         Command::Calibrate(args) => calibrate(args),
+        Command::Convergence(args) => convergence(args),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
@@ -399,6 +438,125 @@ fn main() -> ExitCode {
             ExitCode::from(2)
         }
     }
+}
+
+fn convergence(args: ConvergenceArgs) -> anyhow::Result<()> {
+    use motordyn::convergence::{check_grid, worst_per_scalar, Verdict, PERTURBATION_DEG};
+    if !(args.relative_bound > 0.0 && args.relative_bound < 1.0) {
+        anyhow::bail!(
+            "--relative-bound {} is outside the allowed range (0, 1)",
+            args.relative_bound
+        );
+    }
+    let base = args.config.builder()?;
+    let speeds = match &args.speeds_rpm {
+        Some(list) => SpeedList::from_rpm(list),
+        None => SpeedList::study_table(),
+    };
+    let mut grid = Vec::new();
+    for point in speed_points(&speeds, &args.cases) {
+        let config = point.builder(&base).build()?;
+        let label = format!(
+            "{} {:.0} rpm",
+            point.case,
+            point.speed_rpm.unwrap_or(f64::NAN)
+        );
+        grid.push((label, config));
+    }
+    let results = check_grid(&grid, args.against, args.relative_bound, args.threads)?;
+    out!(
+        "{:<22} {:<34} {:>12} {:>12} {:>9} {:>7}",
+        "point",
+        "worst scalar",
+        "value",
+        "reference",
+        "change %",
+        "ratio"
+    );
+    let mut checks = Vec::new();
+    let (mut failed, mut sensitive) = (0, 0);
+    for r in results {
+        match r {
+            Ok(check) => {
+                if let Some(w) = check.worst() {
+                    let verdict = match check.verdict {
+                        Verdict::Converged => String::new(),
+                        Verdict::NotConverged => "  NOT CONVERGED".into(),
+                        Verdict::Sensitive => {
+                            let s = check
+                                .worst_sensitivity()
+                                .expect("a sensitive point has one");
+                            format!(
+                                "  SENSITIVE: a {PERTURBATION_DEG:e}° cage-angle change alone moves {} by {:.4} % (ratio {:.3})",
+                                s.name,
+                                s.percent(),
+                                s.ratio()
+                            )
+                        }
+                    };
+                    out!(
+                        "{:<22} {:<34} {:>12.6} {:>12.6} {:>9.4} {:>7.3}{verdict}",
+                        check.label,
+                        w.name,
+                        w.value,
+                        w.reference,
+                        w.percent(),
+                        w.ratio(),
+                    );
+                }
+                failed += usize::from(check.verdict == Verdict::NotConverged);
+                sensitive += usize::from(check.verdict == Verdict::Sensitive);
+                checks.push(check);
+            }
+            Err(e) => {
+                out!("{e}");
+                failed += 1;
+            }
+        }
+    }
+    out!();
+    out!(
+        "{} of {} points converged, {sensitive} sensitive to initial conditions (chaotic), {failed} not converged or failed",
+        grid.len() - failed - sensitive,
+        grid.len()
+    );
+    out!();
+    out!(
+        "worst change per scalar over the {} converged points (ratio = change / allowed; below 1 passes):",
+        grid.len() - failed - sensitive
+    );
+    out!(
+        "{:<34} {:>12} {:>12} {:>9} {:>7}  at",
+        "scalar",
+        "value",
+        "reference",
+        "change %",
+        "ratio"
+    );
+    let converged: Vec<_> = checks
+        .iter()
+        .filter(|c| c.verdict == Verdict::Converged)
+        .cloned()
+        .collect();
+    for (w, at) in worst_per_scalar(&converged) {
+        out!(
+            "{:<34} {:>12.6} {:>12.6} {:>9.4} {:>7.3}  {at}",
+            w.name,
+            w.value,
+            w.reference,
+            w.percent(),
+            w.ratio()
+        );
+    }
+    if failed > 0 {
+        return Err(PointsFailed(
+            failed,
+            grid.len(),
+            "are not converged by the criterion or failed to run (marked above)",
+        )
+        .into());
+    }
+    Ok(())
 }
 
 fn run(args: RunArgs) -> anyhow::Result<()> {
@@ -509,10 +667,17 @@ fn print_summary(result: &RunResult, wall_s: f64) {
         s.forces.bearing_y_max_n,
         s.forces.ump_y_max_n
     );
-    out!(
-        "  solver           Δt = {:.4e} s, {} steps, Newton iterations mean {:.3} max {}, worst residual {:.3e} N",
-        s.solver.time_step_s, s.solver.steps, s.solver.newton_iterations_mean, s.solver.newton_iterations_max, s.solver.worst_residual_n
-    );
+    let v = &s.solver;
+    match v.method {
+        SolverMethod::Newmark => out!(
+            "  solver           newmark: Δt = {:.4e} s, {} steps, Newton iterations mean {:.3} max {}, worst residual {:.3e} N",
+            v.time_step_s, v.steps, v.newton_iterations_mean, v.newton_iterations_max, v.worst_residual_n
+        ),
+        SolverMethod::Dop853 => out!(
+            "  solver           {}: {} steps ({} rejected), {} force evaluations, step min/mean/max {:.3e} / {:.3e} / {:.3e} s",
+            v.method, v.steps, v.rejected_steps, v.force_evaluations, v.min_step_s, v.mean_step_s, v.max_step_s
+        ),
+    }
     out!("  wall time        {wall_s:.3} s");
 }
 
@@ -592,18 +757,17 @@ fn bearing(args: BearingArgs) -> anyhow::Result<()> {
 }
 
 /// Some sweep points failed: exit status 3 (the others were written).
+/// Some points of a sweep, a study or a convergence check failed: exit code 3.
 #[derive(Debug)]
-struct PointsFailed(usize, usize);
+struct PointsFailed(usize, usize, &'static str);
 
 impl std::fmt::Display for PointsFailed {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "{} of {} points failed; their errors are in the `error` column of sweep.csv",
-            self.0, self.1
-        )
+        write!(f, "{} of {} points {}", self.0, self.1, self.2)
     }
 }
+
+const IN_SWEEP_CSV: &str = "failed; their errors are in the `error` column of sweep.csv";
 
 impl std::error::Error for PointsFailed {}
 
@@ -616,7 +780,7 @@ fn report(outcome: &SweepOutcome, out: &std::path::Path) -> anyhow::Result<()> {
         out.join("sweep.csv").display()
     );
     if outcome.failed > 0 {
-        return Err(PointsFailed(outcome.failed, outcome.records.len()).into());
+        return Err(PointsFailed(outcome.failed, outcome.records.len(), IN_SWEEP_CSV).into());
     }
     Ok(())
 }
@@ -688,7 +852,7 @@ fn study(args: StudyArgs) -> anyhow::Result<()> {
         args.out.join("index.html").display()
     );
     if study.failed > 0 {
-        return Err(PointsFailed(study.failed, study.points).into());
+        return Err(PointsFailed(study.failed, study.points, IN_SWEEP_CSV).into());
     }
     Ok(())
 }

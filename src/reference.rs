@@ -133,3 +133,10 @@ pub fn free_vibration(q0: [f64; 2], natural_frequency: f64, t: f64) -> [f64; 2] 
     let c = (natural_frequency * t).cos();
     [q0[0] * c, q0[1] * c]
 }
+
+/// m q̈ + k q = m a cos(Ω t) from rest at q0, one axis: the exact solution
+/// q(t) = (q0 - Q) cos ω_n t + Q cos Ω t, Q = a/(ω_n² - Ω²), ω_n = √(k/m) ≠ Ω.
+pub fn forced_vibration(q0: f64, natural_frequency: f64, accel: f64, forcing: f64, t: f64) -> f64 {
+    let amplitude = accel / (natural_frequency.powi(2) - forcing.powi(2));
+    (q0 - amplitude) * (natural_frequency * t).cos() + amplitude * (forcing * t).cos()
+}

@@ -76,6 +76,8 @@ pub fn index_html(
     let rows = &sweep.records;
     let values = |c: &str| rows.iter().filter_map(|r| r.value(c)).collect::<Vec<f64>>();
     let steps: f64 = values("steps").iter().sum();
+    let rejected: f64 = values("rejected_steps").iter().sum();
+    let evaluations: f64 = values("force_evaluations").iter().sum();
     let newton = values("newton_iterations_mean");
     let newton_mean = newton.iter().sum::<f64>() / newton.len().max(1) as f64;
     let newton_max = values("newton_iterations_max")
@@ -108,8 +110,10 @@ pub fn index_html(
     h.push_str("<h2 id=\"solver\">Solver statistics</h2>\n");
     let _ = writeln!(
         h,
-        "<p>{steps:.0} Newmark steps in all; Newton iterations per step: mean {newton_mean:.3} (mean over points), \
-         largest {newton_max:.0}; {cpu:.2} s of single-thread compute.</p>"
+        "<p>Integrator {}: {steps:.0} accepted steps and {rejected:.0} rejected in all, {evaluations:.0} force \
+         evaluations; Newton iterations per step (Newmark): mean {newton_mean:.3} (mean over points), largest \
+         {newton_max:.0}; {cpu:.2} s of single-thread compute.</p>",
+        config.solver.method
     );
     h.push_str("<h2 id=\"figures\">Figures</h2>\n");
     for f in figures {

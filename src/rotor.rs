@@ -47,13 +47,77 @@ pub struct StepContext {
     pub cage: [f64; 2],
     /// e^{2iωt}.
     pub pulsation: Complex64,
+    /// e^{i(ω_r t + φ_u)}.
+    pub unbalance: Complex64,
     /// Unbalance plus gravity, N.
     pub external: [f64; 2],
 }
 
 const ZERO: ForceAndStiffness = ([0.0; 2], [[0.0; 2]; 2]);
 
+/// e^{iθ}. The stage angles of an adaptive step are below 0.8 rad, where the Taylor series to
+/// θ¹⁷ is exact to round-off (remainder θ¹⁸/18! < 3e-18) and costs a third of libm's `sin_cos`,
+/// which profiling showed to be a fifth of a run. Larger angles go to libm.
+#[inline(always)]
+fn rotation(theta: f64) -> Complex64 {
+    if theta.abs() > 0.8 {
+        let (s, c) = theta.sin_cos();
+        return Complex64::new(c, s);
+    }
+    let t2 = theta * theta;
+    // Horner in θ²: cos = 1 - θ²/(1·2) (1 - θ²/(3·4) (1 - …)), sin/θ = 1 - θ²/(2·3) (1 - …).
+    const COS: [f64; 8] = [
+        1.0 / 2.0,
+        1.0 / 12.0,
+        1.0 / 30.0,
+        1.0 / 56.0,
+        1.0 / 90.0,
+        1.0 / 132.0,
+        1.0 / 182.0,
+        1.0 / 240.0,
+    ];
+    const SIN: [f64; 8] = [
+        1.0 / 6.0,
+        1.0 / 20.0,
+        1.0 / 42.0,
+        1.0 / 72.0,
+        1.0 / 110.0,
+        1.0 / 156.0,
+        1.0 / 210.0,
+        1.0 / 272.0,
+    ];
+    let (mut c, mut s) = (1.0, 1.0);
+    for n in (0..8).rev() {
+        c = 1.0 - t2 * COS[n] * c;
+        s = 1.0 - t2 * SIN[n] * s;
+    }
+    Complex64::new(c, theta * s)
+}
+
 impl RotorSystem {
+    /// The context of the unbalance phasor e^{i(ω_r t + φ_u)}, the cage rotation and e^{2iωt}.
+    #[inline]
+    fn context_from(
+        &self,
+        unbalance: Complex64,
+        cage: [f64; 2],
+        pulsation: Complex64,
+    ) -> StepContext {
+        let amplitude = self.mass
+            * self.unbalance_eccentricity
+            * self.rotor_angular_speed
+            * self.rotor_angular_speed;
+        StepContext {
+            cage,
+            pulsation,
+            unbalance,
+            external: [
+                amplitude * unbalance.re,
+                amplitude * unbalance.im - self.mass * self.gravity,
+            ],
+        }
+    }
+
     pub fn bearing_force(&self, q: [f64; 2], ctx: &StepContext) -> ForceAndStiffness {
         match &self.support {
             Support::Nbb(b) => b.force_and_stiffness(q, ctx.cage),
@@ -133,7 +197,7 @@ impl RotorSystem {
             max_iterations: 100,
         };
         let mut state = initial_state(&relaxation, guess, [0.0, 0.0], 0.0);
-        let mut stats = SolverStats::default();
+        let mut stats = SolverStats::new(crate::config::SolverMethod::Newmark);
         let mut iterations = 0;
         for chunk in 0..400u64 {
             let settled = integrate(
@@ -249,22 +313,51 @@ impl DynamicSystem for RotorSystem {
 
     #[inline]
     fn context(&self, t: f64) -> StepContext {
-        let (s, c) = (self.rotor_angular_speed * t + self.unbalance_phase).sin_cos();
-        let amplitude = self.mass
-            * self.unbalance_eccentricity
-            * self.rotor_angular_speed
-            * self.rotor_angular_speed;
-        StepContext {
-            cage: match &self.support {
+        let one = Complex64::new(1.0, 0.0);
+        self.context_from(
+            Complex64::from_polar(1.0, self.rotor_angular_speed * t + self.unbalance_phase),
+            match &self.support {
                 Support::Nbb(b) => b.cage_direction(t),
                 Support::Linear { .. } => [1.0, 0.0],
             },
-            pulsation: self
-                .ump
-                .as_ref()
-                .map_or(Complex64::new(1.0, 0.0), |u| u.pulsation(t)),
-            external: [amplitude * c, amplitude * s - self.mass * self.gravity],
-        }
+            self.ump.as_ref().map_or(one, |u| u.pulsation(t)),
+        )
+    }
+
+    /// Rotate the three phasors of `base` by their angles over `dt`: the stage angles of one
+    /// step are small, so this costs less than three fresh `sin_cos` of large arguments.
+    #[inline]
+    fn advance_context(&self, base: &StepContext, _t0: f64, dt: f64) -> StepContext {
+        let unbalance = base.unbalance * rotation(self.rotor_angular_speed * dt);
+        let cage = match &self.support {
+            Support::Nbb(b) => {
+                let r = rotation(b.cage_angular_speed * dt);
+                let [c0, s0] = base.cage;
+                [c0 * r.re - s0 * r.im, s0 * r.re + c0 * r.im]
+            }
+            Support::Linear { .. } => base.cage,
+        };
+        let pulsation = match &self.ump {
+            Some(u) => base.pulsation * rotation(2.0 * u.supply_angular_speed * dt),
+            None => base.pulsation,
+        };
+        self.context_from(unbalance, cage, pulsation)
+    }
+
+    #[inline]
+    fn internal_force_only(&self, q: [f64; 2], ctx: &StepContext) -> [f64; 2] {
+        let fb = match &self.support {
+            Support::Nbb(b) => b.force(q, ctx.cage),
+            Support::Linear { stiffness: k } => [k * q[0], k * q[1]],
+        };
+        let fu = self
+            .ump
+            .as_ref()
+            .map_or([0.0; 2], |u| u.force(q, ctx.pulsation));
+        [
+            fb[0] - fu[0] - ctx.external[0],
+            fb[1] - fu[1] - ctx.external[1],
+        ]
     }
 
     /// F_int = F_b - F_u - F_ext.
@@ -298,5 +391,23 @@ impl DynamicSystem for RotorSystem {
             });
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::rotation;
+
+    #[test]
+    fn small_angle_rotation_matches_libm_to_round_off() {
+        for i in -1000..=1000 {
+            let theta = 0.9 * i as f64 / 1000.0;
+            let r = rotation(theta);
+            let (s, c) = theta.sin_cos();
+            assert!(
+                (r.re - c).abs() < 2e-16 && (r.im - s).abs() < 2e-16,
+                "θ = {theta}"
+            );
+        }
     }
 }

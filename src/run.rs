@@ -9,12 +9,15 @@ use crate::analysis::{
     amplitude_spectrum, joint_fit, named_frequencies, JointFit, NamedFrequency, Spectrum,
 };
 use crate::bearing::{BearingGeometry, EquivalentSprings, NbbBearing};
-use crate::config::{Config, UmpModelKind};
+use crate::config::{Config, SolverMethod, UmpModelKind};
 use crate::error::{ConfigError, Error, SolverError};
-use crate::integrator::{initial_state, integrate, DynamicSystem, NewmarkSettings, SolverStats};
+use crate::integrator::{
+    initial_state, integrate, integrate_sampled, Dop853Settings, DynamicSystem, NewmarkSettings,
+    SampleTimes, SolverStats,
+};
 use crate::magnetic::MagneticPull;
 use crate::operating::OperatingPoint;
-use crate::rotor::{RotorSystem, StaticEquilibrium, Support};
+use crate::rotor::{RotorSystem, StaticEquilibrium, StepContext, Support};
 use crate::summary::Summary;
 use crate::thermal::ThermalState;
 
@@ -32,9 +35,20 @@ pub struct Model {
     pub magnetic: MagneticPull,
     pub system: RotorSystem,
     pub equilibrium: StaticEquilibrium,
-    pub settings: NewmarkSettings,
-    /// Steps before the first sample.
-    pub transient_steps: u64,
+    pub integrator: Integrator,
+}
+
+/// The integrator of a run and its settings (MODEL.md §6).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Integrator {
+    /// Fixed step Δt = 1/(sample_rate_hz · substeps); samples land on steps.
+    Newmark {
+        settings: NewmarkSettings,
+        /// Steps before the first sample.
+        transient_steps: u64,
+    },
+    /// Adaptive step; samples from the dense output.
+    Dop853(Dop853Settings),
 }
 
 /// The sampled record, SI: s, m, N. Forces are those the rotor exerts on the bearings (F_b) and
@@ -77,6 +91,50 @@ pub struct RunResult {
 
 /// Fewest time steps per period of the fastest excitation that a run accepts.
 pub const MIN_STEPS_PER_PERIOD: f64 = 20.0;
+
+/// Steps of a Newmark run: the transient, then one sample every `substeps` steps.
+fn newmark_step_count(s: &crate::config::SolverConfig, transient_steps: u64) -> u64 {
+    transient_steps + (s.samples - 1) * s.substeps as u64
+}
+
+/// Newmark's fixed step, checked against the fastest excitation and the step budget.
+fn newmark_plan(s: &crate::config::SolverConfig, fastest_hz: f64) -> Result<Integrator, Error> {
+    let time_step = 1.0 / (s.sample_rate_hz * s.substeps as f64);
+    let steps_per_period = 1.0 / (fastest_hz * time_step);
+    if steps_per_period < MIN_STEPS_PER_PERIOD {
+        return Err(ConfigError::Inconsistent {
+            keys: "solver.sample_rate_hz, solver.substeps".into(),
+            message: format!(
+                "Δt = {time_step:.3e} s gives {steps_per_period:.1} steps per period of the fastest \
+                 excitation ({fastest_hz:.1} Hz); at least {MIN_STEPS_PER_PERIOD} are needed: raise \
+                 solver.substeps to {} or more",
+                (MIN_STEPS_PER_PERIOD * fastest_hz / s.sample_rate_hz).ceil()
+            ),
+        }
+        .into());
+    }
+    // The first sample lands on the step nearest to transient_s.
+    let transient_steps = (s.transient_s / time_step).round() as u64;
+    let steps = newmark_step_count(s, transient_steps);
+    if steps > s.max_steps {
+        return Err(SolverError::StepBudget {
+            estimated_steps: steps,
+            max_steps: s.max_steps,
+            hint: "raise solver.max_steps, or lower solver.substeps, solver.sample_rate_hz, \
+                   solver.samples or solver.transient_s"
+                .into(),
+        }
+        .into());
+    }
+    Ok(Integrator::Newmark {
+        settings: NewmarkSettings {
+            time_step,
+            tolerance: s.newton_tolerance_m,
+            max_iterations: s.max_newton_iterations,
+        },
+        transient_steps,
+    })
+}
 
 /// Run one operating point.
 pub fn run(config: &Config) -> Result<RunResult, Error> {
@@ -193,22 +251,43 @@ impl Model {
         let equilibrium = system.static_equilibrium()?;
 
         let s = &config.solver;
-        let time_step = 1.0 / (s.sample_rate_hz * s.substeps as f64);
-        // The step must resolve the fastest excitation: the pull's 2 f_s or the ball passage f_vc.
+        // The fastest excitation: the pull's 2 f_s or the ball passage f_vc.
         let fastest_hz = (2.0 * op.supply_hz).max(op.rotor_hz * geometry.ball_pass_ratio());
-        let steps_per_period = 1.0 / (fastest_hz * time_step);
-        if steps_per_period < MIN_STEPS_PER_PERIOD {
-            return Err(ConfigError::Inconsistent {
-                keys: "solver.sample_rate_hz, solver.substeps".into(),
-                message: format!(
-                    "Δt = {time_step:.3e} s gives {steps_per_period:.1} steps per period of the fastest \
-                     excitation ({fastest_hz:.1} Hz); at least {MIN_STEPS_PER_PERIOD} are needed: raise \
-                     solver.substeps to {} or more",
-                    (MIN_STEPS_PER_PERIOD * fastest_hz / s.sample_rate_hz).ceil()
-                ),
+        let record_s = s.transient_s + (s.samples - 1) as f64 / s.sample_rate_hz;
+        let integrator = match s.method {
+            SolverMethod::Newmark => newmark_plan(s, fastest_hz)?,
+            SolverMethod::Dop853 => {
+                // A step of at most an eighth of the fastest period, so that the rub check of
+                // every accepted step cannot miss an excursion.
+                let max_step = 0.125 / fastest_hz;
+                let fewest_steps = (record_s / max_step).ceil();
+                if fewest_steps > s.max_steps as f64 {
+                    return Err(SolverError::StepBudget {
+                        estimated_steps: fewest_steps as u64,
+                        max_steps: s.max_steps,
+                        hint: format!(
+                            "at least {fewest_steps} steps of at most {max_step:.3e} s cover the \
+                             {record_s:.4} s record: raise solver.max_steps or shorten \
+                             solver.transient_s or solver.samples"
+                        ),
+                    }
+                    .into());
+                }
+                // Velocity tolerance: the displacement tolerance times the larger of the bearing
+                // mode ω_n = √(k_b/m) and the fastest excitation, the rate at which the
+                // displacement can oscillate.
+                let omega = (linear_stiffness.max(springs.stiffness_y) / r.mass_kg)
+                    .sqrt()
+                    .max(2.0 * std::f64::consts::PI * fastest_hz);
+                Integrator::Dop853(Dop853Settings {
+                    rtol: s.rtol,
+                    atol_displacement: s.atol_um * 1e-6,
+                    atol_velocity: s.atol_um * 1e-6 * omega,
+                    max_step,
+                    max_steps: s.max_steps,
+                })
             }
-            .into());
-        }
+        };
         Ok(Model {
             config: config.clone(),
             operating: op,
@@ -219,20 +298,19 @@ impl Model {
             magnetic,
             system,
             equilibrium,
-            settings: NewmarkSettings {
-                time_step,
-                tolerance: s.newton_tolerance_m,
-                max_iterations: s.max_newton_iterations,
-            },
-            // The first sample lands on the step nearest to transient_s.
-            transient_steps: (s.transient_s / time_step).round() as u64,
+            integrator,
         })
     }
 
-    /// Steps of the whole run: the transient, then one sample every `substeps` steps.
-    pub fn steps(&self) -> u64 {
-        let s = &self.config.solver;
-        self.transient_steps + (s.samples - 1) * s.substeps as u64
+    /// Steps of the whole run for Newmark (the transient, then one sample every `substeps`
+    /// steps); `None` for the adaptive method, whose count is known only afterwards.
+    pub fn newmark_steps(&self) -> Option<u64> {
+        match self.integrator {
+            Integrator::Newmark {
+                transient_steps, ..
+            } => Some(newmark_step_count(&self.config.solver, transient_steps)),
+            Integrator::Dop853(_) => None,
+        }
     }
 
     pub fn cage_hz(&self) -> f64 {
@@ -255,18 +333,12 @@ impl Model {
         )
     }
 
-    /// Integrate from the static equilibrium and record every `substeps`-th step after the transient.
+    /// Integrate from the static equilibrium at rest and record the samples after the transient.
     pub fn integrate_record(&self) -> Result<(Record, SolverStats), Error> {
         let sys = &self.system;
-        let state = initial_state(sys, self.equilibrium.position, [0.0, 0.0], 0.0);
-        let (samples, substeps) = (
-            self.config.solver.samples,
-            self.config.solver.substeps as u64,
-        );
-        let mut record = Record::with_capacity(samples as usize);
-        let mut stats = SolverStats::default();
-        let first = self.transient_steps;
-        let mut push = |t: f64, q: [f64; 2], ctx: &crate::rotor::StepContext| {
+        let solver = &self.config.solver;
+        let mut record = Record::with_capacity(solver.samples as usize);
+        let mut push = |t: f64, q: [f64; 2], ctx: &StepContext| {
             let fb = sys.bearing_force(q, ctx).0;
             let fu = sys.ump_force(q, ctx).0;
             record.t.push(t);
@@ -277,27 +349,52 @@ impl Model {
             record.ump_x.push(fu[0]);
             record.ump_y.push(fu[1]);
         };
-        if first == 0 {
-            push(
-                0.0,
-                state.q,
-                &crate::integrator::DynamicSystem::context(sys, 0.0),
-            );
-        }
-        let last = self.steps();
-        integrate(
-            sys,
-            state,
-            0,
-            last,
-            &self.settings,
-            &mut stats,
-            |k, t, st, ctx| {
-                if k >= first && (k - first).is_multiple_of(substeps) {
-                    push(t, st.q, ctx);
+        let q0 = self.equilibrium.position;
+        let mut stats = SolverStats::new(solver.method);
+        match &self.integrator {
+            Integrator::Newmark {
+                settings,
+                transient_steps,
+            } => {
+                let state = initial_state(sys, q0, [0.0, 0.0], 0.0);
+                stats.force_evaluations += 1;
+                let (first, substeps) = (*transient_steps, solver.substeps as u64);
+                if first == 0 {
+                    push(0.0, state.q, &sys.context(0.0));
                 }
-            },
-        )?;
+                let last = newmark_step_count(solver, first);
+                integrate(
+                    sys,
+                    state,
+                    0,
+                    last,
+                    settings,
+                    &mut stats,
+                    |k, t, st, ctx| {
+                        if k >= first && (k - first).is_multiple_of(substeps) {
+                            push(t, st.q, ctx);
+                        }
+                    },
+                )?;
+            }
+            Integrator::Dop853(settings) => {
+                let samples = SampleTimes {
+                    start: solver.transient_s,
+                    rate: solver.sample_rate_hz,
+                    count: solver.samples,
+                };
+                integrate_sampled(
+                    sys,
+                    q0,
+                    [0.0, 0.0],
+                    0.0,
+                    &samples,
+                    settings,
+                    &mut stats,
+                    |_, t, q, _| push(t, q, &sys.context(t)),
+                )?;
+            }
+        }
         Ok((record, stats))
     }
 

@@ -531,6 +531,8 @@ pub fn solver_table(sweep: &SweepOutcome) -> Table {
             "speed_rpm",
             "temperature_c",
             "steps",
+            "rejected",
+            "evaluations",
             "newton_mean",
             "newton_max",
             "wall_s",
@@ -553,6 +555,8 @@ pub fn solver_table(sweep: &SweepOutcome) -> Table {
                         .or(r.value("bearing_temperature_c"))
                         .map_or_else(String::new, |t| t.to_string()),
                     v("steps"),
+                    v("rejected_steps"),
+                    v("force_evaluations"),
                     r.value("newton_iterations_mean")
                         .map_or_else(String::new, |v| format!("{v:.3}")),
                     v("newton_iterations_max"),

@@ -5,7 +5,7 @@ use serde::ser::SerializeMap;
 use serde::{Serialize, Serializer};
 
 use crate::analysis::{ComponentFit, FitStatus, JointFit, SignalStats};
-use crate::config::{Case, ThermalMode, UmpModelKind};
+use crate::config::{Case, SolverMethod, ThermalMode, UmpModelKind};
 use crate::integrator::SolverStats;
 use crate::run::{Model, Record};
 
@@ -137,8 +137,17 @@ pub struct ForceSummary {
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SolverSummary {
+    pub method: SolverMethod,
+    /// Newmark's Δt, or the adaptive method's mean step.
     pub time_step_s: f64,
+    /// Accepted steps.
     pub steps: u64,
+    pub rejected_steps: u64,
+    pub force_evaluations: u64,
+    pub min_step_s: f64,
+    pub mean_step_s: f64,
+    pub max_step_s: f64,
+    /// Newton iterations: Newmark only (0 for dop853, which needs none).
     pub newton_iterations_mean: f64,
     pub newton_iterations_max: u32,
     pub worst_residual_n: f64,
@@ -274,8 +283,14 @@ impl Summary {
                 residual_rms_y_um: fit.residual_rms[1] * 1e6,
             },
             solver: SolverSummary {
-                time_step_s: model.settings.time_step,
+                method: stats.method,
+                time_step_s: stats.mean_step_s(),
                 steps: stats.steps,
+                rejected_steps: stats.rejected_steps,
+                force_evaluations: stats.force_evaluations,
+                min_step_s: stats.min_step_s,
+                mean_step_s: stats.mean_step_s(),
+                max_step_s: stats.max_step_s,
                 newton_iterations_mean: stats.newton_iterations_mean(),
                 newton_iterations_max: stats.newton_iterations_max,
                 worst_residual_n: stats.worst_residual_n,

@@ -1,7 +1,9 @@
-//! The integrator's inner loop allocates nothing: a counting global allocator watches 20,000
-//! steps of the default coupled system.
+//! The integrators' inner loops allocate nothing: a counting global allocator watches 20,000
+//! Newmark steps and a second of DOP853 steps of the default coupled system.
 
-use motordyn::integrator::{initial_state, integrate, SolverStats};
+use motordyn::config::SolverMethod;
+use motordyn::integrator::{initial_state, integrate, integrate_sampled, SampleTimes, SolverStats};
+use motordyn::run::Integrator;
 use motordyn::{Config, Model};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -22,11 +24,20 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
+fn model(method: SolverMethod) -> Model {
+    let mut config = Config::default();
+    config.solver.method = method;
+    Model::prepare(&config).unwrap()
+}
+
 #[test]
 fn newmark_steps_do_not_allocate() {
-    let model = Model::prepare(&Config::default()).unwrap();
+    let model = model(SolverMethod::Newmark);
+    let Integrator::Newmark { settings, .. } = model.integrator else {
+        panic!("a Newmark model")
+    };
     let state = initial_state(&model.system, model.equilibrium.position, [0.0, 0.0], 0.0);
-    let mut stats = SolverStats::default();
+    let mut stats = SolverStats::new(SolverMethod::Newmark);
     let mut sum = 0.0;
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     integrate(
@@ -34,7 +45,7 @@ fn newmark_steps_do_not_allocate() {
         state,
         0,
         20_000,
-        &model.settings,
+        &settings,
         &mut stats,
         |_, _, s, _| sum += s.q[1],
     )
@@ -42,4 +53,34 @@ fn newmark_steps_do_not_allocate() {
     let during = ALLOCATIONS.load(Ordering::SeqCst) - before;
     assert_eq!(during, 0, "{during} allocations in 20,000 steps");
     assert!(sum.is_finite() && stats.steps == 20_000);
+}
+
+#[test]
+fn dop853_steps_do_not_allocate() {
+    let model = model(SolverMethod::Dop853);
+    let Integrator::Dop853(settings) = model.integrator else {
+        panic!("a DOP853 model")
+    };
+    let samples = SampleTimes {
+        start: 0.0,
+        rate: 2049.0,
+        count: 2049,
+    };
+    let mut stats = SolverStats::new(SolverMethod::Dop853);
+    let mut sum = 0.0;
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    integrate_sampled(
+        &model.system,
+        model.equilibrium.position,
+        [0.0, 0.0],
+        0.0,
+        &samples,
+        &settings,
+        &mut stats,
+        |_, _, q, _| sum += q[1],
+    )
+    .unwrap();
+    let during = ALLOCATIONS.load(Ordering::SeqCst) - before;
+    assert_eq!(during, 0, "{during} allocations in {} steps", stats.steps);
+    assert!(sum.is_finite() && stats.steps > 1000, "{stats:?}");
 }

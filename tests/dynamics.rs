@@ -1,5 +1,5 @@
-//! Whole-record checks of the default motor: the ball-pass line in nbb-only, convergence in Δt,
-//! and the static equilibrium.
+//! Whole-record checks of the default motor: the ball-pass line in nbb-only and the static
+//! equilibrium (convergence in the step is in tests/convergence.rs).
 
 use motordyn::{run, ConfigBuilder, RunResult};
 
@@ -27,33 +27,6 @@ fn nbb_only_without_unbalance_vibrates_at_the_ball_pass_frequency() {
         "largest line at {} Hz, f_vc = {f_vc} Hz",
         s.frequency_hz[peak]
     );
-}
-
-#[test]
-fn halving_the_time_step_changes_the_answer_by_less_than_half_a_percent() {
-    let coarse = default_with(&[]);
-    let fine = default_with(&["solver.substeps=50"]);
-    let close = |a: f64, b: f64| (a - b).abs() < (0.005 * b.abs()).max(1e-4);
-    for name in ["fr", "fvc", "2fs"] {
-        let (a, b) = (
-            coarse.summary.component(name).unwrap(),
-            fine.summary.component(name).unwrap(),
-        );
-        for (u, v) in [(a.y_um, b.y_um), (a.x_um, b.x_um)] {
-            let (u, v) = (u.unwrap(), v.unwrap());
-            println!(
-                "{name}: {u:.6} µm (25 substeps) vs {v:.6} µm (50): {:.3e} relative",
-                (u - v) / v
-            );
-            assert!(close(u, v), "{name}: {u} µm at 25 substeps vs {v} µm at 50");
-        }
-    }
-    let (a, b) = (
-        coarse.summary.response.y_max_abs_um,
-        fine.summary.response.y_max_abs_um,
-    );
-    assert!(close(a, b), "y_max_abs {a} vs {b}");
-    assert_eq!(fine.summary.solver.steps, 2 * coarse.summary.solver.steps);
 }
 
 #[test]

@@ -2,6 +2,7 @@
 //! round-off, and the error against the exact solution q0 cos(ω_n t) is second order in Δt.
 
 use motordyn::bearing::ForceAndStiffness;
+use motordyn::config::SolverMethod;
 use motordyn::integrator::{initial_state, integrate, DynamicSystem, NewmarkSettings, SolverStats};
 use motordyn::reference::free_vibration;
 
@@ -44,7 +45,7 @@ fn solve(dt: f64, steps: u64) -> ([f64; 2], [f64; 2]) {
         tolerance: 1e-18,
         max_iterations: 10,
     };
-    let mut stats = SolverStats::default();
+    let mut stats = SolverStats::new(SolverMethod::Newmark);
     let s0 = initial_state(&SPRING, Q0, [0.0, 0.0], 0.0);
     let s = integrate(
         &SPRING,
@@ -67,7 +68,7 @@ fn undamped_energy_is_conserved_to_round_off() {
         tolerance: 1e-18,
         max_iterations: 10,
     };
-    let mut stats = SolverStats::default();
+    let mut stats = SolverStats::new(SolverMethod::Newmark);
     let mut worst: f64 = 0.0;
     let s0 = initial_state(&SPRING, Q0, [0.0, 0.0], 0.0);
     integrate(

@@ -1,36 +1,15 @@
 //! Newmark average-acceleration integration (β = 1/4, γ = 1/2) with Newton-Raphson on the full
-//! nonlinear residual (MODEL.md §6). No crate offers a second-order implicit integrator (see
-//! shared/CRATES.md), so it is written here: fixed-size 2-DOF arithmetic, no allocation per step.
+//! nonlinear residual (MODEL.md §6). No Rust crate offers a second-order implicit integrator
+//! (diffsol, ode_solvers, russell_ode and differential-equations are first-order only), so it is
+//! written here: fixed-size 2-DOF arithmetic, no allocation per step.
 //!
 //! With a = (4/Δt²)(q₊ - q - Δt v) - a_n and v₊ = (2/Δt)(q₊ - q) - v_n the residual is
 //! R(q₊) = m a₊ + c v₊ + F_int(q₊, t₊), with Jacobian (4m/Δt² + 2c/Δt) I + ∂F_int/∂q.
 
 use serde::Serialize;
 
-use crate::bearing::ForceAndStiffness;
+use super::{DynamicSystem, SolverStats, State};
 use crate::error::{SolverError, StateSnapshot};
-
-/// A two-degree-of-freedom system m q̈ + c q̇ + F_int(q, t) = 0 with isotropic mass and damping.
-pub trait DynamicSystem {
-    /// Everything that depends on time only, computed once per step.
-    type Context;
-    fn mass(&self) -> f64;
-    fn damping(&self) -> f64;
-    fn context(&self, t: f64) -> Self::Context;
-    /// F_int = (everything but inertia and damping on the left-hand side) and ∂F_int/∂q.
-    fn internal_force(&self, q: [f64; 2], ctx: &Self::Context) -> ForceAndStiffness;
-    /// Called on every accepted step (e.g. the rub check); never inside a Newton trial.
-    fn check_accepted(&self, _t: f64, _state: &State) -> Result<(), SolverError> {
-        Ok(())
-    }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct State {
-    pub q: [f64; 2],
-    pub v: [f64; 2],
-    pub a: [f64; 2],
-}
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct NewmarkSettings {
@@ -38,28 +17,6 @@ pub struct NewmarkSettings {
     /// Convergence on |Δq|, m.
     pub tolerance: f64,
     pub max_iterations: u32,
-}
-
-/// What a user debugging a slow or diverging run needs.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
-pub struct SolverStats {
-    pub steps: u64,
-    /// Residual and Jacobian evaluations.
-    pub newton_iterations: u64,
-    pub newton_iterations_max: u32,
-    /// Largest |R| (N) at the last evaluated iterate of any step, i.e. before its final
-    /// increment of size < tolerance was applied.
-    pub worst_residual_n: f64,
-}
-
-impl SolverStats {
-    pub fn newton_iterations_mean(&self) -> f64 {
-        if self.steps == 0 {
-            0.0
-        } else {
-            self.newton_iterations as f64 / self.steps as f64
-        }
-    }
 }
 
 /// The consistent initial acceleration a₀ = -(c v₀ + F_int(q₀, t₀))/m.
@@ -159,7 +116,8 @@ where
                 });
             }
         }
-        stats.steps += 1;
+        stats.accept(dt);
+        stats.force_evaluations += iterations as u64;
         stats.newton_iterations += iterations as u64;
         stats.newton_iterations_max = stats.newton_iterations_max.max(iterations);
         let next = State {

@@ -1,0 +1,698 @@
+//! The explicit embedded Runge-Kutta pair of order 8(5,3) of Dormand and Prince, "DOP853"
+//! (Hairer, Nørsett & Wanner, Solving Ordinary Differential Equations I, 2nd ed., §II.10, and
+//! their published dop853.f), with its 7th-order dense output (MODEL.md §6).
+//!
+//! Written here rather than taken from a crate: `ode_solvers` 0.6 has a wrong node (c₁₂ = 0
+//! instead of 1) that breaks time-dependent systems, and neither it nor `differential-equations`
+//! offers per-component tolerances together with dense output computed only on the steps that
+//! hold a sample (README, "Integrators", has the measured comparison). The rotor is written as the
+//! first-order system y = (q, v), y' = (v, -(c v + F_int(q, t))/m).
+//!
+//! Samples come from the dense output at exactly their times; steps are never shortened onto
+//! them. The stepping loop works on fixed-size arrays and allocates nothing.
+
+use serde::Serialize;
+
+use super::{DynamicSystem, SolverStats, State};
+use crate::error::{SolverError, StateSnapshot};
+
+/// Tolerances and caps of the adaptive method.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Dop853Settings {
+    /// Relative tolerance on every state component.
+    pub rtol: f64,
+    /// Absolute tolerance on the displacements, m.
+    pub atol_displacement: f64,
+    /// Absolute tolerance on the velocities, m/s.
+    pub atol_velocity: f64,
+    /// Largest step, s.
+    pub max_step: f64,
+    /// Accepted plus rejected steps before the run is an error.
+    pub max_steps: u64,
+}
+
+/// Sample times t_n = start + n / rate, n = 0 … count - 1 (MODEL.md §6).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SampleTimes {
+    pub start: f64,
+    pub rate: f64,
+    pub count: u64,
+}
+
+impl SampleTimes {
+    pub fn time(&self, n: u64) -> f64 {
+        self.start + n as f64 / self.rate
+    }
+}
+
+// Hairer's coefficients (dop853.f; the same values as scipy's dop853_coefficients.py): the nodes
+// C, the stages A (rows 12-15: the new point, then the three extra dense-output stages), the
+// 5th- and 3rd-order error weights E5 and E3, and the dense-output rows D.
+const C: [f64; 16] = [
+    0.0,
+    0.05260015195876773,
+    0.0789002279381516,
+    0.1183503419072274,
+    0.2816496580927726,
+    0.3333333333333333,
+    0.25,
+    0.3076923076923077,
+    0.6512820512820513,
+    0.6,
+    0.8571428571428571,
+    1.0,
+    1.0,
+    0.1,
+    0.2,
+    0.7777777777777778,
+];
+const A: [[f64; 16]; 16] = [
+    [
+        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+    ],
+    [
+        0.05260015195876773,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        0.0197250569845379,
+        0.0591751709536137,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        0.02958758547680685,
+        0.0,
+        0.08876275643042054,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        0.2413651341592667,
+        0.0,
+        -0.8845494793282861,
+        0.924834003261792,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        0.037037037037037035,
+        0.0,
+        0.0,
+        0.17082860872947386,
+        0.12546768756682242,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        0.037109375,
+        0.0,
+        0.0,
+        0.17025221101954405,
+        0.06021653898045596,
+        -0.017578125,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        0.03709200011850479,
+        0.0,
+        0.0,
+        0.17038392571223998,
+        0.10726203044637328,
+        -0.015319437748624402,
+        0.008273789163814023,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        0.6241109587160757,
+        0.0,
+        0.0,
+        -3.3608926294469414,
+        -0.868219346841726,
+        27.59209969944671,
+        20.154067550477894,
+        -43.48988418106996,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        0.47766253643826434,
+        0.0,
+        0.0,
+        -2.4881146199716677,
+        -0.590290826836843,
+        21.230051448181193,
+        15.279233632882423,
+        -33.28821096898486,
+        -0.020331201708508627,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        -0.9371424300859873,
+        0.0,
+        0.0,
+        5.186372428844064,
+        1.0914373489967295,
+        -8.149787010746927,
+        -18.52006565999696,
+        22.739487099350505,
+        2.4936055526796523,
+        -3.0467644718982196,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        2.273310147516538,
+        0.0,
+        0.0,
+        -10.53449546673725,
+        -2.0008720582248625,
+        -17.9589318631188,
+        27.94888452941996,
+        -2.8589982771350235,
+        -8.87285693353063,
+        12.360567175794303,
+        0.6433927460157636,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        0.054293734116568765,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        4.450312892752409,
+        1.8915178993145003,
+        -5.801203960010585,
+        0.3111643669578199,
+        -0.1521609496625161,
+        0.20136540080403034,
+        0.04471061572777259,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        0.056167502283047954,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.25350021021662483,
+        -0.2462390374708025,
+        -0.12419142326381637,
+        0.15329179827876568,
+        0.00820105229563469,
+        0.007567897660545699,
+        -0.008298,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        0.03183464816350214,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.028300909672366776,
+        0.053541988307438566,
+        -0.05492374857139099,
+        0.0,
+        0.0,
+        -0.00010834732869724932,
+        0.0003825710908356584,
+        -0.00034046500868740456,
+        0.1413124436746325,
+        0.0,
+        0.0,
+    ],
+    [
+        -0.42889630158379194,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        -4.697621415361164,
+        7.683421196062599,
+        4.06898981839711,
+        0.3567271874552811,
+        0.0,
+        0.0,
+        0.0,
+        -0.0013990241651590145,
+        2.9475147891527724,
+        -9.15095847217987,
+        0.0,
+    ],
+];
+const E5: [f64; 12] = [
+    0.01312004499419488,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    -1.2251564463762044,
+    -0.4957589496572502,
+    1.6643771824549864,
+    -0.35032884874997366,
+    0.3341791187130175,
+    0.08192320648511571,
+    -0.022355307863886294,
+];
+const E3: [f64; 12] = [
+    -0.18980075407240762,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    4.450312892752409,
+    1.8915178993145003,
+    -5.801203960010585,
+    -0.4226823213237919,
+    -0.1521609496625161,
+    0.20136540080403034,
+    0.02265179219836082,
+];
+const D: [[f64; 16]; 4] = [
+    [
+        -8.428938276109013,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.5667149535193777,
+        -3.0689499459498917,
+        2.38466765651207,
+        2.117034582445028,
+        -0.871391583777973,
+        2.2404374302607883,
+        0.6315787787694688,
+        -0.08899033645133331,
+        18.148505520854727,
+        -9.194632392478356,
+        -4.436036387594894,
+    ],
+    [
+        10.427508642579134,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        242.28349177525817,
+        165.20045171727028,
+        -374.5467547226902,
+        -22.113666853125306,
+        7.733432668472264,
+        -30.674084731089398,
+        -9.332130526430229,
+        15.697238121770845,
+        -31.139403219565178,
+        -9.35292435884448,
+        35.81684148639408,
+    ],
+    [
+        19.985053242002433,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        -387.0373087493518,
+        -189.17813819516758,
+        527.8081592054236,
+        -11.57390253995963,
+        6.8812326946963,
+        -1.0006050966910838,
+        0.7777137798053443,
+        -2.778205752353508,
+        -60.19669523126412,
+        84.32040550667716,
+        11.99229113618279,
+    ],
+    [
+        -25.69393346270375,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        -154.18974869023643,
+        -231.5293791760455,
+        357.6391179106141,
+        93.40532418362432,
+        -37.45832313645163,
+        104.0996495089623,
+        29.8402934266605,
+        -43.53345659001114,
+        96.32455395918828,
+        -39.17726167561544,
+        -149.72683625798564,
+    ],
+];
+
+/// Step-size control of dop853.f: safety factor, bounds on the step ratio, error exponent 1/8.
+const SAFETY: f64 = 0.9;
+const MAX_SHRINK: f64 = 1.0 / 0.333;
+const MAX_GROWTH: f64 = 6.0;
+
+type Vector = [f64; 4];
+
+fn state_of(y: &Vector, f: &Vector) -> State {
+    State {
+        q: [y[0], y[1]],
+        v: [y[2], y[3]],
+        a: [f[2], f[3]],
+    }
+}
+
+fn snapshot(y: &Vector) -> StateSnapshot {
+    StateSnapshot::new([y[0], y[1]], [y[2], y[3]])
+}
+
+/// y + h Σ_j a_j k_j over the first `n` stages.
+#[inline(always)]
+fn combine(y: &Vector, h: f64, a: &[f64; 16], k: &[Vector; 16], n: usize) -> Vector {
+    let mut out = *y;
+    for (j, kj) in k.iter().enumerate().take(n) {
+        let w = h * a[j];
+        for i in 0..4 {
+            out[i] += w * kj[i];
+        }
+    }
+    out
+}
+
+/// Integrate from (q0, v0) at `t0` to the last sample time, handing each sample
+/// `sample(n, t_n, q, v)` from the dense output. Returns the state at the last sample.
+pub fn integrate_sampled<S, F>(
+    system: &S,
+    q0: [f64; 2],
+    v0: [f64; 2],
+    t0: f64,
+    samples: &SampleTimes,
+    settings: &Dop853Settings,
+    stats: &mut SolverStats,
+    mut sample: F,
+) -> Result<State, SolverError>
+where
+    S: DynamicSystem,
+    F: FnMut(u64, f64, [f64; 2], [f64; 2]),
+{
+    let (m, c) = (system.mass(), system.damping());
+    let inv_m = 1.0 / m;
+    let rhs = |ctx: &S::Context, y: &Vector| -> Vector {
+        let f = system.internal_force_only([y[0], y[1]], ctx);
+        [
+            y[2],
+            y[3],
+            -(c * y[2] + f[0]) * inv_m,
+            -(c * y[3] + f[1]) * inv_m,
+        ]
+    };
+    let atol = [
+        settings.atol_displacement,
+        settings.atol_displacement,
+        settings.atol_velocity,
+        settings.atol_velocity,
+    ];
+    let rtol = settings.rtol;
+
+    let mut t = t0;
+    let mut y: Vector = [q0[0], q0[1], v0[0], v0[1]];
+    let mut k = [[0.0; 4]; 16];
+    k[0] = rhs(&system.context(t), &y);
+    stats.force_evaluations += 1;
+    let mut next = 0u64;
+    while next < samples.count && samples.time(next) <= t {
+        sample(next, samples.time(next), [y[0], y[1]], [y[2], y[3]]);
+        next += 1;
+    }
+    if next == samples.count {
+        return Ok(state_of(&y, &k[0]));
+    }
+    let t_end = samples.time(samples.count - 1);
+
+    let mut h = initial_step(system, &rhs, t, &y, &k[0], &atol, rtol, settings.max_step);
+    stats.force_evaluations += 1;
+    let mut previous_rejected = false;
+    loop {
+        if stats.steps + stats.rejected_steps >= settings.max_steps {
+            return Err(SolverError::TooManySteps {
+                time_s: t,
+                max_steps: settings.max_steps,
+                state: snapshot(&y),
+            });
+        }
+        let last = t + 1.01 * h >= t_end;
+        if last {
+            h = t_end - t;
+        }
+        if !(h > 16.0 * f64::EPSILON * t.abs().max(1e-3)) {
+            return Err(SolverError::StepSizeUnderflow {
+                time_s: t,
+                step_s: h,
+                state: snapshot(&y),
+            });
+        }
+        let base = system.context(t);
+        for s in 1..12 {
+            let ys = combine(&y, h, &A[s], &k, s);
+            k[s] = rhs(&system.advance_context(&base, t, C[s] * h), &ys);
+        }
+        stats.force_evaluations += 11;
+        let y_new = combine(&y, h, &A[12], &k, 12);
+
+        // Error estimate of dop853.f: the 5th-order estimate, corrected by the 3rd-order one.
+        let (mut err5, mut err3) = (0.0, 0.0);
+        for i in 0..4 {
+            let scale = atol[i] + rtol * y[i].abs().max(y_new[i].abs());
+            let (mut e5, mut e3) = (0.0, 0.0);
+            for j in 0..12 {
+                e5 += E5[j] * k[j][i];
+                e3 += E3[j] * k[j][i];
+            }
+            err5 += (e5 / scale) * (e5 / scale);
+            err3 += (e3 / scale) * (e3 / scale);
+        }
+        let denominator = if err5 + 0.01 * err3 > 0.0 {
+            err5 + 0.01 * err3
+        } else {
+            1.0
+        };
+        let err = h * err5 / (4.0 * denominator).sqrt();
+        if !err.is_finite() || y_new.iter().any(|v| !v.is_finite()) {
+            return Err(SolverError::Diverged {
+                time_s: t,
+                state: snapshot(&y),
+            });
+        }
+        let growth = err.powf(0.125);
+        if err <= 1.0 {
+            let t_new = if last { t_end } else { t + h };
+            k[12] = rhs(&system.advance_context(&base, t, h), &y_new);
+            stats.force_evaluations += 1;
+            system.check_accepted(t_new, &state_of(&y_new, &k[12]))?;
+            stats.accept(h);
+            if next < samples.count && samples.time(next) <= t_new {
+                // Dense output: three more stages, then the coefficients of the 7th-degree
+                // interpolant in θ = (t_n - t)/h.
+                for s in 13..16 {
+                    let ys = combine(&y, h, &A[s], &k, s);
+                    k[s] = rhs(&system.advance_context(&base, t, C[s] * h), &ys);
+                }
+                stats.force_evaluations += 3;
+                let mut coefficients = [[0.0; 4]; 7];
+                for i in 0..4 {
+                    let dy = y_new[i] - y[i];
+                    let slope_old = h * k[0][i] - dy;
+                    coefficients[0][i] = dy;
+                    coefficients[1][i] = slope_old;
+                    coefficients[2][i] = dy - h * k[12][i] - slope_old;
+                    for (r, d) in D.iter().enumerate() {
+                        let mut sum = 0.0;
+                        for j in 0..16 {
+                            sum += d[j] * k[j][i];
+                        }
+                        coefficients[3 + r][i] = h * sum;
+                    }
+                }
+                while next < samples.count && samples.time(next) <= t_new {
+                    let ts = samples.time(next);
+                    let theta = (ts - t) / h;
+                    let theta1 = 1.0 - theta;
+                    let mut out = [0.0; 4];
+                    for i in 0..4 {
+                        let cf = |r: usize| coefficients[r][i];
+                        out[i] = y[i]
+                            + theta
+                                * (cf(0)
+                                    + theta1
+                                        * (cf(1)
+                                            + theta
+                                                * (cf(2)
+                                                    + theta1
+                                                        * (cf(3)
+                                                            + theta
+                                                                * (cf(4)
+                                                                    + theta1
+                                                                        * (cf(5)
+                                                                            + theta * cf(6)))))));
+                    }
+                    sample(next, ts, [out[0], out[1]], [out[2], out[3]]);
+                    next += 1;
+                }
+            }
+            k[0] = k[12];
+            y = y_new;
+            t = t_new;
+            if next == samples.count {
+                return Ok(state_of(&y, &k[0]));
+            }
+            let mut h_new = h / (growth / SAFETY).clamp(1.0 / MAX_GROWTH, MAX_SHRINK);
+            if previous_rejected {
+                h_new = h_new.min(h);
+            }
+            h = h_new.min(settings.max_step);
+            previous_rejected = false;
+        } else {
+            stats.rejected_steps += 1;
+            h /= MAX_SHRINK.min(growth / SAFETY);
+            previous_rejected = true;
+        }
+    }
+}
+
+/// The starting step of dop853.f (HINIT): a first guess from ‖y‖/‖f‖, then one explicit Euler
+/// step to estimate the second derivative, so that h⁸ ‖y''‖ ≈ 0.01.
+#[allow(clippy::too_many_arguments)]
+fn initial_step<S: DynamicSystem>(
+    system: &S,
+    rhs: &impl Fn(&S::Context, &Vector) -> Vector,
+    t: f64,
+    y: &Vector,
+    f0: &Vector,
+    atol: &Vector,
+    rtol: f64,
+    max_step: f64,
+) -> f64 {
+    let (mut dnf, mut dny) = (0.0, 0.0);
+    for i in 0..4 {
+        let sk = atol[i] + rtol * y[i].abs();
+        dnf += (f0[i] / sk) * (f0[i] / sk);
+        dny += (y[i] / sk) * (y[i] / sk);
+    }
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        (dny / dnf).sqrt() * 0.01
+    };
+    h = h.min(max_step);
+    let y1: Vector = std::array::from_fn(|i| y[i] + h * f0[i]);
+    let f1 = rhs(&system.context(t + h), &y1);
+    let mut der2: f64 = 0.0;
+    for i in 0..4 {
+        let sk = atol[i] + rtol * y[i].abs();
+        der2 += ((f1[i] - f0[i]) / sk).powi(2);
+    }
+    let der12 = (der2.sqrt() / h).max(dnf.sqrt());
+    let h1 = if der12 <= 1e-15 {
+        (h * 1e-3).max(1e-6)
+    } else {
+        (0.01 / der12).powf(1.0 / 8.0)
+    };
+    (100.0 * h).min(h1).min(max_step)
+}

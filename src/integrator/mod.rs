@@ -1,0 +1,115 @@
+//! Time integration of the rotor equations (MODEL.md §6): the study's Newmark
+//! average-acceleration scheme with Newton-Raphson ([`newmark`]) and an explicit embedded
+//! Runge-Kutta pair of order 8(5,3) with step-size control and dense output ([`dop853`]).
+//! Both integrate the same [`DynamicSystem`]; neither allocates while stepping.
+
+use serde::Serialize;
+
+use crate::bearing::ForceAndStiffness;
+use crate::config::SolverMethod;
+use crate::error::SolverError;
+
+pub mod dop853;
+pub mod newmark;
+
+pub use dop853::{integrate_sampled, Dop853Settings, SampleTimes};
+pub use newmark::{initial_state, integrate, NewmarkSettings};
+
+/// A two-degree-of-freedom system m q̈ + c q̇ + F_int(q, t) = 0 with isotropic mass and damping.
+pub trait DynamicSystem {
+    /// Everything that depends on time only, computed once per step (or per stage).
+    type Context;
+    fn mass(&self) -> f64;
+    fn damping(&self) -> f64;
+    fn context(&self, t: f64) -> Self::Context;
+    /// The context at `t0 + dt` from the one at `t0`, for the stages of one step. Systems whose
+    /// context is a set of rotations override it to rotate instead of recomputing.
+    fn advance_context(&self, _base: &Self::Context, t0: f64, dt: f64) -> Self::Context {
+        self.context(t0 + dt)
+    }
+    /// F_int = (everything but inertia and damping on the left-hand side) and ∂F_int/∂q.
+    fn internal_force(&self, q: [f64; 2], ctx: &Self::Context) -> ForceAndStiffness;
+    /// F_int alone, for the explicit method that needs no Jacobian.
+    fn internal_force_only(&self, q: [f64; 2], ctx: &Self::Context) -> [f64; 2] {
+        self.internal_force(q, ctx).0
+    }
+    /// Called on every accepted step (e.g. the rub check); never inside a Newton trial or a stage.
+    fn check_accepted(&self, _t: f64, _state: &State) -> Result<(), SolverError> {
+        Ok(())
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct State {
+    pub q: [f64; 2],
+    pub v: [f64; 2],
+    pub a: [f64; 2],
+}
+
+/// What a user debugging a slow or diverging run needs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SolverStats {
+    pub method: SolverMethod,
+    /// Accepted steps.
+    pub steps: u64,
+    /// Steps the error control rejected (always 0 for Newmark).
+    pub rejected_steps: u64,
+    /// Evaluations of the force model: with its Jacobian for Newmark, without for DOP853.
+    pub force_evaluations: u64,
+    pub min_step_s: f64,
+    pub max_step_s: f64,
+    /// The time covered by accepted steps, s.
+    pub integrated_s: f64,
+    /// Residual and Jacobian evaluations (Newmark).
+    pub newton_iterations: u64,
+    pub newton_iterations_max: u32,
+    /// Largest |R| (N) at the last evaluated iterate of any step, i.e. before its final
+    /// increment of size < tolerance was applied (Newmark).
+    pub worst_residual_n: f64,
+}
+
+impl SolverStats {
+    pub fn new(method: SolverMethod) -> Self {
+        SolverStats {
+            method,
+            steps: 0,
+            rejected_steps: 0,
+            force_evaluations: 0,
+            min_step_s: 0.0,
+            max_step_s: 0.0,
+            integrated_s: 0.0,
+            newton_iterations: 0,
+            newton_iterations_max: 0,
+            worst_residual_n: 0.0,
+        }
+    }
+
+    /// Count one accepted step of size `h`.
+    fn accept(&mut self, h: f64) {
+        if self.steps == 0 {
+            self.min_step_s = h;
+            self.max_step_s = h;
+        } else {
+            self.min_step_s = self.min_step_s.min(h);
+            self.max_step_s = self.max_step_s.max(h);
+        }
+        self.steps += 1;
+        self.integrated_s += h;
+    }
+
+    pub fn mean_step_s(&self) -> f64 {
+        if self.steps == 0 {
+            0.0
+        } else {
+            self.integrated_s / self.steps as f64
+        }
+    }
+
+    pub fn newton_iterations_mean(&self) -> f64 {
+        if self.steps == 0 {
+            0.0
+        } else {
+            self.newton_iterations as f64 / self.steps as f64
+        }
+    }
+}

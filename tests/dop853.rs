@@ -1,0 +1,253 @@
+//! The adaptive DOP853 integrator against exact solutions: free and harmonically forced linear
+//! oscillators, sampled from the dense output between steps; its error control, statistics and
+//! failure modes.
+
+use motordyn::bearing::ForceAndStiffness;
+use motordyn::config::SolverMethod;
+use motordyn::error::SolverError;
+use motordyn::integrator::{
+    integrate_sampled, Dop853Settings, DynamicSystem, SampleTimes, SolverStats, State,
+};
+use motordyn::reference::{forced_vibration, free_vibration};
+
+/// m q̈ + k q = m a cos(Ω t) x̂, isotropic; the context is the time itself, so every stage
+/// evaluates the forcing at its own node (a wrong node shows up at once).
+struct Oscillator {
+    mass: f64,
+    stiffness: f64,
+    accel: f64,
+    forcing: f64,
+    /// Return NaN forces after this time.
+    poison_after_s: f64,
+    /// Refuse accepted steps with |x| above this.
+    limit_m: f64,
+}
+
+const OSCILLATOR: Oscillator = Oscillator {
+    mass: 5.0,
+    stiffness: 5.26e7,
+    accel: 0.0,
+    forcing: 0.0,
+    poison_after_s: f64::INFINITY,
+    limit_m: f64::INFINITY,
+};
+
+impl DynamicSystem for Oscillator {
+    type Context = f64;
+    fn mass(&self) -> f64 {
+        self.mass
+    }
+    fn damping(&self) -> f64 {
+        0.0
+    }
+    fn context(&self, t: f64) -> f64 {
+        t
+    }
+    fn internal_force(&self, q: [f64; 2], t: &f64) -> ForceAndStiffness {
+        let k = self.stiffness;
+        let f = if *t > self.poison_after_s {
+            f64::NAN
+        } else {
+            self.mass * self.accel * (self.forcing * t).cos()
+        };
+        ([k * q[0] - f, k * q[1]], [[k, 0.0], [0.0, k]])
+    }
+    fn check_accepted(&self, t: f64, state: &State) -> Result<(), SolverError> {
+        if state.q[0].abs() > self.limit_m {
+            return Err(SolverError::Diverged {
+                time_s: t,
+                state: motordyn::error::StateSnapshot::new(state.q, state.v),
+            });
+        }
+        Ok(())
+    }
+}
+
+const Q0: [f64; 2] = [3e-6, -2e-6];
+
+fn settings(tolerance: f64) -> Dop853Settings {
+    Dop853Settings {
+        rtol: tolerance,
+        atol_displacement: tolerance * 1e-6,
+        atol_velocity: tolerance * 1e-6 * 3244.0,
+        max_step: 1e-3,
+        max_steps: 10_000_000,
+    }
+}
+
+/// 0.2 s of samples at 2049 Hz from t = 0.01 s (none of them on a step).
+const SAMPLES: SampleTimes = SampleTimes {
+    start: 0.01,
+    rate: 2049.0,
+    count: 410,
+};
+
+/// Largest sample error against `exact`, relative to the amplitude 3.6 µm, and the stats.
+fn worst_error(
+    system: &Oscillator,
+    tolerance: f64,
+    exact: impl Fn(f64) -> [f64; 2],
+) -> (f64, SolverStats) {
+    let mut stats = SolverStats::new(SolverMethod::Dop853);
+    let mut worst: f64 = 0.0;
+    let mut count = 0;
+    integrate_sampled(
+        system,
+        Q0,
+        [0.0, 0.0],
+        0.0,
+        &SAMPLES,
+        &settings(tolerance),
+        &mut stats,
+        |n, t, q, _| {
+            assert_eq!(t, SAMPLES.time(n), "sample {n} is not at its exact time");
+            let e = exact(t);
+            worst = worst.max((q[0] - e[0]).hypot(q[1] - e[1]) / 3.6e-6);
+            count += 1;
+        },
+    )
+    .unwrap();
+    assert_eq!(count, SAMPLES.count);
+    (worst, stats)
+}
+
+#[test]
+fn dense_output_matches_free_vibration_and_tightens_with_the_tolerance() {
+    let omega = (OSCILLATOR.stiffness / OSCILLATOR.mass).sqrt();
+    let errors: Vec<f64> = [1e-5, 1e-7, 1e-9]
+        .iter()
+        .map(|&tol| worst_error(&OSCILLATOR, tol, |t| free_vibration(Q0, omega, t)).0)
+        .collect();
+    println!("worst relative sample errors at tolerance 1e-5, 1e-7, 1e-9: {errors:?}");
+    // About 700 oscillation periods: the global error may exceed the local tolerance, but by
+    // less than a few hundred, and it must fall by two decades for two decades of tolerance.
+    assert!(errors[2] < 1e-7, "{errors:?}");
+    for w in errors.windows(2) {
+        assert!(w[1] < w[0] / 20.0, "{errors:?}");
+    }
+}
+
+#[test]
+fn time_dependent_forcing_is_evaluated_at_each_stage_node() {
+    let system = Oscillator {
+        accel: 4.0,
+        forcing: 2.0 * std::f64::consts::PI * 90.0,
+        ..OSCILLATOR
+    };
+    let omega = (system.stiffness / system.mass).sqrt();
+    let (error, stats) = worst_error(&system, 1e-9, |t| {
+        [
+            forced_vibration(Q0[0], omega, system.accel, system.forcing, t),
+            free_vibration(Q0, omega, t)[1],
+        ]
+    });
+    println!("forced: worst relative error {error:e}, {stats:?}");
+    assert!(error < 1e-7, "{error:e}");
+    // Each accepted step costs 12 evaluations, each rejected one 11, a step holding a sample 3
+    // more, and the start 2 (first derivative, starting-step estimate).
+    let dense_at_most = SAMPLES.count;
+    let lower = 2 + 12 * stats.steps + 11 * stats.rejected_steps;
+    assert!(
+        stats.force_evaluations >= lower && stats.force_evaluations <= lower + 3 * dense_at_most,
+        "{stats:?}"
+    );
+    assert!(stats.min_step_s <= stats.mean_step_s() && stats.mean_step_s() <= stats.max_step_s);
+    let end = SAMPLES.time(SAMPLES.count - 1);
+    assert!((stats.integrated_s - end).abs() < 1e-12, "{stats:?}");
+}
+
+#[test]
+fn the_step_cap_stops_the_run_with_time_and_state() {
+    let mut stats = SolverStats::new(SolverMethod::Dop853);
+    let capped = Dop853Settings {
+        max_steps: 50,
+        ..settings(1e-9)
+    };
+    let err = integrate_sampled(
+        &OSCILLATOR,
+        Q0,
+        [0.0, 0.0],
+        0.0,
+        &SAMPLES,
+        &capped,
+        &mut stats,
+        |_, _, _, _| {},
+    )
+    .unwrap_err();
+    let SolverError::TooManySteps {
+        time_s, max_steps, ..
+    } = err
+    else {
+        panic!("expected TooManySteps, got {err}");
+    };
+    assert_eq!(max_steps, 50);
+    assert!(time_s > 0.0 && time_s < 0.2, "{time_s}");
+    assert!(err.to_string().contains("solver.max_steps"), "{err}");
+    assert_eq!(stats.steps + stats.rejected_steps, 50);
+}
+
+#[test]
+fn a_non_finite_force_is_an_error_at_the_last_finite_time() {
+    let system = Oscillator {
+        poison_after_s: 0.05,
+        ..OSCILLATOR
+    };
+    let mut stats = SolverStats::new(SolverMethod::Dop853);
+    let err = integrate_sampled(
+        &system,
+        Q0,
+        [0.0, 0.0],
+        0.0,
+        &SAMPLES,
+        &settings(1e-8),
+        &mut stats,
+        |_, _, _, _| {},
+    )
+    .unwrap_err();
+    let SolverError::Diverged { time_s, state } = err else {
+        panic!("expected Diverged, got {err}");
+    };
+    assert!(
+        time_s.is_finite() && time_s <= 0.05 && time_s > 0.04,
+        "{time_s}"
+    );
+    assert!(state.x_um.is_finite() && state.vy_mm_s.is_finite());
+}
+
+#[test]
+fn accepted_steps_are_checked() {
+    // The free vibration reaches |x| = 3 µm every half period; refuse anything above 2.9 µm.
+    let system = Oscillator {
+        limit_m: 2.9e-6,
+        ..OSCILLATOR
+    };
+    let mut stats = SolverStats::new(SolverMethod::Dop853);
+    let err = integrate_sampled(
+        &system,
+        [2.0e-6, 0.0],
+        [0.0, 0.0],
+        0.0,
+        &SAMPLES,
+        &settings(1e-8),
+        &mut stats,
+        |_, _, _, _| {},
+    );
+    assert!(err.is_ok(), "2 µm never passes 2.9 µm: {err:?}");
+    let err = integrate_sampled(
+        &system,
+        Q0,
+        [0.0, 0.0],
+        0.0,
+        &SAMPLES,
+        &settings(1e-8),
+        &mut stats,
+        |_, _, _, _| {},
+    )
+    .unwrap_err();
+    // From 3 µm, x passes 2.9 µm again by the first half period (0.97 ms); the check sees it on
+    // the first accepted step beyond that, at most one largest step (1 ms) later.
+    assert!(
+        matches!(err, SolverError::Diverged { time_s, state } if time_s < 2e-3 && state.x_um.abs() > 2.9),
+        "{err}"
+    );
+}

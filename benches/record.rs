@@ -1,34 +1,55 @@
-//! Benchmarks of issue 2: one default coupled record (2 s transient + 40,000 samples at 25
-//! substeps, about 1.1 M steps), the same with its analysis, and one force-plus-Jacobian
-//! evaluation. `cargo bench --bench record`; items/s of the record benches are steps per second.
+//! One default coupled record (2 s transient + 40,000 samples at 2049 Hz) with the default
+//! integrator (DOP853) and with Newmark at its default step, each with and without its analysis;
+//! one force evaluation with and without the Jacobian; and, printed first, the force evaluations
+//! per default record at 1196 and 2695 rpm. `cargo bench --bench record`.
 
 use divan::{black_box, Bencher};
+use motordyn::config::SolverMethod;
 use motordyn::integrator::DynamicSystem;
-use motordyn::{Config, Model};
+use motordyn::{Config, ConfigBuilder, Model};
+
+fn model(method: SolverMethod, speed_rpm: f64) -> Model {
+    let mut config = ConfigBuilder::new()
+        .with_set(&format!("operating.speed_rpm={speed_rpm}"))
+        .expect("a speed")
+        .build()
+        .expect("the default motor");
+    config.solver.method = method;
+    Model::prepare(&config).expect("default motor prepares")
+}
 
 fn main() {
+    for method in [SolverMethod::Dop853, SolverMethod::Newmark] {
+        for speed in [1196.0, 2695.0] {
+            let (_, stats) = model(method, speed).integrate_record().expect("record");
+            println!(
+                "{method} at {speed} rpm: {} accepted and {} rejected steps, {} force evaluations, \
+                 mean step {:.3e} s",
+                stats.steps,
+                stats.rejected_steps,
+                stats.force_evaluations,
+                stats.mean_step_s()
+            );
+        }
+    }
     divan::main();
 }
 
-fn default_model() -> Model {
-    Model::prepare(&Config::default()).expect("default motor prepares")
-}
-
-#[divan::bench(sample_count = 10, sample_size = 1)]
-fn coupled_record_integration(bencher: Bencher) {
-    let model = default_model();
+#[divan::bench(args = [SolverMethod::Dop853, SolverMethod::Newmark], sample_count = 10, sample_size = 1)]
+fn record_integration(bencher: Bencher, method: SolverMethod) {
+    let model = model(method, 1196.0);
     bencher.bench(|| model.integrate_record().expect("record"));
 }
 
-#[divan::bench(sample_count = 10, sample_size = 1)]
-fn coupled_record_with_analysis(bencher: Bencher) {
-    let model = default_model();
+#[divan::bench(args = [SolverMethod::Dop853, SolverMethod::Newmark], sample_count = 10, sample_size = 1)]
+fn record_with_analysis(bencher: Bencher, method: SolverMethod) {
+    let model = model(method, 1196.0);
     bencher.bench(|| model.simulate().expect("record"));
 }
 
 #[divan::bench]
 fn force_and_jacobian(bencher: Bencher) {
-    let model = default_model();
+    let model = Model::prepare(&Config::default()).expect("default motor");
     let sys = &model.system;
     let ctx = sys.context(0.0123);
     let q = model.equilibrium.position;
@@ -36,22 +57,30 @@ fn force_and_jacobian(bencher: Bencher) {
 }
 
 #[divan::bench]
-fn step_context(bencher: Bencher) {
-    let model = default_model();
-    bencher.bench(|| model.system.context(black_box(0.0123)));
-}
-
-#[divan::bench]
-fn force_only(bencher: Bencher) {
-    let model = default_model();
+fn force_without_jacobian(bencher: Bencher) {
+    let model = Model::prepare(&Config::default()).expect("default motor");
     let sys = &model.system;
     let ctx = sys.context(0.0123);
     let q = model.equilibrium.position;
     bencher.bench(|| sys.internal_force_only(black_box(q), black_box(&ctx)));
 }
 
+/// The time-dependent context at a late time (large phase arguments), as Newmark and each
+/// DOP853 step compute it.
 #[divan::bench]
-fn step_context_late(bencher: Bencher) {
-    let model = default_model();
+fn step_context(bencher: Bencher) {
+    let model = Model::prepare(&Config::default()).expect("default motor");
     bencher.bench(|| model.system.context(black_box(15.0123)));
+}
+
+/// A stage's context, rotated from the step's (what DOP853 computes per stage).
+#[divan::bench]
+fn stage_context(bencher: Bencher) {
+    let model = Model::prepare(&Config::default()).expect("default motor");
+    let base = model.system.context(15.0123);
+    bencher.bench(|| {
+        model
+            .system
+            .advance_context(black_box(&base), 15.0123, black_box(1.3e-4))
+    });
 }

@@ -6,14 +6,22 @@ use motordyn::integrator::{initial_state, integrate, integrate_sampled, SampleTi
 use motordyn::run::Integrator;
 use motordyn::{Config, Model};
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    // Per thread: the two tests run in parallel, and each counts only its own allocations.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -39,7 +47,7 @@ fn newmark_steps_do_not_allocate() {
     let state = initial_state(&model.system, model.equilibrium.position, [0.0, 0.0], 0.0);
     let mut stats = SolverStats::new(SolverMethod::Newmark);
     let mut sum = 0.0;
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     integrate(
         &model.system,
         state,
@@ -50,7 +58,7 @@ fn newmark_steps_do_not_allocate() {
         |_, _, s, _| sum += s.q[1],
     )
     .unwrap();
-    let during = ALLOCATIONS.load(Ordering::SeqCst) - before;
+    let during = allocations() - before;
     assert_eq!(during, 0, "{during} allocations in 20,000 steps");
     assert!(sum.is_finite() && stats.steps == 20_000);
 }
@@ -68,7 +76,7 @@ fn dop853_steps_do_not_allocate() {
     };
     let mut stats = SolverStats::new(SolverMethod::Dop853);
     let mut sum = 0.0;
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     integrate_sampled(
         &model.system,
         model.equilibrium.position,
@@ -80,7 +88,7 @@ fn dop853_steps_do_not_allocate() {
         |_, _, q, _| sum += q[1],
     )
     .unwrap();
-    let during = ALLOCATIONS.load(Ordering::SeqCst) - before;
+    let during = allocations() - before;
     assert_eq!(during, 0, "{during} allocations in {} steps", stats.steps);
     assert!(sum.is_finite() && stats.steps > 1000, "{stats:?}");
 }

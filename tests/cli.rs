@@ -57,6 +57,75 @@ fn bad_input_gives_a_clear_error() {
         &["slip"],
     );
     assert_clean_error(&["bearing", "--load-n", "-3"], &["--load-n"]);
+    assert_clean_error(
+        &["run", "--set", "solver.method=\"rk4\""],
+        &["solver.method", "dop853", "newmark"],
+    );
+    assert_clean_error(
+        &["run", "--set", "solver.rtol=0"],
+        &["solver.rtol", "[0.0000000000001, 0.01]"],
+    );
+}
+
+#[test]
+fn a_run_over_the_step_cap_is_refused_before_it_starts() {
+    // About 4e11 Newmark steps: refused at once, with the estimate and the key to raise.
+    assert_clean_error(
+        &[
+            "run",
+            "--set",
+            "solver.method=\"newmark\"",
+            "--set",
+            "solver.sample_rate_hz=1e6",
+            "--set",
+            "solver.substeps=10000",
+        ],
+        &["solver.max_steps", "50000000", "about"],
+    );
+    // DOP853 knows only a lower bound ahead (its largest step); a cap below it is refused too,
+    // and a cap it reaches while running stops it with the time.
+    assert_clean_error(
+        &["run", "--set", "solver.max_steps=1000"],
+        &["solver.max_steps", "at least"],
+    );
+    assert_clean_error(
+        &["run", "--set", "solver.max_steps=50000"],
+        &["solver.max_steps", "t = "],
+    );
+}
+
+#[test]
+fn convergence_checks_a_point_and_says_so() {
+    let o = motordyn(&[
+        "convergence",
+        "--cases",
+        "ump-only",
+        "--speeds-rpm",
+        "1196",
+        "--set",
+        "solver.samples=4096",
+    ]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{text}{}", stderr(&o));
+    assert!(text.contains("1 of 1 points converged"), "{text}");
+    assert!(text.contains("response.y_pp_um"), "{text}");
+    // Newmark at one step per sample is far from converged: exit code 3, and the point says so.
+    let o = motordyn(&[
+        "convergence",
+        "--cases",
+        "coupled",
+        "--speeds-rpm",
+        "1196",
+        "--set",
+        "solver.samples=4096",
+        "--set",
+        "solver.method=\"newmark\"",
+        "--set",
+        "solver.substeps=1",
+    ]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(3), "{text}{}", stderr(&o));
+    assert!(text.contains("NOT CONVERGED"), "{text}");
 }
 
 #[test]

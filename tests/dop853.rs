@@ -251,3 +251,54 @@ fn accepted_steps_are_checked() {
         "{err}"
     );
 }
+
+/// q̈ = 1/(t₀ - t)²·1 m: the velocity blows up at t₀, so the steps shrink onto t₀ until they
+/// underflow, which must stop the run with the time and the state.
+struct BlowUp;
+
+impl DynamicSystem for BlowUp {
+    type Context = f64;
+    fn mass(&self) -> f64 {
+        1.0
+    }
+    fn damping(&self) -> f64 {
+        0.0
+    }
+    fn context(&self, t: f64) -> f64 {
+        t
+    }
+    fn internal_force(&self, _q: [f64; 2], t: &f64) -> ForceAndStiffness {
+        let gap = 0.01 - t;
+        ([-1.0 / (gap * gap), 0.0], [[0.0; 2]; 2])
+    }
+}
+
+#[test]
+fn a_step_size_underflow_is_an_error_with_time_and_state() {
+    let mut stats = SolverStats::new(SolverMethod::Dop853);
+    let err = integrate_sampled(
+        &BlowUp,
+        [0.0, 0.0],
+        [0.0, 0.0],
+        0.0,
+        &SAMPLES,
+        &settings(1e-8),
+        &mut stats,
+        |_, _, _, _| {},
+    )
+    .unwrap_err();
+    println!("{err}");
+    let SolverError::StepSizeUnderflow {
+        time_s,
+        step_s,
+        state,
+    } = err
+    else {
+        panic!("expected StepSizeUnderflow, got {err}");
+    };
+    assert!(
+        (time_s - 0.01).abs() < 1e-6 && step_s < 1e-12,
+        "{time_s} {step_s}"
+    );
+    assert!(state.vx_mm_s.is_finite());
+}

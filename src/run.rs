@@ -391,7 +391,7 @@ impl Model {
                     &samples,
                     settings,
                     &mut stats,
-                    |_, t, q, _| push(t, q, &sys.context(t)),
+                    |_, t, q, _, ctx| push(t, q, ctx),
                 )?;
             }
         }

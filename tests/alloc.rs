@@ -85,7 +85,7 @@ fn dop853_steps_do_not_allocate() {
         &samples,
         &settings,
         &mut stats,
-        |_, _, q, _| sum += q[1],
+        |_, _, q, _, _| sum += q[1],
     )
     .unwrap();
     let during = allocations() - before;

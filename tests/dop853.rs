@@ -99,7 +99,7 @@ fn worst_error(
         &SAMPLES,
         &settings(tolerance),
         &mut stats,
-        |n, t, q, _| {
+        |n, t, q, _, _| {
             assert_eq!(t, SAMPLES.time(n), "sample {n} is not at its exact time");
             let e = exact(t);
             worst = worst.max((q[0] - e[0]).hypot(q[1] - e[1]) / 3.6e-6);
@@ -171,7 +171,7 @@ fn the_step_cap_stops_the_run_with_time_and_state() {
         &SAMPLES,
         &capped,
         &mut stats,
-        |_, _, _, _| {},
+        |_, _, _, _, _| {},
     )
     .unwrap_err();
     let SolverError::TooManySteps {
@@ -201,7 +201,7 @@ fn a_non_finite_force_is_an_error_at_the_last_finite_time() {
         &SAMPLES,
         &settings(1e-8),
         &mut stats,
-        |_, _, _, _| {},
+        |_, _, _, _, _| {},
     )
     .unwrap_err();
     let SolverError::Diverged { time_s, state } = err else {
@@ -230,7 +230,7 @@ fn accepted_steps_are_checked() {
         &SAMPLES,
         &settings(1e-8),
         &mut stats,
-        |_, _, _, _| {},
+        |_, _, _, _, _| {},
     );
     assert!(err.is_ok(), "2 µm never passes 2.9 µm: {err:?}");
     let err = integrate_sampled(
@@ -241,7 +241,7 @@ fn accepted_steps_are_checked() {
         &SAMPLES,
         &settings(1e-8),
         &mut stats,
-        |_, _, _, _| {},
+        |_, _, _, _, _| {},
     )
     .unwrap_err();
     // From 3 µm, x passes 2.9 µm again by the first half period (0.97 ms); the check sees it on
@@ -284,7 +284,7 @@ fn a_step_size_underflow_is_an_error_with_time_and_state() {
         &SAMPLES,
         &settings(1e-8),
         &mut stats,
-        |_, _, _, _| {},
+        |_, _, _, _, _| {},
     )
     .unwrap_err();
     println!("{err}");

@@ -477,7 +477,8 @@ fn combine(y: &Vector, h: f64, a: &[f64; 16], k: &[Vector; 16], n: usize) -> Vec
 }
 
 /// Integrate from (q0, v0) at `t0` to the last sample time, handing each sample
-/// `sample(n, t_n, q, v)` from the dense output. Returns the state at the last sample.
+/// `sample(n, t_n, q, v, context at t_n)` from the dense output. Returns the state at the last
+/// sample.
 pub fn integrate_sampled<S, F>(
     system: &S,
     q0: [f64; 2],
@@ -490,7 +491,7 @@ pub fn integrate_sampled<S, F>(
 ) -> Result<State, SolverError>
 where
     S: DynamicSystem,
-    F: FnMut(u64, f64, [f64; 2], [f64; 2]),
+    F: FnMut(u64, f64, [f64; 2], [f64; 2], &S::Context),
 {
     let (m, c) = (system.mass(), system.damping());
     let inv_m = 1.0 / m;
@@ -514,11 +515,16 @@ where
     let mut t = t0;
     let mut y: Vector = [q0[0], q0[1], v0[0], v0[1]];
     let mut k = [[0.0; 4]; 16];
-    k[0] = rhs(&system.context(t), &y);
+    // The context at the step's start: carried from step to step by `advance_context` (a few
+    // rotations instead of fresh `sin_cos` of large arguments), and recomputed from t every
+    // REANCHOR steps so that round-off cannot accumulate.
+    const REANCHOR: u64 = 64;
+    let mut base = system.context(t);
+    k[0] = rhs(&base, &y);
     stats.force_evaluations += 1;
     let mut next = 0u64;
     while next < samples.count && samples.time(next) <= t {
-        sample(next, samples.time(next), [y[0], y[1]], [y[2], y[3]]);
+        sample(next, samples.time(next), [y[0], y[1]], [y[2], y[3]], &base);
         next += 1;
     }
     if next == samples.count {
@@ -548,7 +554,6 @@ where
                 state: snapshot(&y),
             });
         }
-        let base = system.context(t);
         for s in 1..12 {
             let ys = combine(&y, h, &A[s], &k, s);
             k[s] = rhs(&system.advance_context(&base, t, C[s] * h), &ys);
@@ -580,10 +585,11 @@ where
                 state: snapshot(&y),
             });
         }
-        let growth = err.powf(0.125);
+        let growth = err.sqrt().sqrt().sqrt(); // err^(1/8), cheaper than powf
         if err <= 1.0 {
             let t_new = if last { t_end } else { t + h };
-            k[12] = rhs(&system.advance_context(&base, t, h), &y_new);
+            let end = system.advance_context(&base, t, h);
+            k[12] = rhs(&end, &y_new);
             stats.force_evaluations += 1;
             system.check_accepted(t_new, &state_of(&y_new, &k[12]))?;
             stats.accept(h);
@@ -632,13 +638,19 @@ where
                                                                         * (cf(5)
                                                                             + theta * cf(6)))))));
                     }
-                    sample(next, ts, [out[0], out[1]], [out[2], out[3]]);
+                    let at = system.advance_context(&base, t, ts - t);
+                    sample(next, ts, [out[0], out[1]], [out[2], out[3]], &at);
                     next += 1;
                 }
             }
             k[0] = k[12];
             y = y_new;
             t = t_new;
+            base = if stats.steps.is_multiple_of(REANCHOR) {
+                system.context(t)
+            } else {
+                end
+            };
             if next == samples.count {
                 return Ok(state_of(&y, &k[0]));
             }

@@ -31,7 +31,9 @@ fn nbb_only_without_unbalance_vibrates_at_the_ball_pass_frequency() {
 
 #[test]
 fn the_default_static_equilibrium_and_record_contract() {
-    let r = default_with(&["solver.samples=2049"]);
+    // The factory-balanced rotor: 1 s is not a whole number of revolutions, and the mean of a
+    // 400 µm unbalance force over it is not small.
+    let r = default_with(&["solver.samples=2049", "rotor.unbalance_eccentricity_um=10"]);
     let s = &r.summary;
     // MODEL.md §6: q_static ≈ (0.49, -7.14) µm.
     assert!(

@@ -18,6 +18,8 @@ fn linear_case_matches_the_closed_form_steady_state() {
             .unwrap()
             .with_set(&format!("rotor.unbalance_phase_deg={phase_deg}"))
             .unwrap()
+            .with_set(&format!("rotor.unbalance_eccentricity_um={}", e_u * 1e6))
+            .unwrap()
             .with_set("solver.samples=8192")
             .unwrap()
             .build()

@@ -12,13 +12,17 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+/// The factory-balanced rotor (e_u = 10 µm, the default before the rig's 400 µm), whose lines
+/// these synthetic records were designed around, with `sets` over it.
 fn simulate(sets: &[String]) -> RunResult {
-    let mut b = ConfigBuilder::new();
+    let mut b = ConfigBuilder::new().with_set(OLD_MOTOR).unwrap();
     for s in sets {
         b = b.with_set(s).unwrap();
     }
     run(&b.build().unwrap()).unwrap()
 }
+
+const OLD_MOTOR: &str = "rotor.unbalance_eccentricity_um=10";
 
 /// Gaussian noise by Box-Muller from a seeded generator.
 fn gaussian(rng: &mut fastrand::Rng) -> f64 {
@@ -384,7 +388,15 @@ fn json_contracts_of_analyze_and_compare() {
         assert!(v["components"]["fr"][k].is_number(), "components.fr.{k}");
     }
     let out = dir.path().join("cmp");
-    let o = motordyn(&["compare", p, "--json", "--out", out.to_str().unwrap()]);
+    let o = motordyn(&[
+        "compare",
+        p,
+        "--json",
+        "--set",
+        OLD_MOTOR,
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     // The record is the model at this very point: every line above noise deviates < 1 %.

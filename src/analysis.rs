@@ -157,17 +157,32 @@ pub fn joint_fit(
         }
     }
     let m = 1 + 2 * columns.len();
-    let basis = |row: usize, col: usize| {
-        if col == 0 {
-            return 1.0;
+    // The cosine and sine columns of one block: e^{iωt} at the block's first row from `sin_cos`,
+    // then rotated by e^{iω/f_s} row by row (a complex multiply instead of two trigonometric calls
+    // of large arguments per cell; round-off grows to about 1e-13 over a block).
+    let block_basis = |start: usize, rows: usize| -> Vec<[f64; 2]> {
+        let mut cells = Vec::with_capacity(rows * columns.len());
+        let phasors: Vec<(num_complex::Complex64, num_complex::Complex64)> = columns
+            .iter()
+            .map(|&f| {
+                let omega = 2.0 * PI * f;
+                (
+                    num_complex::Complex64::from_polar(
+                        1.0,
+                        omega * (start_time + start as f64 / sample_rate),
+                    ),
+                    num_complex::Complex64::from_polar(1.0, omega / sample_rate),
+                )
+            })
+            .collect();
+        let mut current: Vec<num_complex::Complex64> = phasors.iter().map(|p| p.0).collect();
+        for _ in 0..rows {
+            for (c, (_, step)) in current.iter_mut().zip(&phasors) {
+                cells.push([c.re, c.im]);
+                *c *= step;
+            }
         }
-        let f = columns[(col - 1) / 2];
-        let phase = 2.0 * PI * f * (start_time + row as f64 / sample_rate);
-        if col % 2 == 1 {
-            phase.cos()
-        } else {
-            phase.sin()
-        }
+        cells
     };
     // Streaming (TSQR) Householder QR: each block of rows is stacked under the R and Qᵀb found so
     // far and factorised again, so memory stays O(block × m) for records of any length.
@@ -178,11 +193,14 @@ pub fn joint_fit(
     for start in (0..n).step_by(FIT_BLOCK_ROWS) {
         let rows = FIT_BLOCK_ROWS.min(n - start);
         let prior = r.nrows();
+        let cells = block_basis(start, rows);
         let a = DMatrix::from_fn(prior + rows, m, |i, j| {
             if i < prior {
                 r[(i, j)]
+            } else if j == 0 {
+                1.0
             } else {
-                basis(start + i - prior, j)
+                cells[(i - prior) * columns.len() + (j - 1) / 2][(j - 1) % 2]
             }
         });
         let mut b = DMatrix::from_fn(prior + rows, k, |i, j| {

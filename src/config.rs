@@ -436,7 +436,7 @@ const RANGES: &[(&str, Range)] = &[
     ("solver.newton_tolerance_m", Range::open_closed(0.0, 1e-3)),
     ("solver.max_newton_iterations", Range::closed(1.0, 1000.0)),
     ("solver.rtol", Range::closed(1e-13, 1e-2)),
-    ("solver.atol_um", Range::closed(1e-9, 10.0)),
+    ("solver.atol_um", Range::closed(1e-12, 10.0)),
     ("solver.max_steps", Range::closed(1.0, 1e12)),
     ("analysis.spectrum_max_hz", Range::open_closed(0.0, 1e7)),
 ];

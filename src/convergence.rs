@@ -157,7 +157,7 @@ pub enum Verdict {
     /// Every scalar within the bound.
     Converged,
     /// Some scalars moved beyond the bound, and a perturbation of the initial cage angle by
-    /// ±[`PERTURBATION_DEG`] alone moves some scalar beyond the bound too: the response itself is
+    /// ±1 or ±2 × [`PERTURBATION_DEG`] alone moves some scalar beyond the bound too: the response itself is
     /// that sensitive (a chaotic point, MODEL.md §7), so its small figures are meaningful only
     /// statistically and no step or tolerance can converge them.
     Sensitive,
@@ -175,8 +175,8 @@ pub const PERTURBATION_DEG: f64 = 1e-6;
 pub struct PointCheck {
     pub label: String,
     pub changes: Vec<ScalarChange>,
-    /// The larger change of the reference run perturbed by ±[`PERTURBATION_DEG`], per scalar
-    /// (only for points that do not converge).
+    /// The largest change of the reference run perturbed by ±1 and ±2 × [`PERTURBATION_DEG`], per
+    /// scalar (only for points that do not converge).
     pub sensitivity: Option<Vec<ScalarChange>>,
     pub verdict: Verdict,
     pub wall_s: f64,
@@ -235,12 +235,12 @@ pub fn check_point(
             wall_s,
         });
     }
-    // Two draws, one on each side: a chaotic point's response to one perturbation can happen to
+    // Four draws, two on each side: a chaotic point's response to one perturbation can happen to
     // fall inside the bound.
     let mut sensitivity: Vec<ScalarChange> = Vec::new();
-    for sign in [1.0, -1.0] {
+    for factor in [1.0, -1.0, 2.0, -2.0] {
         let mut perturbed = other.clone();
-        perturbed.bearing.initial_cage_angle_deg += sign * PERTURBATION_DEG;
+        perturbed.bearing.initial_cage_angle_deg += factor * PERTURBATION_DEG;
         let p = crate::run(&perturbed)?;
         wall_s += p.summary.solver.wall_s;
         for c in compare(&p.summary, &b.summary, relative_bound) {

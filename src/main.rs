@@ -487,7 +487,8 @@ fn convergence(args: ConvergenceArgs) -> anyhow::Result<()> {
                                 .worst_sensitivity()
                                 .expect("a sensitive point has one");
                             format!(
-                                "  SENSITIVE: a {PERTURBATION_DEG:e}° cage-angle change alone moves {} by {:.4} % (ratio {:.3})",
+                                "  SENSITIVE: a {PERTURBATION_DEG:e}-{:e}° cage-angle change alone moves {} by {:.4} % (ratio {:.3})",
+                                2.0 * PERTURBATION_DEG,
                                 s.name,
                                 s.percent(),
                                 s.ratio()

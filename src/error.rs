@@ -41,6 +41,15 @@ pub enum ConfigError {
     Inconsistent { keys: String, message: String },
     #[error("bad override `{text}`: {reason}")]
     BadOverride { text: String, reason: String },
+    #[error(
+        "the run needs {estimated_steps} steps, more than solver.max_steps = {max_steps}: {hint}"
+    )]
+    StepBudget {
+        /// "about N" (Newmark's count) or "at least N" (DOP853's lower bound).
+        estimated_steps: String,
+        max_steps: u64,
+        hint: String,
+    },
 }
 
 /// Rotor position and velocity at a failure, in the units a user reads.
@@ -120,15 +129,6 @@ pub enum SolverError {
         max_steps: u64,
         state: StateSnapshot,
     },
-    #[error(
-        "the run needs about {estimated_steps} steps, more than solver.max_steps = {max_steps}: \
-         {hint}"
-    )]
-    StepBudget {
-        estimated_steps: u64,
-        max_steps: u64,
-        hint: String,
-    },
     #[error("{what} did not converge: {detail}")]
     Static { what: String, detail: String },
 }
@@ -146,4 +146,6 @@ pub enum Error {
     Failed(String),
     #[error("cannot write {path}: {message}")]
     Output { path: String, message: String },
+    #[error("cannot read {path}: {message}")]
+    Input { path: String, message: String },
 }

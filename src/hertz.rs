@@ -9,7 +9,7 @@ use roots::{find_root_brent, SimpleConvergency};
 use serde::Serialize;
 use std::f64::consts::PI;
 
-use crate::error::Error;
+use crate::error::{ConfigError, Error};
 
 /// Which raceway the ball touches.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -69,15 +69,35 @@ impl RaceContact {
         let denom = 4.0 - 1.0 / conformity + g;
         let curvature_sum = denom / ball_diameter;
         let curvature_difference = (1.0 / conformity + g) / denom;
-        // F(ρ) rises monotonically from 0 (k = 1) toward 1 (k → ∞).
-        let mut failure = None;
+        // F(ρ) rises monotonically from 0 (k = 1) toward 1 (k → ∞); a conformity near 0.5 puts
+        // the root far out, so the bracket grows until it holds it.
+        let key = match race {
+            Race::Inner => "bearing.inner_conformity",
+            Race::Outer => "bearing.outer_conformity",
+        };
+        let (mut failure, mut hi) = (None, 1e4);
+        while curvature_difference_of(hi)? < curvature_difference {
+            hi *= 100.0;
+            if hi > 1e12 {
+                return Err(ConfigError::Invalid {
+                    key: key.into(),
+                    value: conformity.to_string(),
+                    message: format!(
+                        "the groove conforms so closely to the ball (F(ρ) = {curvature_difference}) that \
+                         the contact ellipse is longer than 1e12 times its width: Hertz point contact \
+                         no longer applies; raise it further above 0.5"
+                    ),
+                }
+                .into());
+            }
+        }
         let mut conv = SimpleConvergency {
             eps: 1e-14,
-            max_iter: 200,
+            max_iter: 400,
         };
         let ellipticity = find_root_brent(
             1.0 + 1e-6,
-            1e4,
+            hi,
             |k| match curvature_difference_of(k) {
                 Ok(f) => f - curvature_difference,
                 Err(e) => {
@@ -89,7 +109,7 @@ impl RaceContact {
         )
         .map_err(|e| {
             Error::Failed(format!(
-                "ellipticity for F(ρ) = {curvature_difference} did not solve: {e:?}"
+                "ellipticity for F(ρ) = {curvature_difference} ({key} = {conformity}) did not solve: {e:?}"
             ))
         })?;
         if let Some(e) = failure {

@@ -10,20 +10,19 @@ use serde::Serialize;
 use motordyn::bearing::{static_deflection, BearingGeometry};
 use motordyn::config::{OperatingOverride, SolverMethod, Window, DEFAULT_TOML};
 use motordyn::measured::Sidecar;
-use motordyn::output::write_atomic;
+use motordyn::output::{create_dir, write_atomic};
 use motordyn::sweep::{
     inclusive_range, run_sweep, speed_points, temperature_points, Heated, SpeedList, SweepOptions,
     SweepOutcome,
 };
 use motordyn::{Case, Config, ConfigBuilder, RunResult};
 
-/// println! that ends the program quietly when stdout is closed (e.g. piped into `head`),
-/// instead of panicking on the broken pipe.
+/// println! that never loses a write error: see [`stdout_failed`].
 macro_rules! out {
     ($($t:tt)*) => {{
         use std::io::Write;
-        if writeln!(std::io::stdout(), $($t)*).is_err() {
-            std::process::exit(0);
+        if let Err(e) = writeln!(std::io::stdout(), $($t)*) {
+            stdout_failed(e);
         }
     }};
 }
@@ -32,10 +31,21 @@ macro_rules! out {
 macro_rules! out_inline {
     ($($t:tt)*) => {{
         use std::io::Write;
-        if write!(std::io::stdout(), $($t)*).is_err() {
-            std::process::exit(0);
+        if let Err(e) = write!(std::io::stdout(), $($t)*) {
+            stdout_failed(e);
         }
     }};
+}
+
+/// A failed write to stdout. A closed pipe (e.g. `| head`) ends the program quietly with success;
+/// any other error (a full disk, `> /dev/full`) is reported, with exit code 1, so that a truncated
+/// output is never taken for a whole one.
+fn stdout_failed(e: std::io::Error) -> ! {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        std::process::exit(0);
+    }
+    eprintln!("error: cannot write to stdout: {e}");
+    std::process::exit(1);
 }
 
 #[derive(Parser)]
@@ -46,7 +56,11 @@ macro_rules! out_inline {
     long_about = "Simulates the rotor of an induction motor on two deep-groove ball bearings: Hertzian ball \
 contacts with clearance and ball passage, the unbalanced magnetic pull of the eccentric air gap, mass \
 unbalance and gravity, and thermal expansion of the clearance and the air gap. Without --config the \
-embedded default motor (2-pole, 6205 bearings) is used."
+embedded default motor (2-pole, 6205 bearings) is used.",
+    after_help = "Exit codes: 0 success; 1 an input or output file could not be read or written; 2 bad \
+input (the error names the key, the value and the allowed range); 3 some points of a sweep, a study or \
+a convergence check failed; 4 the solve failed (rub, divergence, no convergence: the error gives the \
+time and the state)."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -89,14 +103,14 @@ struct ConvergenceArgs {
     )]
     cases: Vec<Case>,
     /// Speeds in rpm, comma-separated (default: the study's eight speeds with their supply frequencies).
-    #[arg(long = "speeds-rpm", value_delimiter = ',')]
+    #[arg(long = "speeds-rpm", value_delimiter = ',', allow_hyphen_values = true)]
     speeds_rpm: Option<Vec<f64>>,
     /// What to compare with: `refined` (half the step, or a tenfold tighter tolerance) or
     /// `other-method` (Newmark against DOP853).
     #[arg(long, default_value = "refined", value_parser = parse_reference)]
     against: motordyn::convergence::Reference,
     /// Relative bound of the criterion (the absolute floors are 1e-4 µm and 1e-3 N).
-    #[arg(long, default_value_t = motordyn::convergence::RELATIVE_BOUND)]
+    #[arg(long, default_value_t = motordyn::convergence::RELATIVE_BOUND, allow_hyphen_values = true)]
     relative_bound: f64,
     /// Worker threads (0: one per core). Results do not depend on it.
     #[arg(long, default_value_t = 0)]
@@ -115,7 +129,7 @@ fn parse_reference(s: &str) -> Result<motordyn::convergence::Reference, String> 
 #[derive(Args)]
 struct RecordArgs {
     /// Sample rate in Hz (when the record has no time column).
-    #[arg(long = "sample-rate-hz", value_name = "HZ")]
+    #[arg(long = "sample-rate-hz", value_name = "HZ", allow_hyphen_values = true)]
     sample_rate_hz: Option<f64>,
     /// Displacement column (default y; a unit suffix such as y_um is found too).
     #[arg(long)]
@@ -124,13 +138,13 @@ struct RecordArgs {
     #[arg(long)]
     unit: Option<String>,
     /// Nominal rotor speed in rpm (the running speed is estimated within ±3 % of it).
-    #[arg(long = "speed-rpm", value_name = "RPM")]
+    #[arg(long = "speed-rpm", value_name = "RPM", allow_hyphen_values = true)]
     speed_rpm: Option<f64>,
     /// Supply frequency in Hz.
-    #[arg(long = "supply-hz", value_name = "HZ")]
+    #[arg(long = "supply-hz", value_name = "HZ", allow_hyphen_values = true)]
     supply_hz: Option<f64>,
     /// Line spacing the record must resolve, Hz (default 2 s f_s: fr against its UMP sidebands; 0: none).
-    #[arg(long = "resolution-hz", value_name = "HZ")]
+    #[arg(long = "resolution-hz", value_name = "HZ", allow_hyphen_values = true)]
     resolution_hz: Option<f64>,
 }
 
@@ -172,11 +186,7 @@ struct CompareArgs {
     #[command(flatten)]
     config: ConfigArgs,
     /// Prescribe this temperature (°C) for the balls and the core (default: the sidecar's).
-    #[arg(
-        long = "temperature-c",
-        value_name = "C",
-        allow_negative_numbers = true
-    )]
+    #[arg(long = "temperature-c", value_name = "C", allow_hyphen_values = true)]
     temperature_c: Option<f64>,
     /// Write compare.json, compare.csv and overlay plots into this folder.
     #[arg(long, value_name = "DIR")]
@@ -249,7 +259,8 @@ struct SpeedArgs {
     #[arg(
         long = "speeds-rpm",
         value_delimiter = ',',
-        conflicts_with = "supply_hz"
+        conflicts_with = "supply_hz",
+        allow_hyphen_values = true
     )]
     speeds_rpm: Option<Vec<f64>>,
     /// Supply frequencies FROM:TO:STEP in Hz (the speed follows from the slip).
@@ -265,19 +276,24 @@ struct TemperatureArgs {
     #[command(flatten)]
     sweep: SweepArgs,
     /// Lowest temperature, °C.
-    #[arg(long = "from-c", default_value_t = 30.0, allow_negative_numbers = true)]
+    #[arg(long = "from-c", default_value_t = 30.0, allow_hyphen_values = true)]
     from_c: f64,
     /// Highest temperature, °C.
-    #[arg(long = "to-c", default_value_t = 50.0, allow_negative_numbers = true)]
+    #[arg(long = "to-c", default_value_t = 50.0, allow_hyphen_values = true)]
     to_c: f64,
     /// Temperature step, K.
-    #[arg(long = "step-c", default_value_t = 2.0)]
+    #[arg(long = "step-c", default_value_t = 2.0, allow_hyphen_values = true)]
     step_c: f64,
     /// Which temperature to prescribe: both (balls and core), bearing (balls) or core.
     #[arg(long, default_value = "both", value_parser = parse_heated)]
     which: Heated,
     /// Speeds in rpm, comma-separated.
-    #[arg(long = "speed-rpm", value_delimiter = ',', default_value = "1196")]
+    #[arg(
+        long = "speed-rpm",
+        value_delimiter = ',',
+        default_value = "1196",
+        allow_hyphen_values = true
+    )]
     speed_rpm: Vec<f64>,
     /// Output folder.
     #[arg(long, default_value = "sweep-temperature")]
@@ -361,20 +377,16 @@ struct RunArgs {
     #[arg(long)]
     case: Option<Case>,
     /// Rotor speed in rpm; replaces the file's speed, supply frequency and slip.
-    #[arg(long, value_name = "RPM", allow_negative_numbers = true)]
+    #[arg(long, value_name = "RPM", allow_hyphen_values = true)]
     speed_rpm: Option<f64>,
     /// Supply frequency in Hz; replaces the file's speed, supply frequency and slip.
-    #[arg(long = "supply-hz", value_name = "HZ", allow_negative_numbers = true)]
+    #[arg(long = "supply-hz", value_name = "HZ", allow_hyphen_values = true)]
     supply_hz: Option<f64>,
     /// Slip (with --speed-rpm or --supply-hz, or alone over the file's speed).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     slip: Option<f64>,
     /// Prescribe this temperature (°C) for both the bearing balls and the rotor core.
-    #[arg(
-        long = "temperature-c",
-        value_name = "C",
-        allow_negative_numbers = true
-    )]
+    #[arg(long = "temperature-c", value_name = "C", allow_hyphen_values = true)]
     temperature_c: Option<f64>,
     /// Spectrum window: rectangular | hann (coherent-gain corrected).
     #[arg(long, value_parser = parse_window)]
@@ -400,7 +412,7 @@ struct BearingArgs {
     #[command(flatten)]
     config: ConfigArgs,
     /// Radial load on one bearing, N (default m g / n_brg).
-    #[arg(long = "load-n", value_name = "N", allow_negative_numbers = true)]
+    #[arg(long = "load-n", value_name = "N", allow_hyphen_values = true)]
     load_n: Option<f64>,
     /// Print the result as JSON on stdout.
     #[arg(long)]
@@ -427,6 +439,10 @@ fn main() -> ExitCode {
         Command::Calibrate(args) => calibrate(args),
         Command::Convergence(args) => convergence(args),
     };
+    // Buffered output must reach its destination too.
+    if let Err(e) = std::io::Write::flush(&mut std::io::stdout()) {
+        stdout_failed(e);
+    }
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) if e.downcast_ref::<PointsFailed>().is_some() => {
@@ -435,8 +451,36 @@ fn main() -> ExitCode {
         }
         Err(e) => {
             eprintln!("error: {e:#}");
-            ExitCode::from(2)
+            ExitCode::from(exit_code(&e))
         }
+    }
+}
+
+/// The exit code of a failure (also in `--help` and the README): 1 an input or output file,
+/// 2 bad input, 4 the solve failed. 3 (some points failed) is [`PointsFailed`].
+fn exit_code(e: &anyhow::Error) -> u8 {
+    use motordyn::measured::RecordError;
+    use motordyn::{ConfigError, Error};
+    let io = 1;
+    let bad_input = 2;
+    let solve = 4;
+    match e.downcast_ref::<Error>() {
+        Some(Error::Output { .. } | Error::Input { .. }) => io,
+        Some(Error::Config(ConfigError::Io { .. }))
+        | Some(Error::Record(RecordError::Io { .. })) => io,
+        Some(Error::Solver(_) | Error::Failed(_)) => solve,
+        Some(Error::Config(_) | Error::Record(_)) => bad_input,
+        None => match e.downcast_ref::<ConfigError>() {
+            Some(ConfigError::Io { .. }) => io,
+            _ if e
+                .downcast_ref::<RecordError>()
+                .is_some_and(|r| matches!(r, RecordError::Io { .. })) =>
+            {
+                io
+            }
+            _ if e.downcast_ref::<std::io::Error>().is_some() => io,
+            _ => bad_input,
+        },
     }
 }
 
@@ -893,7 +937,7 @@ fn analyze(args: AnalyzeArgs) -> anyhow::Result<()> {
     let record = motordyn::measured::load(&args.file, &args.record.flags(None))?;
     let a = motordyn::compare::analyze(&record, &config, args.record.resolution_hz)?;
     if let Some(dir) = &args.out {
-        std::fs::create_dir_all(dir)?;
+        create_dir(dir)?;
         write_atomic(
             &dir.join("analysis.json"),
             &serde_json::to_vec_pretty(&a.to_json())?,
@@ -927,7 +971,7 @@ fn compare(args: CompareArgs) -> anyhow::Result<()> {
     let rows = motordyn::compare::compare_components(&measured, &simulated);
     let json = motordyn::compare::comparison_json(&measured, &rows);
     if let Some(dir) = &args.out {
-        std::fs::create_dir_all(dir)?;
+        create_dir(dir)?;
         write_atomic(
             &dir.join("compare.json"),
             &serde_json::to_vec_pretty(&json)?,
@@ -1059,7 +1103,7 @@ fn calibrate(args: CalibrateArgs) -> anyhow::Result<()> {
         "wall_s": wall,
         "residuals": c.rows,
     });
-    std::fs::create_dir_all(&args.out)?;
+    create_dir(&args.out)?;
     write_atomic(
         &args.out.join("calibrate.json"),
         &serde_json::to_vec_pretty(&json)?,

@@ -15,6 +15,11 @@ fn output_error(path: &Path, e: impl std::fmt::Display) -> Error {
     }
 }
 
+/// Create the folder `dir` and its parents; the error names the folder.
+pub fn create_dir(dir: &Path) -> Result<(), Error> {
+    std::fs::create_dir_all(dir).map_err(|e| output_error(dir, e))
+}
+
 /// Write `bytes` to `path` atomically.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     let dir = path
@@ -84,7 +89,7 @@ pub fn spectrum_csv(result: &RunResult) -> Result<Vec<u8>, csv::Error> {
 
 /// Write every output of one run into `dir` (created if missing); returns the paths written.
 pub fn write_run(dir: &Path, result: &RunResult) -> Result<Vec<PathBuf>, Error> {
-    std::fs::create_dir_all(dir).map_err(|e| output_error(dir, e))?;
+    create_dir(dir)?;
     let summary = serde_json::to_vec_pretty(&result.summary).map_err(|e| output_error(dir, e))?;
     let files: Vec<(&str, Vec<u8>)> = vec![
         ("summary.json", summary),

@@ -117,8 +117,8 @@ fn newmark_plan(s: &crate::config::SolverConfig, fastest_hz: f64) -> Result<Inte
     let transient_steps = (s.transient_s / time_step).round() as u64;
     let steps = newmark_step_count(s, transient_steps);
     if steps > s.max_steps {
-        return Err(SolverError::StepBudget {
-            estimated_steps: steps,
+        return Err(ConfigError::StepBudget {
+            estimated_steps: format!("about {steps}"),
             max_steps: s.max_steps,
             hint: "raise solver.max_steps, or lower solver.substeps, solver.sample_rate_hz, \
                    solver.samples or solver.transient_s"
@@ -262,13 +262,12 @@ impl Model {
                 let max_step = 0.125 / fastest_hz;
                 let fewest_steps = (record_s / max_step).ceil();
                 if fewest_steps > s.max_steps as f64 {
-                    return Err(SolverError::StepBudget {
-                        estimated_steps: fewest_steps as u64,
+                    return Err(ConfigError::StepBudget {
+                        estimated_steps: format!("at least {fewest_steps}"),
                         max_steps: s.max_steps,
                         hint: format!(
-                            "at least {fewest_steps} steps of at most {max_step:.3e} s cover the \
-                             {record_s:.4} s record: raise solver.max_steps or shorten \
-                             solver.transient_s or solver.samples"
+                            "steps of at most {max_step:.3e} s cover the {record_s:.4} s record: \
+                             raise solver.max_steps or shorten solver.transient_s or solver.samples"
                         ),
                     }
                     .into());

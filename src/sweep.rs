@@ -363,8 +363,12 @@ fn point_path(dir: &Path, index: usize) -> PathBuf {
 }
 
 fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T, Error> {
-    let text = std::fs::read_to_string(path).map_err(|e| io_error(path, e))?;
-    serde_json::from_str(&text).map_err(|e| io_error(path, e))
+    let input_error = |e: &dyn std::fmt::Display| Error::Input {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| input_error(&e))?;
+    serde_json::from_str(&text).map_err(|e| input_error(&e))
 }
 
 /// Run the points into `out`: `out/points/NNNNN.json` per finished point, then `sweep.csv` and
@@ -387,7 +391,7 @@ pub fn run_sweep(
     if options.resume && manifest_path.exists() {
         let old: Manifest = read_json(&manifest_path)?;
         if old != manifest {
-            return Err(Error::Output {
+            return Err(Error::Input {
                 path: out.display().to_string(),
                 message: "--resume: this folder holds a different sweep (points, configuration or shard); \
                           run without --resume to start over"
@@ -594,7 +598,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
         m.shard = None;
         match &manifest {
             Some(first) if *first != m => {
-                return Err(Error::Output {
+                return Err(Error::Input {
                     path: dir.display().to_string(),
                     message:
                         "holds a different sweep (points or configuration) from the first folder"
@@ -610,10 +614,22 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
             }
         }
     }
-    let manifest = manifest.ok_or_else(|| Error::Output {
+    let manifest = manifest.ok_or_else(|| Error::Input {
         path: out.display().to_string(),
         message: "no folders to merge".into(),
     })?;
+    // Check first, so that a failed merge writes nothing.
+    records.sort_by_key(|r| r.point.index);
+    let missing = manifest.points.len() - records.len();
+    if missing > 0 {
+        return Err(Error::Input {
+            path: out.display().to_string(),
+            message: format!(
+                "{missing} of {} points are in none of the folders",
+                manifest.points.len()
+            ),
+        });
+    }
     std::fs::create_dir_all(out.join("points")).map_err(|e| io_error(out, e))?;
     for r in &records {
         write_atomic(
@@ -625,17 +641,6 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
         &out.join("sweep-manifest.json"),
         &serde_json::to_vec_pretty(&manifest).expect("manifest serialises"),
     )?;
-    records.sort_by_key(|r| r.point.index);
-    let missing = manifest.points.len() - records.len();
-    if missing > 0 {
-        return Err(Error::Output {
-            path: out.display().to_string(),
-            message: format!(
-                "{missing} of {} points are in none of the folders",
-                manifest.points.len()
-            ),
-        });
-    }
     write_tables(out, &records)?;
     let failed = records.iter().filter(|r| r.error.is_some()).count();
     Ok(SweepOutcome {

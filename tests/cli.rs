@@ -2,7 +2,7 @@
 //! code (never a panic), and the documented commands produce the documented outputs.
 
 mod common;
-use common::{assert_clean_error, motordyn};
+use common::{assert_clean_error, assert_fails_with, motordyn};
 use std::path::Path;
 use std::process::Output;
 
@@ -48,7 +48,8 @@ fn bad_input_gives_a_clear_error() {
         &["run", "--set", "motor.ump_model=\"exactt\""],
         &["ump_model", "exact"],
     );
-    assert_clean_error(
+    assert_fails_with(
+        1,
         &["run", "--config", "/nonexistent/motor.toml"],
         &["/nonexistent/motor.toml"],
     );
@@ -65,6 +66,43 @@ fn bad_input_gives_a_clear_error() {
         &["run", "--set", "solver.rtol=0"],
         &["solver.rtol", "[0.0000000000001, 0.01]"],
     );
+}
+
+#[test]
+fn negative_numbers_after_a_space_reach_the_range_check() {
+    assert_clean_error(&["run", "--speed-rpm", "-inf"], &["operating.speed_rpm"]);
+    assert_clean_error(
+        &["run", "--speed-rpm", "-1196"],
+        &["operating.speed_rpm", "-1196"],
+    );
+    // The value reaches the command (which then fails on the missing file), not clap's
+    // "unexpected argument '-2'".
+    let o = motordyn(&["analyze", "/nonexistent.csv", "--sample-rate-hz", "-2049"]);
+    let err = stderr(&o);
+    assert!(!err.contains("unexpected argument"), "{err}");
+    assert_eq!(o.status.code(), Some(1), "{err}");
+}
+
+#[test]
+fn conformity_just_inside_its_bound_solves_or_names_the_key() {
+    for value in ["0.50000001", "0.5000000000001"] {
+        let o = motordyn(&[
+            "bearing",
+            "--json",
+            "--set",
+            &format!("bearing.inner_conformity={value}"),
+        ]);
+        let err = stderr(&o);
+        assert!(
+            o.status.success()
+                || (o.status.code() == Some(2) && err.contains("bearing.inner_conformity")),
+            "{value}: {err}"
+        );
+        assert!(
+            !err.contains("NoBracketing") && !err.contains("panicked"),
+            "{err}"
+        );
+    }
 }
 
 #[test]
@@ -88,7 +126,8 @@ fn a_run_over_the_step_cap_is_refused_before_it_starts() {
         &["run", "--set", "solver.max_steps=1000"],
         &["solver.max_steps", "at least"],
     );
-    assert_clean_error(
+    assert_fails_with(
+        4,
         &["run", "--set", "solver.max_steps=50000"],
         &["solver.max_steps", "t = "],
     );
@@ -140,7 +179,7 @@ fn a_rub_stops_with_time_and_state_and_writes_nothing() {
         out.to_str().unwrap(),
     ]);
     let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert_eq!(o.status.code(), Some(4), "{err}");
     for what in ["rub", "t = ", "x = ", "y = ", "max_eccentricity_ratio"] {
         assert!(err.contains(what), "rub error lacks `{what}`: {err}");
     }
@@ -334,4 +373,39 @@ fn help_explains_every_flag() {
     }
     assert!(Path::new(env!("CARGO_BIN_EXE_motordyn")).exists());
     assert!(motordyn(&["--help"]).status.success());
+}
+
+#[test]
+fn a_write_error_on_stdout_is_an_error_but_a_closed_pipe_is_not() {
+    if !Path::new("/dev/full").exists() {
+        return; // not a Linux machine: nothing to write into
+    }
+    for args in [
+        &["init"][..],
+        &["run", "--json", "--set", SHORT],
+        &["bearing", "--json"],
+        &["run", "--set", SHORT],
+    ] {
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap();
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_motordyn"))
+            .args(args)
+            .stdout(full)
+            .output()
+            .unwrap();
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.contains("cannot write to stdout"), "{args:?}: {err}");
+    }
+    // A reader that stops early (`| head -1`) is not a failure.
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_motordyn"))
+        .arg("init")
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let status = child.wait().unwrap();
+    assert!(status.success(), "{status:?}");
 }

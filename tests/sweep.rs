@@ -257,6 +257,38 @@ fn shards_merge_into_the_whole_sweep() {
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         assert_eq!(rows(&o_path).len(), 3);
     }
+    // One shard alone is incomplete: a read-side error (exit 1) that writes nothing.
+    let o = motordyn(&[
+        "sweep",
+        "merge",
+        d("a").to_str().unwrap(),
+        "--out",
+        d("half").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("3 of 6 points are in none of the folders"),
+        "{err}"
+    );
+    assert!(
+        !d("half").exists(),
+        "a failed merge wrote {}",
+        d("half").display()
+    );
+    let o = motordyn(&[
+        "sweep",
+        "merge",
+        "/nonexistent",
+        "--out",
+        d("x").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("cannot read /nonexistent/sweep-manifest.json"),
+        "{err}"
+    );
     let o = motordyn(&[
         "sweep",
         "merge",

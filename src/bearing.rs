@@ -10,7 +10,7 @@ use std::num::NonZeroUsize;
 use std::sync::OnceLock;
 
 use crate::config::BearingConfig;
-use crate::error::{Error, SolverError};
+use crate::error::{ConfigError, Error, SolverError};
 use crate::hertz::{combined_stiffness, Race, RaceContact};
 
 /// Bearing geometry at the reference temperature, with its Hertz contacts.
@@ -57,6 +57,19 @@ impl BearingGeometry {
             b.poisson_ratio,
         )?;
         let hertz_constant = combined_stiffness(&inner, &outer);
+        // A degenerate geometry (a ball of 1e-300 mm, say) passes every key's range but gives no
+        // usable contact law; refuse it here rather than as a NaN deep in a solve.
+        if !(hertz_constant.is_finite() && hertz_constant > 0.0 && hertz_constant < 1e15) {
+            return Err(ConfigError::Invalid {
+                key: "bearing.ball_diameter_mm".into(),
+                value: crate::error::number(b.ball_diameter_mm),
+                message: format!(
+                    "this geometry gives a Hertz constant K_n = {hertz_constant:e} N/m^1.5, outside \
+                     (0, 1e15): check the ball diameter, the conformities and the elastic constants"
+                ),
+            }
+            .into());
+        }
         Ok(BearingGeometry {
             count: b.count,
             balls: b.balls,

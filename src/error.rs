@@ -4,6 +4,25 @@
 use serde::Serialize;
 use thiserror::Error;
 
+/// A number as a user reads it: shortest round-trip digits, in exponent form when it is very
+/// large or very small (as C's %g does), so that 5e-324 does not print as 324 digits.
+pub fn number(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-4..1e15).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
+    }
+}
+
+/// An echoed input value, cut to a readable length.
+pub fn echo(text: &str) -> String {
+    const LIMIT: usize = 80;
+    match text.char_indices().nth(LIMIT) {
+        Some((cut, _)) => format!("{}… ({} bytes in all)", &text[..cut], text.len()),
+        None => text.to_string(),
+    }
+}
+
 /// Bad input.
 #[derive(Debug, Clone, Error, PartialEq)]
 pub enum ConfigError {
@@ -17,21 +36,21 @@ pub enum ConfigError {
         origin: String,
         known: String,
     },
-    #[error("`{key}` = {value}: {message}")]
+    #[error("`{key}` = {}: {message}", echo(.value))]
     Invalid {
         key: String,
         value: String,
         message: String,
     },
-    #[error("`{key}` = {value} must be {expected}")]
+    #[error("`{key}` = {} must be {expected}", echo(.value))]
     WrongType {
         key: String,
         value: String,
         expected: String,
     },
-    #[error("`{key}` = {value} is not a finite number")]
+    #[error("`{key}` = {} is not a finite number", number(*.value))]
     NotFinite { key: String, value: f64 },
-    #[error("`{key}` = {value} is outside the allowed range {allowed}")]
+    #[error("`{key}` = {} is outside the allowed range {allowed}", number(*.value))]
     OutOfRange {
         key: String,
         value: f64,

@@ -13,7 +13,7 @@ pub enum RecordError {
     Io { path: String, message: String },
     #[error("{path}: {message}")]
     Format { path: String, message: String },
-    #[error("{path}: row {row}, column `{column}` is `{value}`, not a finite number")]
+    #[error("{path}: row {row}, column `{column}` is `{}`, not a finite number", crate::error::echo(.value))]
     NotFinite {
         path: String,
         row: usize,

@@ -58,6 +58,20 @@ fn bad_input_gives_a_clear_error() {
         &["slip"],
     );
     assert_clean_error(&["bearing", "--load-n", "-3"], &["--load-n"]);
+    // Degenerate but in range: refused up front, the number printed readably.
+    assert_clean_error(
+        &["run", "--set", "bearing.ball_diameter_mm=5e-324"],
+        &["bearing.ball_diameter_mm", "= 5e-324", "Hertz constant"],
+    );
+    // A long value is echoed cut to a readable length.
+    let long = format!("rotor.mass_kg=\"{}\"", "x".repeat(5000));
+    let o = motordyn(&["run", "--set", &long]);
+    let err = stderr(&o);
+    assert!(
+        err.contains("rotor.mass_kg") && err.len() < 600,
+        "{} bytes: {err}",
+        err.len()
+    );
     assert_clean_error(
         &["run", "--set", "solver.method=\"rk4\""],
         &["solver.method", "dop853", "newmark"],

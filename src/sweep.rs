@@ -231,6 +231,20 @@ pub struct PointRecord {
     pub error: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub plot: Option<PlotData>,
+    /// [`config_hash`] of the point's whole resolved configuration: `--resume` takes a finished
+    /// point only if it matches (`None` when the configuration did not build).
+    #[serde(default)]
+    pub config_hash: Option<String>,
+}
+
+/// FNV-1a (64 bit) of the configuration's TOML text, in hex: a stable fingerprint (std's
+/// hasher may change between Rust releases), not a security hash; five lines need no crate.
+pub fn config_hash(config: &crate::Config) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in config.to_toml_string().bytes() {
+        h = (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{h:016x}")
 }
 
 impl PointRecord {
@@ -381,6 +395,28 @@ pub fn run_sweep(
 ) -> Result<SweepOutcome, Error> {
     let started = Instant::now();
     let base_config = base.clone().build()?.to_toml_string();
+    // One sweep per folder at a time: a second one gets a clear error instead of mixing its
+    // manifest with the first one's points. The lock goes with the file handle at return.
+    std::fs::create_dir_all(out).map_err(|e| io_error(out, e))?;
+    let lock_path = out.join(".motordyn-sweep.lock");
+    let lock = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&lock_path)
+        .map_err(|e| io_error(&lock_path, e))?;
+    if let Err(e) = lock.try_lock() {
+        return Err(Error::Input {
+            path: out.display().to_string(),
+            message: match e {
+                std::fs::TryLockError::WouldBlock => {
+                    "another sweep is writing into this folder; wait for it to finish or choose another --out"
+                        .into()
+                }
+                std::fs::TryLockError::Error(e) => format!("cannot lock {}: {e}", lock_path.display()),
+            },
+        });
+    }
     let manifest = Manifest {
         points: points.to_vec(),
         base_config,
@@ -432,7 +468,10 @@ pub fn run_sweep(
             .then(|| read_json::<PointRecord>(&point_path(out, p.index)).ok())
             .flatten()
             .filter(|r| {
-                r.point == *p && (!options.plot_data || r.plot.is_some() || r.error.is_some())
+                r.point == *p
+                    && r.config_hash.is_some()
+                    && r.config_hash == p.builder(base).build().ok().map(|c| config_hash(&c))
+                    && (!options.plot_data || r.plot.is_some() || r.error.is_some())
             });
         match finished {
             Some(r) => done.push(r),
@@ -459,26 +498,41 @@ pub fn run_sweep(
     // Longest first, handed out one at a time (greedy LPT), so no thread idles on a long tail.
     // The order of execution does not touch the results: each point is independent.
     todo.sort_by(|a, b| estimated_cost(b).total_cmp(&estimated_cost(a)));
-    let fresh: Vec<PointRecord> = pool.install(|| {
+    let fresh: Vec<Option<PointRecord>> = pool.install(|| {
         todo.into_iter()
             .par_bridge()
             .map(|p| {
                 bar.set_message(p.label());
-                let record = run_point(base, p, out, options);
-                if let Err(e) = write_atomic(
-                    &point_path(out, p.index),
-                    &serde_json::to_vec(&record).expect("record serialises"),
-                ) {
-                    first_io_error
-                        .lock()
-                        .expect("no panic holds the lock")
-                        .get_or_insert(e);
+                // After an I/O error the remaining points are skipped: the sweep stops with it.
+                if first_io_error
+                    .lock()
+                    .expect("no panic holds the lock")
+                    .is_some()
+                {
+                    return None;
                 }
+                let written = run_point(base, p, out, options).and_then(|record| {
+                    write_atomic(
+                        &point_path(out, p.index),
+                        &serde_json::to_vec(&record).expect("record serialises"),
+                    )
+                    .map(|()| record)
+                });
                 bar.inc(1);
-                record
+                match written {
+                    Ok(record) => Some(record),
+                    Err(e) => {
+                        first_io_error
+                            .lock()
+                            .expect("no panic holds the lock")
+                            .get_or_insert(e);
+                        None
+                    }
+                }
             })
-            .collect()
+            .collect::<Vec<Option<PointRecord>>>()
     });
+    let fresh: Vec<PointRecord> = fresh.into_iter().flatten().collect();
     bar.finish_and_clear();
     if let Some(e) = first_io_error
         .into_inner()
@@ -510,45 +564,41 @@ fn estimated_cost(p: &SweepPoint) -> f64 {
     law * (1.0 + speed / 3000.0)
 }
 
+/// Run one point. A model failure is the point's result (its `error`); a failure to write its
+/// record is an I/O error for the whole sweep, never stored as the point's result.
 fn run_point(
     base: &ConfigBuilder,
     p: &SweepPoint,
     out: &Path,
     options: &SweepOptions,
-) -> PointRecord {
-    let outcome = p
-        .builder(base)
-        .build()
-        .map_err(Error::from)
-        .and_then(|c| crate::run(&c));
-    match outcome {
-        Ok(result) => {
-            let error = if options.keep_records {
-                let path = out
-                    .join("records")
-                    .join(format!("{:05}-{}.csv", p.index, p.case));
-                let bytes = response_csv(&result).map_err(|e| io_error(&path, e));
-                bytes
-                    .and_then(|b| write_atomic(&path, &b))
-                    .err()
-                    .map(|e| e.to_string())
-            } else {
-                None
-            };
-            PointRecord {
-                point: p.clone(),
-                row: Some(flatten_summary(&result)),
-                error,
-                plot: options.plot_data.then(|| PlotData::of(&result)),
-            }
-        }
-        Err(e) => PointRecord {
-            point: p.clone(),
-            row: None,
-            error: Some(e.to_string()),
-            plot: None,
-        },
+) -> Result<PointRecord, Error> {
+    let config = p.builder(base).build();
+    let hash = config.as_ref().ok().map(config_hash);
+    let failed = |e: Error| PointRecord {
+        point: p.clone(),
+        row: None,
+        error: Some(e.to_string()),
+        plot: None,
+        config_hash: hash.clone(),
+    };
+    let result = match config.map_err(Error::from).and_then(|c| crate::run(&c)) {
+        Ok(result) => result,
+        Err(e) => return Ok(failed(e)),
+    };
+    if options.keep_records {
+        let path = out
+            .join("records")
+            .join(format!("{:05}-{}.csv", p.index, p.case));
+        let bytes = response_csv(&result).map_err(|e| io_error(&path, e))?;
+        write_atomic(&path, &bytes)?;
     }
+    Ok(PointRecord {
+        point: p.clone(),
+        row: Some(flatten_summary(&result)),
+        error: None,
+        plot: options.plot_data.then(|| PlotData::of(&result)),
+        config_hash: hash,
+    })
 }
 
 /// `sweep.csv` and `sweep.json`: one row per point, columns in first-appearance order.

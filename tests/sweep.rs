@@ -359,3 +359,82 @@ fn the_study_writes_every_figure_and_table() {
         assert!(fig2.contains(case), "{case} is not in figure 2");
     }
 }
+
+fn speed_sweep(out: &Path, extra: &[&str]) -> std::process::Output {
+    let mut a = vec![
+        "sweep",
+        "speed",
+        "--speeds-rpm",
+        "597,1196",
+        "--cases",
+        "ump-only",
+        SHORT[0],
+        SHORT[1],
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    a.extend(extra);
+    motordyn(&a)
+}
+
+#[test]
+fn a_second_sweep_into_a_busy_folder_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s");
+    std::fs::create_dir_all(&out).unwrap();
+    // Another sweep holds the folder's lock (here: this test).
+    let lock = std::fs::File::create(out.join(".motordyn-sweep.lock")).unwrap();
+    lock.try_lock().unwrap();
+    let o = speed_sweep(&out, &[]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("another sweep is writing into this folder"),
+        "{err}"
+    );
+    assert!(!out.join("sweep-manifest.json").exists());
+    drop(lock);
+    assert!(speed_sweep(&out, &[]).status.success());
+}
+
+#[test]
+fn resume_takes_only_points_of_the_same_configuration() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    let other = ["--set", "bearing.radial_clearance_um=20"];
+    assert!(speed_sweep(&a, &[]).status.success());
+    assert!(speed_sweep(&b, &other).status.success());
+    // What a race between two sweeps left before the lock: b's manifest over a's points.
+    std::fs::copy(b.join("sweep-manifest.json"), a.join("sweep-manifest.json")).unwrap();
+    let mut args = other.to_vec();
+    args.push("--resume");
+    let o = speed_sweep(&a, &args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains("(0 resumed)"),
+        "a's points were taken for b's: {err}"
+    );
+    assert_same(&numbers(&a), &numbers(&b), "resumed over another config");
+    // And the same configuration resumes all of them.
+    let o = speed_sweep(&a, &args);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("(2 resumed)"));
+}
+
+#[test]
+fn an_io_failure_stops_the_sweep_and_is_not_stored_as_the_point_result() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s");
+    // A folder where point 0's record file must go: its write fails (even for root).
+    std::fs::create_dir_all(out.join("records").join("00000-ump-only.csv")).unwrap();
+    let o = speed_sweep(&out, &["--keep-records", "--threads", "1"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("00000-ump-only.csv"), "{err}");
+    assert!(!out.join("points").join("00000.json").exists());
+    // Once the obstacle is gone, --resume runs the point instead of keeping a stored failure.
+    std::fs::remove_dir_all(out.join("records").join("00000-ump-only.csv")).unwrap();
+    let o = speed_sweep(&out, &["--keep-records", "--resume"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(rows(&out).iter().all(|r| r["error"] == ""));
+}

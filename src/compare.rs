@@ -246,7 +246,7 @@ pub fn analyze(
         nominal.rotor_hz * (1.0 + SPEED_SEARCH),
     );
     // Each line's frequency is affine in f_r: solve line(f_r) = peak for each reading.
-    let readings_of_peak: Vec<f64> = ["fr", "2fs-fr", "3fr-2fs"]
+    let readings_of_peak: Vec<(&str, f64)> = ["fr", "2fs-fr", "3fr-2fs"]
         .iter()
         .filter_map(|name| {
             let at = |f: f64| {
@@ -257,17 +257,66 @@ pub fn analyze(
             };
             let (a, b) = (at(peak_hz)?, at(peak_hz * (1.0 + 1e-6))?);
             let slope = (b - a) / (peak_hz * 1e-6);
-            (slope > 0.0).then(|| peak_hz + (peak_hz - a) / slope)
+            (slope > 0.0).then(|| (*name, peak_hz + (peak_hz - a) / slope))
         })
-        .filter(|f| *f >= band.0 && *f <= band.1)
+        .filter(|(_, f)| *f >= band.0 && *f <= band.1)
         .collect();
     let step = bin / 10.0;
-    let grid_best = readings_of_peak
+    // The best point of each reading's scan.
+    let scanned: Vec<(&str, f64, f64)> = readings_of_peak
         .iter()
-        .flat_map(|c| (-10..=10).map(move |i| c + i as f64 * step))
-        .map(|f| (f, residual(f)))
-        .min_by(|a, b| a.1.total_cmp(&b.1))
-        .map_or(peak_hz, |(f, _)| f);
+        .filter_map(|&(name, c)| {
+            (-10..=10)
+                .map(|i| c + i as f64 * step)
+                .map(|f| (name, f, residual(f)))
+                .min_by(|a, b| a.2.total_cmp(&b.2))
+        })
+        .collect();
+    // A sideband reading says the peak is the pull's modulation of fr by 2 f_s, so it stands
+    // only where both of its carriers, fr and 2fs, are there too (each at least a tenth of the
+    // sideband). Otherwise a lone line (a pure unbalance, say) would be explained as a
+    // sideband of a shifted speed.
+    let supported = |name: &str, f: f64| {
+        if name == "fr" {
+            return true;
+        }
+        let fit = joint_fit(&signals, rate, record.start_time_s, &names_at(f));
+        let amplitude = |line: &str| {
+            fit.components
+                .iter()
+                .find(|c| c.name == line && matches!(c.status, FitStatus::Fitted))
+                .and_then(|c| c.phasors.as_ref())
+                .map(|p| p.iter().map(|z| z.norm()).fold(0.0, f64::max))
+        };
+        match (amplitude(name), amplitude("fr"), amplitude("2fs")) {
+            (Some(side), Some(fr), Some(two_fs)) => fr >= 0.1 * side && two_fs >= 0.1 * side,
+            _ => false, // merged or excluded: not a distinct reading
+        }
+    };
+    let candidates: Vec<(&str, f64, f64)> = scanned
+        .into_iter()
+        .filter(|(name, f, _)| supported(name, *f))
+        .collect();
+    let choice = candidates
+        .iter()
+        .min_by(|a, b| a.2.total_cmp(&b.2))
+        .copied();
+    let mut ambiguity = None;
+    if let Some((name, _, best)) = choice {
+        if let Some((other, f, r)) = candidates
+            .iter()
+            .filter(|(n, _, _)| *n != name)
+            .find(|(_, _, r)| *r <= 1.02 * best + 1e-30)
+        {
+            ambiguity = Some(format!(
+                "the largest line near f_r fits about as well read as {other} ({:.3} rpm, residual {:.3e}) \
+                 as read as {name}: the speed is ambiguous; give the record's speed_rpm or supply_frequency_hz",
+                f * 60.0,
+                r.sqrt()
+            ));
+        }
+    }
+    let grid_best = choice.map_or(peak_hz, |(_, f, _)| f);
     let rotor_hz = golden_minimum(
         (grid_best - step).max(band.0),
         (grid_best + step).min(band.1),
@@ -302,7 +351,10 @@ pub fn analyze(
         samples: n,
         quantization_um: quantization_step(&record.y).map(|q| q * 1e6),
         noise_floor_um: median(in_band),
-        warnings: warnings(&fit, rate, supply_hz),
+        warnings: warnings(&fit, rate, supply_hz)
+            .into_iter()
+            .chain(ambiguity)
+            .collect(),
         components,
         spectrum,
     })

@@ -481,3 +481,55 @@ fn calibrate_recovers_unbalance_and_clearance_from_three_speeds() {
     let c = Config::from_toml_str(&toml).unwrap();
     assert!((c.rotor.unbalance_eccentricity_um - fe).abs() < 1e-9);
 }
+
+/// A pure sine at f_r (and optionally a 2 f_s line) as a CSV record with its sidecar.
+fn sine_record(dir: &Path, n: usize, with_2fs_um: f64, column_x: bool) -> PathBuf {
+    let f_r = 1196.0 / 60.0;
+    let f_s = f_r / (1.0 - 0.0033); // the default slip, p = 1
+    let mut text = String::from(if column_x { "t_s,x_um\n" } else { "t_s,y_um\n" });
+    for i in 0..n {
+        let t = i as f64 / 2049.0;
+        let v = 5.0 * (2.0 * std::f64::consts::PI * f_r * t).sin()
+            + with_2fs_um * (2.0 * std::f64::consts::PI * 2.0 * f_s * t + 0.3).cos();
+        text.push_str(&format!("{t:.10},{v:.9}\n"));
+    }
+    let name = format!("sine-{n}-{with_2fs_um}-{column_x}");
+    let path = dir.join(format!("{name}.csv"));
+    std::fs::write(&path, text).unwrap();
+    let column = if column_x { "column = \"x\"\n" } else { "" };
+    std::fs::write(
+        dir.join(format!("{name}.toml")),
+        format!("speed_rpm = 1196.0\n{column}"),
+    )
+    .unwrap();
+    path
+}
+
+#[test]
+fn a_lone_line_is_read_as_fr_not_as_a_sideband_of_another_speed() {
+    let dir = tempfile::tempdir().unwrap();
+    for (n, two_fs, x) in [
+        (8192, 0.0, false),
+        (16384, 0.0, false),
+        (40000, 0.0, false),
+        (40000, 0.0, true),
+        (40000, 1.0, false),
+    ] {
+        let path = sine_record(dir.path(), n, two_fs, x);
+        let record = load(&path, &Sidecar::default()).unwrap();
+        let a = analyze(&record, &Config::default(), None).unwrap();
+        let fr = a.component("fr").unwrap();
+        let amp = fr.y_um.or(fr.x_um).unwrap(); // the chosen column is the one analysed
+        println!(
+            "{n} samples, 2fs {two_fs} µm, x {x}: {:.4} rpm, fr {amp:.6} µm, warnings {:?}",
+            a.speed_rpm, a.warnings
+        );
+        assert!(
+            (a.speed_rpm - 1196.0).abs() < 0.01,
+            "{n}: read {} rpm",
+            a.speed_rpm
+        );
+        assert!(a.warnings.is_empty(), "{:?}", a.warnings);
+        assert!((amp / 5.0 - 1.0).abs() < 1e-3, "{n}: fr {amp} µm");
+    }
+}

@@ -110,13 +110,13 @@ pub struct JointFit {
 /// Rows per block of the streaming QR.
 const FIT_BLOCK_ROWS: usize = 4096;
 
-pub fn joint_fit(
-    signals: &[&[f64]],
+/// The fit's columns: the distinct frequencies, each name's column (`None` when excluded), and
+/// each name's status (fitted, merged into an earlier name, or excluded), for `n` samples.
+fn fit_columns(
+    n: usize,
     sample_rate: f64,
-    start_time: f64,
     names: &[NamedFrequency],
-) -> JointFit {
-    let n = signals.first().map_or(0, |s| s.len());
+) -> (Vec<f64>, Vec<Option<usize>>, Vec<FitStatus>) {
     let record_s = n as f64 / sample_rate;
     let merge_hz = 1.0 / (4.0 * record_s);
     let nyquist = sample_rate / 2.0;
@@ -156,6 +156,17 @@ pub fn joint_fit(
             }
         }
     }
+    (columns, column_of, statuses)
+}
+
+pub fn joint_fit(
+    signals: &[&[f64]],
+    sample_rate: f64,
+    start_time: f64,
+    names: &[NamedFrequency],
+) -> JointFit {
+    let n = signals.first().map_or(0, |s| s.len());
+    let (columns, column_of, statuses) = fit_columns(n, sample_rate, names);
     let m = 1 + 2 * columns.len();
     // The cosine and sine columns of one block: e^{iωt} at the block's first row from `sin_cos`,
     // then rotated by e^{iω/f_s} row by row (a complex multiply instead of two trigonometric calls
@@ -252,6 +263,112 @@ pub fn joint_fit(
         components,
         residual_rms,
     }
+}
+
+/// What the speed scan needs of a joint fit, from [`joint_fit_normal`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct QuickFit {
+    /// The mean square residual Σ residual_rms² over the signals (as [`joint_fit`]'s).
+    pub mean_square_residual: f64,
+    /// Per name: its amplitude, the largest over the signals; `None` unless it is fitted (merged
+    /// or excluded names have none of their own).
+    pub amplitudes: Vec<Option<f64>>,
+}
+
+/// [`joint_fit`] by the normal equations in O(n·m + m³) instead of the QR's O(n·m²): the
+/// projections onto each line are phasor sums over the record, and the Gram matrix of sines and
+/// cosines at equally spaced times has a closed form (geometric sums). For scanning the speed;
+/// the residual agrees with the QR's to about 1e-9 relative, and the reported amplitudes come
+/// from [`joint_fit`]. `None` when the Gram matrix is singular (lines not separable).
+pub fn joint_fit_normal(
+    signals: &[&[f64]],
+    sample_rate: f64,
+    start_time: f64,
+    names: &[NamedFrequency],
+) -> Option<QuickFit> {
+    let n = signals.first().map_or(0, |s| s.len());
+    let (columns, column_of, statuses) = fit_columns(n, sample_rate, names);
+    let m = 1 + 2 * columns.len();
+    // S(ω) = Σ_k e^{iω t_k}, t_k = t0 + k/f_s: e^{iω t0} (1 - rⁿ)/(1 - r), r = e^{iω/f_s}.
+    let phasor_sum = |omega: f64| -> Complex64 {
+        let step = omega / sample_rate;
+        if step == 0.0 || (step / (2.0 * PI)).fract().abs() < 1e-15 {
+            return Complex64::from_polar(n as f64, omega * start_time);
+        }
+        let r = Complex64::from_polar(1.0, step);
+        let rn = Complex64::from_polar(1.0, step * n as f64);
+        Complex64::from_polar(1.0, omega * start_time) * (1.0 - rn) / (1.0 - r)
+    };
+    let omegas: Vec<f64> = columns.iter().map(|f| 2.0 * PI * f).collect();
+    // Basis j: 0 the constant; 1 + 2c cos(ω_c t); 2 + 2c sin(ω_c t).
+    let mut gram = DMatrix::<f64>::zeros(m, m);
+    gram[(0, 0)] = n as f64;
+    for (c, &w) in omegas.iter().enumerate() {
+        let s = phasor_sum(w);
+        gram[(0, 1 + 2 * c)] = s.re;
+        gram[(0, 2 + 2 * c)] = s.im;
+        for (d, &v) in omegas.iter().enumerate().skip(c) {
+            let (diff, sum) = (phasor_sum(w - v), phasor_sum(w + v));
+            // cos a cos b = ½[cos(a-b) + cos(a+b)], sin a sin b = ½[cos(a-b) - cos(a+b)],
+            // cos a sin b = ½[sin(a+b) - sin(a-b)], sin a cos b = ½[sin(a+b) + sin(a-b)].
+            gram[(1 + 2 * c, 1 + 2 * d)] = 0.5 * (diff.re + sum.re);
+            gram[(2 + 2 * c, 2 + 2 * d)] = 0.5 * (diff.re - sum.re);
+            gram[(1 + 2 * c, 2 + 2 * d)] = 0.5 * (sum.im - diff.im);
+            gram[(2 + 2 * c, 1 + 2 * d)] = 0.5 * (sum.im + diff.im);
+        }
+    }
+    for i in 0..m {
+        for j in 0..i {
+            gram[(i, j)] = gram[(j, i)];
+        }
+    }
+    // Projections Aᵀb (column j of signal s at s·m + j), by phasors rotated sample by sample and
+    // re-anchored each block.
+    let mut projections = vec![0.0; m * signals.len()];
+    let mut energy = 0.0;
+    let steps: Vec<Complex64> = omegas
+        .iter()
+        .map(|&w| Complex64::from_polar(1.0, w / sample_rate))
+        .collect();
+    let mut current: Vec<Complex64> = vec![Complex64::new(0.0, 0.0); omegas.len()];
+    for start in (0..n).step_by(FIT_BLOCK_ROWS) {
+        let t = start_time + start as f64 / sample_rate;
+        for (z, &w) in current.iter_mut().zip(&omegas) {
+            *z = Complex64::from_polar(1.0, w * t);
+        }
+        for k in start..(start + FIT_BLOCK_ROWS).min(n) {
+            for (signal, acc) in signals.iter().zip(projections.chunks_exact_mut(m)) {
+                let b = signal[k];
+                energy += b * b;
+                acc[0] += b;
+                for (pair, z) in acc[1..].chunks_exact_mut(2).zip(&current) {
+                    pair[0] += b * z.re;
+                    pair[1] += b * z.im;
+                }
+            }
+            for (z, step) in current.iter_mut().zip(&steps) {
+                *z *= step;
+            }
+        }
+    }
+    let projections = DMatrix::from_column_slice(m, signals.len(), &projections);
+    let coefficients = gram.cholesky()?.solve(&projections);
+    let amplitudes = column_of
+        .iter()
+        .zip(&statuses)
+        .map(|(col, status)| {
+            let c = (*col).filter(|_| matches!(status, FitStatus::Fitted))?;
+            Some(
+                (0..signals.len())
+                    .map(|s| coefficients[(1 + 2 * c, s)].hypot(coefficients[(2 + 2 * c, s)]))
+                    .fold(0.0, f64::max),
+            )
+        })
+        .collect();
+    Some(QuickFit {
+        mean_square_residual: (energy - projections.dot(&coefficients)) / n.max(1) as f64,
+        amplitudes,
+    })
 }
 
 /// Single-sided amplitude spectrum of one or more signals of equal length.

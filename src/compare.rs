@@ -5,6 +5,7 @@ use serde::Serialize;
 use serde_json::{json, Map, Value};
 
 use crate::analysis::{
+    joint_fit_normal,
     amplitude_spectrum, joint_fit, named_frequencies, FitStatus, JointFit, Spectrum,
 };
 use crate::bearing::BearingGeometry;
@@ -237,10 +238,8 @@ pub fn analyze(
         .into());
     };
     let bin = rate / n as f64;
-    let residual = |f: f64| {
-        let fit = joint_fit(&signals, rate, record.start_time_s, &names_at(f));
-        fit.residual_rms.iter().map(|r| r * r).sum::<f64>()
-    };
+    let quick = |f: f64| joint_fit_normal(&signals, rate, record.start_time_s, &names_at(f));
+    let residual = |f: f64| quick(f).map_or(f64::INFINITY, |q| q.mean_square_residual);
     let band = (
         nominal.rotor_hz * (1.0 - SPEED_SEARCH),
         nominal.rotor_hz * (1.0 + SPEED_SEARCH),
@@ -280,13 +279,15 @@ pub fn analyze(
         if name == "fr" {
             return true;
         }
-        let fit = joint_fit(&signals, rate, record.start_time_s, &names_at(f));
+        let Some(fit) = quick(f) else {
+            return false;
+        };
+        let names = names_at(f);
         let amplitude = |line: &str| {
-            fit.components
+            names
                 .iter()
-                .find(|c| c.name == line && matches!(c.status, FitStatus::Fitted))
-                .and_then(|c| c.phasors.as_ref())
-                .map(|p| p.iter().map(|z| z.norm()).fold(0.0, f64::max))
+                .position(|l| l.name == line)
+                .and_then(|i| fit.amplitudes[i])
         };
         match (amplitude(name), amplitude("fr"), amplitude("2fs")) {
             (Some(side), Some(fr), Some(two_fs)) => fr >= 0.1 * side && two_fs >= 0.1 * side,

@@ -67,3 +67,41 @@ fn lines_closer_than_a_quarter_bin_merge_into_the_first_name() {
     assert_eq!(status("3fr-2fs"), FitStatus::MergedInto("fr"));
     assert_eq!(status("2fs"), FitStatus::MergedInto("2fr"));
 }
+
+/// The speed scan's fit by closed-form normal equations equals the QR fit (residual and amplitudes) on a
+/// record with closely spaced lines (fr and its sidebands 0.13 Hz apart), noise and an offset.
+#[test]
+fn the_closed_form_residual_equals_the_qr_residual() {
+    use motordyn::analysis::{joint_fit, joint_fit_normal, named_frequencies};
+    let (rate, n) = (2049.0, 40_000);
+    let mut rng = fastrand::Rng::with_seed(7);
+    let f_r = 1196.0 / 60.0;
+    let f_s = f_r / (1.0 - 0.0033);
+    let signal = |phase: f64, rng: &mut fastrand::Rng| -> Vec<f64> {
+        (0..n)
+            .map(|k| {
+                let t = 2.0 + k as f64 / rate;
+                0.7 + 5.0 * (2.0 * std::f64::consts::PI * f_r * t + phase).sin()
+                    + 0.3 * (2.0 * std::f64::consts::PI * 2.0 * f_s * t).cos()
+                    + 0.05 * (2.0 * std::f64::consts::PI * 3.3 * f_r * t).sin()
+                    + 0.01 * (rng.f64() - 0.5)
+            })
+            .collect()
+    };
+    let (y, x) = (signal(0.0, &mut rng), signal(1.0, &mut rng));
+    for scale in [1.0, 1.0 + 2e-5] {
+        let names = named_frequencies(f_r * scale, f_s * scale, 0.4 * f_r, 3.5722 * f_r, 1);
+        let qr = joint_fit(&[&y, &x], rate, 2.0, &names);
+        let want: f64 = qr.residual_rms.iter().map(|r| r * r).sum();
+        let quick = joint_fit_normal(&[&y, &x], rate, 2.0, &names).unwrap();
+        let got = quick.mean_square_residual;
+        println!("scale {scale}: QR {want:e}, closed form {got:e}");
+        assert!((got / want - 1.0).abs() < 1e-6, "{got} vs {want}");
+        for (c, a) in qr.components.iter().zip(&quick.amplitudes) {
+            let Some(a) = a else { continue };
+            let p = c.phasors.as_ref().unwrap();
+            let b = p.iter().map(|z| z.norm()).fold(0.0, f64::max);
+            assert!((a - b).abs() < 1e-9 * 5.0, "{}: {a} vs {b}", c.name);
+        }
+    }
+}

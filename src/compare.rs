@@ -5,8 +5,8 @@ use serde::Serialize;
 use serde_json::{json, Map, Value};
 
 use crate::analysis::{
-    joint_fit_normal,
-    amplitude_spectrum, joint_fit, named_frequencies, FitStatus, JointFit, Spectrum,
+    amplitude_spectrum, joint_fit, joint_fit_normal, named_frequencies, FitStatus, JointFit,
+    Spectrum,
 };
 use crate::bearing::BearingGeometry;
 use crate::config::{Config, ConfigBuilder, OperatingConfig, OperatingOverride};

@@ -294,6 +294,16 @@ impl Config {
 
     /// Check every value against its physical range and the consistency rules (§9).
     pub fn validate(&self) -> Result<(), ConfigError> {
+        // TOML integers are i64: a larger u64 (from a library caller) cannot even be serialised.
+        for (key, value) in [
+            ("solver.samples", self.solver.samples),
+            ("solver.max_steps", self.solver.max_steps),
+        ] {
+            if value > i64::MAX as u64 {
+                let (_, range) = RANGES.iter().find(|(k, _)| *k == key).expect("a known key");
+                check(key, value as f64, *range)?;
+            }
+        }
         let table = Table::try_from(self).expect("config serialises to a table");
         for &(key, range) in RANGES {
             let (group, name) = key.split_once('.').expect("keys are group.key");
@@ -513,8 +523,8 @@ impl std::fmt::Display for Range {
             f,
             "{}{}, {}{}",
             if self.lo_closed { '[' } else { '(' },
-            self.lo,
-            self.hi,
+            crate::error::number(self.lo),
+            crate::error::number(self.hi),
             if self.hi_closed { ']' } else { ')' }
         )
     }
@@ -556,6 +566,8 @@ impl ConfigBuilder {
                 origin: source.into(),
                 message: e.to_string(),
             })?;
+        let mut table = table;
+        whole_floats_to_integers(&mut table);
         check_known_keys(&table, source)?;
         deep_merge(&mut self.user, table);
         self.source = Some(source.into());
@@ -595,6 +607,7 @@ impl ConfigBuilder {
         let mut inner = Table::new();
         inner.insert(key.trim().to_string(), value);
         table.insert(group.trim().to_string(), Value::Table(inner));
+        whole_floats_to_integers(&mut table);
         check_known_keys(&table, "--set")?;
         deep_merge(&mut self.user, table);
         Ok(self)
@@ -776,10 +789,33 @@ fn check_known_keys(table: &Table, source: &str) -> Result<(), ConfigError> {
     Ok(())
 }
 
+/// Integer keys held as u64 (the others are u32).
+const U64_KEYS: &[&str] = &["solver.samples", "solver.max_steps"];
+
+/// A whole number written as a float (`max_steps = 1e8`, as `init` writes large counts) becomes
+/// the integer it is, for keys whose default is an integer.
+fn whole_floats_to_integers(table: &mut Table) {
+    let defaults = default_table();
+    for (group, value) in table.iter_mut() {
+        let (Value::Table(keys), Some(Value::Table(known))) = (value, defaults.get(group)) else {
+            continue;
+        };
+        for (key, v) in keys.iter_mut() {
+            if let (Value::Float(f), Some(Value::Integer(_))) = (&*v, known.get(key)) {
+                if f.fract() == 0.0 && f.abs() < 9.0e15 {
+                    *v = Value::Integer(*f as i64);
+                }
+            }
+        }
+    }
+}
+
 /// The value must have the default's TOML type (an integer is accepted for a float).
 fn check_type(key: &str, value: &Value, default: &Value) -> Result<(), ConfigError> {
     let expected = match (default, value) {
-        (Value::Integer(_), Value::Integer(i)) if *i < 0 || *i > u32::MAX as i64 => {
+        (Value::Integer(_), Value::Integer(i))
+            if *i < 0 || (*i > u32::MAX as i64 && !U64_KEYS.contains(&key)) =>
+        {
             if let Some((_, range)) = RANGES.iter().find(|(k, _)| *k == key) {
                 check(key, *i as f64, *range)?;
             }

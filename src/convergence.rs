@@ -131,22 +131,39 @@ pub fn compare(value: &Summary, reference: &Summary, relative_bound: f64) -> Vec
 }
 
 /// The configuration with the refined step: Newmark's substeps doubled (half the step), or the
-/// adaptive method's rtol and atol tightened tenfold; the step cap doubled with them.
+/// adaptive method's rtol and atol tightened tenfold; the step cap grown with them.
 pub fn refined(config: &Config) -> Result<Config, ConfigError> {
+    finer(config, 10.0, 2)
+}
+
+/// `config` with DOP853's tolerances divided by `tolerance_factor` or Newmark's step by
+/// `step_factor`. A value the finer run would need beyond its key's range is an error that says
+/// so.
+fn finer(config: &Config, tolerance_factor: f64, step_factor: u32) -> Result<Config, ConfigError> {
     let mut fine = config.clone();
+    let growth = match config.solver.method {
+        SolverMethod::Newmark => {
+            fine.solver.substeps = fine.solver.substeps.saturating_mul(step_factor);
+            u64::from(step_factor)
+        }
+        SolverMethod::Dop853 => {
+            fine.solver.rtol /= tolerance_factor;
+            fine.solver.atol_um /= tolerance_factor;
+            3
+        }
+    };
     fine.solver.max_steps = fine
         .solver
         .max_steps
-        .saturating_mul(2)
+        .saturating_mul(growth)
         .min(1_000_000_000_000);
-    match config.solver.method {
-        SolverMethod::Newmark => fine.solver.substeps *= 2,
-        SolverMethod::Dop853 => {
-            fine.solver.rtol /= 10.0;
-            fine.solver.atol_um /= 10.0;
-        }
-    }
-    fine.validate()?;
+    fine.validate().map_err(|e| ConfigError::Inconsistent {
+        keys: "solver.rtol, solver.atol_um, solver.substeps".into(),
+        message: format!(
+            "the convergence check's finer run (a {tolerance_factor}-fold tighter tolerance, or \
+             {step_factor} times the substeps) leaves the allowed range: {e}; start from a coarser setting"
+        ),
+    })?;
     Ok(fine)
 }
 
@@ -175,8 +192,9 @@ pub const PERTURBATION_DEG: f64 = 1e-6;
 pub struct PointCheck {
     pub label: String,
     pub changes: Vec<ScalarChange>,
-    /// The largest change of the reference run perturbed by ±1 and ±2 × [`PERTURBATION_DEG`], per
-    /// scalar (only for points that do not converge).
+    /// The largest change of a run perturbed by ±1 and ±2 × [`PERTURBATION_DEG`] against the same
+    /// run unperturbed, both a hundredfold tighter (DOP853) or at a quarter of the step (Newmark)
+    /// than the reference, per scalar (only for points that do not converge).
     pub sensitivity: Option<Vec<ScalarChange>>,
     pub verdict: Verdict,
     pub wall_s: f64,
@@ -238,8 +256,14 @@ pub fn check_point(
     // Four draws, two on each side: a chaotic point's response to one perturbation can happen to
     // fall inside the bound.
     let mut sensitivity: Vec<ScalarChange> = Vec::new();
+    // The perturbed runs and their reference are integrated far more finely than the check
+    // (a hundredfold tighter tolerance, or a quarter of the step): perturbing at the checked
+    // setting would change the step sequence and count integration error as sensitivity.
+    let fine = finer(&other, 100.0, 4)?;
+    let b = crate::run(&fine)?;
+    wall_s += b.summary.solver.wall_s;
     for factor in [1.0, -1.0, 2.0, -2.0] {
-        let mut perturbed = other.clone();
+        let mut perturbed = fine.clone();
         perturbed.bearing.initial_cage_angle_deg += factor * PERTURBATION_DEG;
         let p = crate::run(&perturbed)?;
         wall_s += p.summary.solver.wall_s;

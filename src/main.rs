@@ -113,7 +113,7 @@ struct ConvergenceArgs {
     #[arg(long, default_value_t = motordyn::convergence::RELATIVE_BOUND, allow_hyphen_values = true)]
     relative_bound: f64,
     /// Worker threads (0: one per core). Results do not depend on it.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(0..=1024))]
     threads: usize,
 }
 
@@ -238,7 +238,7 @@ struct SweepArgs {
     )]
     cases: Vec<Case>,
     /// Worker threads (0: one per core). Results do not depend on it.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(0..=1024))]
     threads: usize,
     /// Continue a killed sweep in the same --out folder, skipping finished points.
     #[arg(long)]
@@ -318,7 +318,7 @@ struct StudyArgs {
     #[arg(long, default_value = "study")]
     out: PathBuf,
     /// Worker threads (0: one per core).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(0..=1024))]
     threads: usize,
     /// Continue a killed study in the same --out folder.
     #[arg(long)]

@@ -106,8 +106,8 @@ fn newmark_plan(s: &crate::config::SolverConfig, fastest_hz: f64) -> Result<Inte
             keys: "solver.sample_rate_hz, solver.substeps".into(),
             message: format!(
                 "Δt = {time_step:.3e} s gives {steps_per_period:.1} steps per period of the fastest \
-                 excitation ({fastest_hz:.1} Hz); at least {MIN_STEPS_PER_PERIOD} are needed: raise \
-                 solver.substeps to {} or more",
+                 excitation or bearing mode ({fastest_hz:.1} Hz); at least {MIN_STEPS_PER_PERIOD} are \
+                 needed: raise solver.substeps to {} or more",
                 (MIN_STEPS_PER_PERIOD * fastest_hz / s.sample_rate_hz).ceil()
             ),
         }
@@ -118,7 +118,7 @@ fn newmark_plan(s: &crate::config::SolverConfig, fastest_hz: f64) -> Result<Inte
     let steps = newmark_step_count(s, transient_steps);
     if steps > s.max_steps {
         return Err(ConfigError::StepBudget {
-            estimated_steps: format!("about {steps}"),
+            estimated_steps: steps.to_string(),
             max_steps: s.max_steps,
             hint: "raise solver.max_steps, or lower solver.substeps, solver.sample_rate_hz, \
                    solver.samples or solver.transient_s"
@@ -255,7 +255,12 @@ impl Model {
         let fastest_hz = (2.0 * op.supply_hz).max(op.rotor_hz * geometry.ball_pass_ratio());
         let record_s = s.transient_s + (s.samples - 1) as f64 / s.sample_rate_hz;
         let integrator = match s.method {
-            SolverMethod::Newmark => newmark_plan(s, fastest_hz)?,
+            SolverMethod::Newmark => {
+                // Newmark's fixed step must resolve the bearing mode too (150-520 Hz).
+                let mode_hz = (linear_stiffness.max(springs.stiffness_y) / r.mass_kg).sqrt()
+                    / (2.0 * std::f64::consts::PI);
+                newmark_plan(s, fastest_hz.max(mode_hz))?
+            }
             SolverMethod::Dop853 => {
                 // A step of at most an eighth of the fastest period, so that the rub check of
                 // every accepted step cannot miss an excursion.

@@ -78,7 +78,7 @@ fn bad_input_gives_a_clear_error() {
     );
     assert_clean_error(
         &["run", "--set", "solver.rtol=0"],
-        &["solver.rtol", "[0.0000000000001, 0.01]"],
+        &["solver.rtol", "[1e-13, 0.01]"],
     );
 }
 
@@ -121,7 +121,10 @@ fn conformity_just_inside_its_bound_solves_or_names_the_key() {
 
 #[test]
 fn a_run_over_the_step_cap_is_refused_before_it_starts() {
-    // About 4e11 Newmark steps: refused at once, with the estimate and the key to raise.
+    // Large counts may be written as floats, as `init` writes them, and up to the range's top.
+    let o = motordyn(&["run", "--set", "solver.max_steps=1e12", "--set", SHORT]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // 4e10 Newmark steps: refused at once, with the count and the key to raise.
     assert_clean_error(
         &[
             "run",
@@ -132,7 +135,7 @@ fn a_run_over_the_step_cap_is_refused_before_it_starts() {
             "--set",
             "solver.substeps=10000",
         ],
-        &["solver.max_steps", "50000000", "about"],
+        &["solver.max_steps", "50000000", "needs 20399990000 steps"],
     );
     // DOP853 knows only a lower bound ahead (its largest step); a cap below it is refused too,
     // and a cap it reaches while running stops it with the time.
@@ -162,7 +165,7 @@ fn convergence_checks_a_point_and_says_so() {
     assert!(o.status.success(), "{text}{}", stderr(&o));
     assert!(text.contains("1 of 1 points converged"), "{text}");
     assert!(text.contains("response.y_pp_um"), "{text}");
-    // Newmark at one step per sample is far from converged: exit code 3, and the point says so.
+    // Newmark at its coarsest accepted step is far from converged: exit code 3, and the point says so.
     let o = motordyn(&[
         "convergence",
         "--cases",
@@ -174,7 +177,7 @@ fn convergence_checks_a_point_and_says_so() {
         "--set",
         "solver.method=\"newmark\"",
         "--set",
-        "solver.substeps=1",
+        "solver.substeps=6",
     ]);
     let text = String::from_utf8_lossy(&o.stdout);
     assert_eq!(o.status.code(), Some(3), "{text}{}", stderr(&o));

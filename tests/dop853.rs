@@ -244,12 +244,16 @@ fn accepted_steps_are_checked() {
         |_, _, _, _, _| {},
     )
     .unwrap_err();
-    // From 3 µm, x passes 2.9 µm again by the first half period (0.97 ms); the check sees it on
-    // the first accepted step beyond that, at most one largest step (1 ms) later.
-    assert!(
-        matches!(err, SolverError::Diverged { time_s, state } if time_s < 2e-3 && state.x_um.abs() > 2.9),
-        "{err}"
-    );
+    // From 3 µm, x falls below 2.9 µm at once and passes it again (toward -3 µm) before the first
+    // half period, 0.97 ms. The failing step is bisected on its dense output: the error gives that
+    // crossing, x = -2.9 µm at ω t = π - acos(2.9/3), not the step's end.
+    let omega = (OSCILLATOR.stiffness / OSCILLATOR.mass).sqrt();
+    let crossing = (std::f64::consts::PI - (2.9_f64 / 3.0).acos()) / omega;
+    let SolverError::Diverged { time_s, state } = err else {
+        panic!("expected the check's error, got {err}");
+    };
+    assert!((time_s - crossing).abs() < 1e-9, "{time_s} vs {crossing}");
+    assert!((state.x_um + 2.9).abs() < 1e-6, "{state:?}");
 }
 
 /// q̈ = 1/(t₀ - t)²·1 m: the velocity blows up at t₀, so the steps shrink onto t₀ until they

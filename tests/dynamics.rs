@@ -107,3 +107,15 @@ fn static_equilibrium_balances_forces_away_from_the_default() {
         );
     }
 }
+
+/// A library caller may set any u64: out of range is an error naming the key, never a panic.
+#[test]
+fn a_huge_step_cap_from_the_library_is_an_error_not_a_panic() {
+    let mut c = motordyn::Config::default();
+    c.solver.max_steps = u64::MAX;
+    let err = run(&c).unwrap_err().to_string();
+    assert!(
+        err.contains("solver.max_steps") && err.contains("[1, 1e12]"),
+        "{err}"
+    );
+}

@@ -591,9 +591,11 @@ where
             let end = system.advance_context(&base, t, h);
             k[12] = rhs(&end, &y_new);
             stats.force_evaluations += 1;
-            system.check_accepted(t_new, &state_of(&y_new, &k[12]))?;
-            stats.accept(h);
-            if next < samples.count && samples.time(next) <= t_new {
+            let holds_sample = next < samples.count && samples.time(next) <= t_new;
+            let failure = system
+                .check_accepted(t_new, &state_of(&y_new, &k[12]))
+                .err();
+            let coefficients = if holds_sample || failure.is_some() {
                 // Dense output: three more stages, then the coefficients of the 7th-degree
                 // interpolant in θ = (t_n - t)/h.
                 for s in 13..16 {
@@ -601,47 +603,43 @@ where
                     k[s] = rhs(&system.advance_context(&base, t, C[s] * h), &ys);
                 }
                 stats.force_evaluations += 3;
-                let mut coefficients = [[0.0; 4]; 7];
-                for i in 0..4 {
-                    let dy = y_new[i] - y[i];
-                    let slope_old = h * k[0][i] - dy;
-                    coefficients[0][i] = dy;
-                    coefficients[1][i] = slope_old;
-                    coefficients[2][i] = dy - h * k[12][i] - slope_old;
-                    for (r, d) in D.iter().enumerate() {
-                        let mut sum = 0.0;
-                        for j in 0..16 {
-                            sum += d[j] * k[j][i];
-                        }
-                        coefficients[3 + r][i] = h * sum;
+                dense_coefficients(&k, &y, &y_new, h)
+            } else {
+                [[0.0; 4]; 7]
+            };
+            if let Some(at_end) = failure {
+                // The check failed somewhere in the step: bisect the dense output for the first
+                // time it fails, so that the error gives the crossing, not the step's end.
+                let state_at = |theta: f64| {
+                    let yt = interpolate(&coefficients, &y, theta);
+                    let a = |i| k[0][i] + theta * (k[12][i] - k[0][i]);
+                    State {
+                        q: [yt[0], yt[1]],
+                        v: [yt[2], yt[3]],
+                        a: [a(2), a(3)],
+                    }
+                };
+                let (mut lo, mut hi) = (0.0, 1.0);
+                for _ in 0..60 {
+                    let mid = 0.5 * (lo + hi);
+                    if system.check_accepted(t + mid * h, &state_at(mid)).is_ok() {
+                        lo = mid;
+                    } else {
+                        hi = mid;
                     }
                 }
-                while next < samples.count && samples.time(next) <= t_new {
-                    let ts = samples.time(next);
-                    let theta = (ts - t) / h;
-                    let theta1 = 1.0 - theta;
-                    let mut out = [0.0; 4];
-                    for i in 0..4 {
-                        let cf = |r: usize| coefficients[r][i];
-                        out[i] = y[i]
-                            + theta
-                                * (cf(0)
-                                    + theta1
-                                        * (cf(1)
-                                            + theta
-                                                * (cf(2)
-                                                    + theta1
-                                                        * (cf(3)
-                                                            + theta
-                                                                * (cf(4)
-                                                                    + theta1
-                                                                        * (cf(5)
-                                                                            + theta * cf(6)))))));
-                    }
-                    let at = system.advance_context(&base, t, ts - t);
-                    sample(next, ts, [out[0], out[1]], [out[2], out[3]], &at);
-                    next += 1;
-                }
+                return Err(system
+                    .check_accepted(t + hi * h, &state_at(hi))
+                    .err()
+                    .unwrap_or(at_end));
+            }
+            stats.accept(h);
+            while holds_sample && next < samples.count && samples.time(next) <= t_new {
+                let ts = samples.time(next);
+                let out = interpolate(&coefficients, &y, (ts - t) / h);
+                let at = system.advance_context(&base, t, ts - t);
+                sample(next, ts, [out[0], out[1]], [out[2], out[3]], &at);
+                next += 1;
             }
             k[0] = k[12];
             y = y_new;
@@ -666,6 +664,44 @@ where
             previous_rejected = true;
         }
     }
+}
+
+/// The coefficients of the 7th-degree dense output of one step from its 16 stages (dop853.f's
+/// CONTD8 data): y(θ) = y + θ(c0 + (1-θ)(c1 + θ(c2 + (1-θ)(c3 + θ(c4 + (1-θ)(c5 + θ c6)))))).
+fn dense_coefficients(k: &[Vector; 16], y: &Vector, y_new: &Vector, h: f64) -> [Vector; 7] {
+    let mut coefficients = [[0.0; 4]; 7];
+    for i in 0..4 {
+        let dy = y_new[i] - y[i];
+        let slope_old = h * k[0][i] - dy;
+        coefficients[0][i] = dy;
+        coefficients[1][i] = slope_old;
+        coefficients[2][i] = dy - h * k[12][i] - slope_old;
+        for (r, d) in D.iter().enumerate() {
+            let mut sum = 0.0;
+            for j in 0..16 {
+                sum += d[j] * k[j][i];
+            }
+            coefficients[3 + r][i] = h * sum;
+        }
+    }
+    coefficients
+}
+
+/// The dense output at θ ∈ [0, 1] of the step from `y`.
+fn interpolate(c: &[Vector; 7], y: &Vector, theta: f64) -> Vector {
+    let theta1 = 1.0 - theta;
+    std::array::from_fn(|i| {
+        y[i] + theta
+            * (c[0][i]
+                + theta1
+                    * (c[1][i]
+                        + theta
+                            * (c[2][i]
+                                + theta1
+                                    * (c[3][i]
+                                        + theta
+                                            * (c[4][i] + theta1 * (c[5][i] + theta * c[6][i]))))))
+    })
 }
 
 /// The starting step of dop853.f (HINIT): a first guess from ‖y‖/‖f‖, then one explicit Euler

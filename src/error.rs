@@ -7,7 +7,7 @@ use thiserror::Error;
 /// A number as a user reads it: shortest round-trip digits, in exponent form when it is very
 /// large or very small (as C's %g does), so that 5e-324 does not print as 324 digits.
 pub fn number(v: f64) -> String {
-    if v != 0.0 && v.is_finite() && !(1e-4..1e15).contains(&v.abs()) {
+    if v != 0.0 && v.is_finite() && !(1e-4..1e6).contains(&v.abs()) {
         format!("{v:e}")
     } else {
         v.to_string()

@@ -507,6 +507,12 @@ fn convergence(args: ConvergenceArgs) -> anyhow::Result<()> {
         );
         grid.push((label, config));
     }
+    // A refined run out of its key's range is bad input for the whole check, said up front.
+    if let (Some((_, first)), motordyn::convergence::Reference::Refined) =
+        (grid.first(), args.against)
+    {
+        motordyn::convergence::refined(first)?;
+    }
     let results = check_grid(&grid, args.against, args.relative_bound, args.threads)?;
     out!(
         "{:<22} {:<34} {:>12} {:>12} {:>9} {:>7}",
@@ -565,10 +571,18 @@ fn convergence(args: ConvergenceArgs) -> anyhow::Result<()> {
         grid.len() - failed - sensitive,
         grid.len()
     );
+    let converged: Vec<_> = checks
+        .iter()
+        .filter(|c| c.verdict == Verdict::Converged)
+        .cloned()
+        .collect();
+    if converged.is_empty() {
+        return finish(failed, grid.len());
+    }
     out!();
     out!(
         "worst change per scalar over the {} converged points (ratio = change / allowed; below 1 passes):",
-        grid.len() - failed - sensitive
+        converged.len()
     );
     out!(
         "{:<34} {:>12} {:>12} {:>9} {:>7}  at",
@@ -578,11 +592,6 @@ fn convergence(args: ConvergenceArgs) -> anyhow::Result<()> {
         "change %",
         "ratio"
     );
-    let converged: Vec<_> = checks
-        .iter()
-        .filter(|c| c.verdict == Verdict::Converged)
-        .cloned()
-        .collect();
     for (w, at) in worst_per_scalar(&converged) {
         out!(
             "{:<34} {:>12.6} {:>12.6} {:>9.4} {:>7.3}  {at}",
@@ -593,10 +602,15 @@ fn convergence(args: ConvergenceArgs) -> anyhow::Result<()> {
             w.ratio()
         );
     }
+    finish(failed, grid.len())
+}
+
+/// Exit status 3 when some points are not converged or failed to run.
+fn finish(failed: usize, points: usize) -> anyhow::Result<()> {
     if failed > 0 {
         return Err(PointsFailed(
             failed,
-            grid.len(),
+            points,
             "are not converged by the criterion or failed to run (marked above)",
         )
         .into());

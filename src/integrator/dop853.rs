@@ -479,6 +479,7 @@ fn combine(y: &Vector, h: f64, a: &[f64; 16], k: &[Vector; 16], n: usize) -> Vec
 /// Integrate from (q0, v0) at `t0` to the last sample time, handing each sample
 /// `sample(n, t_n, q, v, context at t_n)` from the dense output. Returns the state at the last
 /// sample.
+#[allow(clippy::too_many_arguments)] // each one distinct: the system, its start, the record, the settings
 pub fn integrate_sampled<S, F>(
     system: &S,
     q0: [f64; 2],
@@ -547,7 +548,7 @@ where
         if last {
             h = t_end - t;
         }
-        if !(h > 16.0 * f64::EPSILON * t.abs().max(1e-3)) {
+        if h.is_nan() || h <= 16.0 * f64::EPSILON * t.abs().max(1e-3) {
             return Err(SolverError::StepSizeUnderflow {
                 time_s: t,
                 step_s: h,

@@ -100,6 +100,8 @@ impl SolverStats {
     pub fn mean_step_s(&self) -> f64 {
         if self.steps == 0 {
             0.0
+        } else if self.min_step_s == self.max_step_s {
+            self.min_step_s // a fixed step, exactly (the sum drifts by round-off)
         } else {
             self.integrated_s / self.steps as f64
         }

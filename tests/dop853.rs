@@ -65,6 +65,26 @@ impl DynamicSystem for Oscillator {
 
 const Q0: [f64; 2] = [3e-6, -2e-6];
 
+/// Integrate `system` from rest at `q0` over [`SAMPLES`] at `tolerance`, ignoring the samples.
+fn solve<S: DynamicSystem>(
+    system: &S,
+    q0: [f64; 2],
+    settings: &Dop853Settings,
+) -> (Result<State, SolverError>, SolverStats) {
+    let mut stats = SolverStats::new(SolverMethod::Dop853);
+    let result = integrate_sampled(
+        system,
+        q0,
+        [0.0, 0.0],
+        0.0,
+        &SAMPLES,
+        settings,
+        &mut stats,
+        |_, _, _, _, _| {},
+    );
+    (result, stats)
+}
+
 fn settings(tolerance: f64) -> Dop853Settings {
     Dop853Settings {
         rtol: tolerance,
@@ -192,18 +212,7 @@ fn a_non_finite_force_is_an_error_at_the_last_finite_time() {
         poison_after_s: 0.05,
         ..OSCILLATOR
     };
-    let mut stats = SolverStats::new(SolverMethod::Dop853);
-    let err = integrate_sampled(
-        &system,
-        Q0,
-        [0.0, 0.0],
-        0.0,
-        &SAMPLES,
-        &settings(1e-8),
-        &mut stats,
-        |_, _, _, _, _| {},
-    )
-    .unwrap_err();
+    let err = solve(&system, Q0, &settings(1e-8)).0.unwrap_err();
     let SolverError::Diverged { time_s, state } = err else {
         panic!("expected Diverged, got {err}");
     };
@@ -221,29 +230,9 @@ fn accepted_steps_are_checked() {
         limit_m: 2.9e-6,
         ..OSCILLATOR
     };
-    let mut stats = SolverStats::new(SolverMethod::Dop853);
-    let err = integrate_sampled(
-        &system,
-        [2.0e-6, 0.0],
-        [0.0, 0.0],
-        0.0,
-        &SAMPLES,
-        &settings(1e-8),
-        &mut stats,
-        |_, _, _, _, _| {},
-    );
+    let err = solve(&system, [2.0e-6, 0.0], &settings(1e-8)).0;
     assert!(err.is_ok(), "2 µm never passes 2.9 µm: {err:?}");
-    let err = integrate_sampled(
-        &system,
-        Q0,
-        [0.0, 0.0],
-        0.0,
-        &SAMPLES,
-        &settings(1e-8),
-        &mut stats,
-        |_, _, _, _, _| {},
-    )
-    .unwrap_err();
+    let err = solve(&system, Q0, &settings(1e-8)).0.unwrap_err();
     // From 3 µm, x falls below 2.9 µm at once and passes it again (toward -3 µm) before the first
     // half period, 0.97 ms. The failing step is bisected on its dense output: the error gives that
     // crossing, x = -2.9 µm at ω t = π - acos(2.9/3), not the step's end.
@@ -279,18 +268,7 @@ impl DynamicSystem for BlowUp {
 
 #[test]
 fn a_step_size_underflow_is_an_error_with_time_and_state() {
-    let mut stats = SolverStats::new(SolverMethod::Dop853);
-    let err = integrate_sampled(
-        &BlowUp,
-        [0.0, 0.0],
-        [0.0, 0.0],
-        0.0,
-        &SAMPLES,
-        &settings(1e-8),
-        &mut stats,
-        |_, _, _, _, _| {},
-    )
-    .unwrap_err();
+    let err = solve(&BlowUp, [0.0, 0.0], &settings(1e-8)).0.unwrap_err();
     println!("{err}");
     let SolverError::StepSizeUnderflow {
         time_s,

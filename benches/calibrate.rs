@@ -1,4 +1,4 @@
-//! Calibration wall time (issue 4): three synthetic rig records (40,000 samples at 2049 Hz, the
+//! Calibration wall time: three synthetic rig records (40,000 samples at 2049 Hz, the
 //! default motor with e_u = 60 µm, G_r = 14 µm, 25 N·s/m more damping and B0 = 0.5 T, at 897, 1196
 //! and 1795 rpm, with 2 nm noise) fitted for four parameters from the defaults.
 //! `cargo bench --bench calibrate`.

@@ -1,4 +1,4 @@
-//! Sweep and study wall times (issue 3): the whole study at 2 threads, the speed-up from 1 to 2
+//! Sweep and study wall times: the whole study at 2 threads, the speed-up from 1 to 2
 //! threads, and the growth from 24 to 96 points. `cargo bench --bench sweep`.
 
 use motordyn::study::{run_study, CASES};

@@ -1,4 +1,4 @@
-//! Calibration (issue 4): a bounded Levenberg-Marquardt fit of model parameters to the component
+//! Calibration: a bounded Levenberg-Marquardt fit of model parameters to the component
 //! amplitudes of measured records. Each residual is ln((A_sim + n)/(A_meas + n)) for a line that
 //! stands above the record's noise floor n: symmetric in over- and under-prediction, so a line
 //! the model overshoots tenfold does not swamp the others. Bounds are kept by the map

@@ -1,4 +1,4 @@
-//! Measured displacement records (issue 4): CSV/TSV with or without a header, MATLAB .mat v5,
+//! Measured displacement records: CSV/TSV with or without a header, MATLAB .mat v5,
 //! and the sidecar `FILE.toml` with the record's operating point. Values are converted to SI (m)
 //! on import; a record that cannot be analysed is a clear error, never a guess.
 

@@ -1,4 +1,4 @@
-//! Measured records (issue 4) on synthetic "measurements": the simulator at known parameters,
+//! Measured records on synthetic "measurements": the simulator at known parameters,
 //! with white noise, a DC offset, another sample rate, a speed 0.2 % off nominal and sensor
 //! quantisation added. The analysis must recover the lines within the statistical tolerance of
 //! the added noise; calibration must recover e_u and G_r; bad records are clear errors.

@@ -598,15 +598,23 @@ impl ConfigBuilder {
             .split_once('.')
             .ok_or_else(|| bad("expected group.key=value"))?;
         let raw = raw.trim();
+        let (group, key) = (group.trim(), key.trim());
+        // A bare word for a string key is that string, even when it reads as a number
+        // (`bearing.designation=6205`).
+        let string_key = matches!(
+            default_table().get(group).and_then(|g| g.get(key)),
+            Some(Value::String(_))
+        );
         let value = format!("v = {raw}")
             .parse::<Table>()
             .ok()
             .and_then(|mut t| t.remove("v"))
+            .filter(|v| !string_key || v.is_str())
             .unwrap_or_else(|| Value::String(raw.to_string()));
         let mut table = Table::new();
         let mut inner = Table::new();
-        inner.insert(key.trim().to_string(), value);
-        table.insert(group.trim().to_string(), Value::Table(inner));
+        inner.insert(key.to_string(), value);
+        table.insert(group.to_string(), Value::Table(inner));
         whole_floats_to_integers(&mut table);
         check_known_keys(&table, "--set")?;
         deep_merge(&mut self.user, table);

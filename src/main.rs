@@ -762,9 +762,14 @@ fn bearing(args: BearingArgs) -> anyhow::Result<()> {
     let load = args
         .load_n
         .unwrap_or(config.rotor.mass_kg * config.rotor.gravity_m_s2 / b.count as f64);
-    if !(load.is_finite() && load > 0.0) {
+    // Above 1e8 N (ten thousand times a 6205's static rating) the Hertz law has long stopped
+    // meaning anything, and the deflection solve would lose its bracket.
+    if !(load.is_finite() && load > 0.0 && load <= 1e8) {
         match args.load_n {
-            Some(_) => anyhow::bail!("--load-n = {load} must be a positive finite load in N"),
+            Some(_) => anyhow::bail!(
+                "--load-n = {} is outside the allowed range (0, 1e8] N",
+                motordyn::error::number(load)
+            ),
             None => anyhow::bail!(
                 "the default load m g / n_brg is {load} N (rotor.gravity_m_s2 = {}): give --load-n",
                 config.rotor.gravity_m_s2

@@ -58,6 +58,10 @@ fn bad_input_gives_a_clear_error() {
         &["slip"],
     );
     assert_clean_error(&["bearing", "--load-n", "-3"], &["--load-n"]);
+    assert_clean_error(
+        &["bearing", "--load-n", "1e300"],
+        &["--load-n", "1e300", "(0, 1e8]"],
+    );
     // Degenerate but in range: refused up front, the number printed readably.
     assert_clean_error(
         &["run", "--set", "bearing.ball_diameter_mm=5e-324"],
@@ -121,6 +125,9 @@ fn conformity_just_inside_its_bound_solves_or_names_the_key() {
 
 #[test]
 fn a_run_over_the_step_cap_is_refused_before_it_starts() {
+    // A bare word for a string key is that string, even when it reads as a number.
+    let o = motordyn(&["bearing", "--set", "bearing.designation=6205"]);
+    assert!(o.status.success(), "{}", stderr(&o));
     // Large counts may be written as floats, as `init` writes them, and up to the range's top.
     let o = motordyn(&["run", "--set", "solver.max_steps=1e12", "--set", SHORT]);
     assert!(o.status.success(), "{}", stderr(&o));

@@ -107,6 +107,10 @@ fn a_killed_sweep_resumes_to_the_same_files() {
         "ump-only,nbb-only,coupled",
         "--set",
         "solver.samples=8192",
+        // Newmark's fixed 200 substeps make each point slow enough (about 0.2 s) for the kills
+        // to land while points remain; DOP853 finishes a short ump-only point in milliseconds.
+        "--set",
+        "solver.method=\"newmark\"",
     ];
     let with_out = |out: &Path, extra: &[&str]| {
         let mut a: Vec<String> = base.iter().map(|s| s.to_string()).collect();

@@ -451,6 +451,13 @@ const RANGES: &[(&str, Range)] = &[
     ("analysis.spectrum_max_hz", Range::open_closed(0.0, 1e7)),
 ];
 
+/// Every numeric key with its allowed interval: (key, low, high, low included, high included).
+pub fn numeric_keys() -> impl Iterator<Item = (&'static str, f64, f64, bool, bool)> {
+    RANGES
+        .iter()
+        .map(|(k, r)| (*k, r.lo, r.hi, r.lo_closed, r.hi_closed))
+}
+
 /// Check a derived quantity (e.g. the supply frequency that speed and slip give, or a computed
 /// temperature) against the range of the key it stands for.
 pub(crate) fn check_derived(key: &str, value: f64, how: &str) -> Result<(), ConfigError> {

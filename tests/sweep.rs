@@ -106,8 +106,8 @@ fn a_killed_sweep_resumes_to_the_same_files() {
         "--cases",
         "ump-only,nbb-only,coupled",
         "--set",
-        "solver.samples=8192",
-        // Newmark's fixed 200 substeps make each point slow enough (about 0.2 s) for the kills
+        "solver.samples=16384",
+        // Newmark's fixed 200 substeps make each point slow enough (0.1-0.4 s) for the kills
         // to land while points remain; DOP853 finishes a short ump-only point in milliseconds.
         "--set",
         "solver.method=\"newmark\"",

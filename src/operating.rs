@@ -57,8 +57,22 @@ impl OperatingPoint {
                 allowed: "[0, 1): the rotor cannot run at or above synchronous speed".into(),
             });
         }
-        check_derived("operating.speed_rpm", rotor_hz * 60.0, "derived")?;
-        check_derived("operating.supply_frequency_hz", supply_hz, "derived")?;
+        // Name what the derived value came from, so that the key the user set is in the error.
+        let given = |key: &str, value: Option<f64>| {
+            value.map(|v| format!("{key} = {}", crate::error::number(v)))
+        };
+        let from: Vec<String> = [
+            given("operating.speed_rpm", op.speed_rpm),
+            given("operating.supply_frequency_hz", op.supply_frequency_hz),
+            given("operating.slip", op.slip),
+            Some(format!("motor.pole_pairs = {pole_pairs}")),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        let how = format!("derived from {}", from.join(", "));
+        check_derived("operating.speed_rpm", rotor_hz * 60.0, &how)?;
+        check_derived("operating.supply_frequency_hz", supply_hz, &how)?;
         Ok(OperatingPoint {
             speed_rpm: rotor_hz * 60.0,
             rotor_hz,

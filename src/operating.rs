@@ -129,12 +129,13 @@ mod tests {
         let e = OperatingPoint::from_config(&op(Some(1196.0), None, Some(0.99999)), 1).unwrap_err();
         assert!(
             e.to_string()
-                .contains("operating.supply_frequency_hz (derived)"),
+                .contains("operating.supply_frequency_hz (derived from operating.speed_rpm = 1196, operating.slip"),
             "{e}"
         );
         let e = OperatingPoint::from_config(&op(None, Some(5000.0), Some(0.0)), 1).unwrap_err();
         assert!(
-            e.to_string().contains("operating.speed_rpm (derived)"),
+            e.to_string()
+                .contains("operating.speed_rpm (derived from operating.supply_frequency_hz = 5000"),
             "{e}"
         );
     }

@@ -127,8 +127,10 @@ fn a_killed_sweep_resumes_to_the_same_files() {
             .count()
         })
     };
-    // Kill twice: SIGINT, then SIGKILL, each after at least two more points are on disk.
-    for signal in ["-INT", "-KILL"] {
+    // Kill twice: SIGTERM (what a scheduler sends), then SIGKILL, each after at least two more
+    // points are on disk. Not SIGINT: a test run started in the background inherits SIGINT
+    // ignored, and the sweep would then finish.
+    for signal in ["-TERM", "-KILL"] {
         let before = finished(&killed);
         let resume: &[&str] = if before > 0 {
             &["--threads", "1", "--resume"]

@@ -1093,6 +1093,24 @@ fn calibrate(args: CalibrateArgs) -> anyhow::Result<()> {
         if !(lower < upper && initial > lower && initial < upper) {
             anyhow::bail!("--fit {key}: the start value {initial} must lie inside the bounds ({lower}, {upper})");
         }
+        // The fit may try any value within the bounds: they must lie within the key's range.
+        if let Some((_, lo, hi, lo_closed, hi_closed)) =
+            motordyn::config::numeric_keys().find(|(k, ..)| k == key)
+        {
+            let above = |v: f64| if lo_closed { v >= lo } else { v > lo };
+            let below = |v: f64| if hi_closed { v <= hi } else { v < hi };
+            if !(above(lower) && below(upper)) {
+                anyhow::bail!(
+                    "--bounds {key}={}:{} leaves the key's allowed range {}{}, {}{}",
+                    motordyn::error::number(lower),
+                    motordyn::error::number(upper),
+                    if lo_closed { '[' } else { '(' },
+                    motordyn::error::number(lo),
+                    motordyn::error::number(hi),
+                    if hi_closed { ']' } else { ')' }
+                );
+            }
+        }
         parameters.push(FitParameter {
             key: key.clone(),
             lower,

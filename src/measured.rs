@@ -425,6 +425,17 @@ pub fn load(path: &Path, flags: &Sidecar) -> Result<MeasuredRecord, RecordError>
         path: p(),
         message: "the displacement unit is unknown: name the column with its unit (y_um, y_mm, y_m) or give --unit".into(),
     })?;
+    // A given rate is checked whether or not a time column also gives one (a NaN must not be
+    // passed over because it compares unequal to nothing).
+    if let Some(rate) = meta.sample_rate_hz.filter(|r| !(r.is_finite() && *r > 0.0)) {
+        return Err(RecordError::Format {
+            path: p(),
+            message: format!(
+                "sample_rate_hz (--sample-rate-hz) = {} must be a positive finite rate in Hz",
+                crate::error::number(rate)
+            ),
+        });
+    }
     let (sample_rate_hz, start_time_s) = match (&t, meta.sample_rate_hz) {
         (Some(t), rate) => {
             for i in 1..t.len() {

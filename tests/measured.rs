@@ -251,6 +251,30 @@ fn bad_records_give_clear_errors() {
         &["not increasing", "row 4"],
     );
     let good = file("good.csv", &format!("t_s,y_um\n{rows}"));
+    // Calibration bounds must lie within the key's range.
+    assert_clean_error(
+        &[
+            "calibrate",
+            &good,
+            "--fit",
+            "rotor.damping_ns_per_m",
+            "--bounds",
+            "rotor.damping_ns_per_m=-10:1e9",
+        ],
+        &["rotor.damping_ns_per_m", "[0, 1e7]"],
+    );
+    // A NaN rate is refused even though the time column gives one.
+    assert_clean_error(
+        &[
+            "analyze",
+            &good,
+            "--speed-rpm",
+            "1196",
+            "--sample-rate-hz",
+            "nan",
+        ],
+        &["--sample-rate-hz", "NaN"],
+    );
     assert_clean_error(
         &["analyze", &good, "--speed-rpm", "1196", "--column", "z"],
         &["column `z` not found", "t_s, y_um"],

@@ -6,7 +6,7 @@ use serde_json::{json, Map, Value};
 
 use crate::analysis::{
     amplitude_spectrum, joint_fit, joint_fit_normal, named_frequencies, FitStatus, JointFit,
-    Spectrum,
+    QuickFit, Spectrum,
 };
 use crate::bearing::BearingGeometry;
 use crate::config::{Config, ConfigBuilder, OperatingConfig, OperatingOverride};
@@ -262,26 +262,15 @@ pub fn analyze(
         .collect();
     let step = bin / 10.0;
     // The best point of each reading's scan.
-    let scanned: Vec<(&str, f64, f64)> = readings_of_peak
-        .iter()
-        .filter_map(|&(name, c)| {
-            (-10..=10)
-                .map(|i| c + i as f64 * step)
-                .map(|f| (name, f, residual(f)))
-                .min_by(|a, b| a.2.total_cmp(&b.2))
-        })
-        .collect();
     // A sideband reading says the peak is the pull's modulation of fr by 2 f_s, so it stands
     // only where both of its carriers, fr and 2fs, are there too (each at least a tenth of the
     // sideband). Otherwise a lone line (a pure unbalance, say) would be explained as a
-    // sideband of a shifted speed.
-    let supported = |name: &str, f: f64| {
+    // sideband of a shifted speed. The best point of each reading's scan is judged with the fit
+    // the scan already made there.
+    let supported = |name: &str, f: f64, fit: &QuickFit| {
         if name == "fr" {
             return true;
         }
-        let Some(fit) = quick(f) else {
-            return false;
-        };
         let names = names_at(f);
         let amplitude = |line: &str| {
             names
@@ -294,9 +283,21 @@ pub fn analyze(
             _ => false, // merged or excluded: not a distinct reading
         }
     };
-    let candidates: Vec<(&str, f64, f64)> = scanned
-        .into_iter()
-        .filter(|(name, f, _)| supported(name, *f))
+    let candidates: Vec<(&str, f64, f64)> = readings_of_peak
+        .iter()
+        .filter_map(|&(name, c)| {
+            (-10..=10)
+                .filter_map(|i| {
+                    let f = c + i as f64 * step;
+                    quick(f).map(|q| (f, q))
+                })
+                .min_by(|a, b| {
+                    a.1.mean_square_residual
+                        .total_cmp(&b.1.mean_square_residual)
+                })
+                .filter(|(f, q)| supported(name, *f, q))
+                .map(|(f, q)| (name, f, q.mean_square_residual))
+        })
         .collect();
     let choice = candidates
         .iter()

@@ -465,6 +465,15 @@ pub(crate) fn check_derived(key: &str, value: f64, how: &str) -> Result<(), Conf
     check(&format!("{key} ({how})"), value, *range)
 }
 
+/// Check `value` against the range of the numeric key `key` (labelled `what` in the error, e.g.
+/// a calibration bound); a key without a range passes.
+pub fn check_key_range(key: &str, what: &str, value: f64) -> Result<(), ConfigError> {
+    match RANGES.iter().find(|(k, _)| *k == key) {
+        Some((_, range)) => check(what, value, *range),
+        None => Ok(()),
+    }
+}
+
 /// An allowed interval; each end open or closed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Range {

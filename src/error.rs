@@ -152,6 +152,37 @@ pub enum SolverError {
     Static { what: String, detail: String },
 }
 
+/// What kind of failure an error is: the command line's exit code follows from it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ErrorKind {
+    /// A file could not be read or written.
+    Io,
+    /// A key, a value, a flag or a record is wrong.
+    BadInput,
+    /// The solve failed (rub, divergence, no convergence).
+    Solve,
+}
+
+impl ConfigError {
+    pub fn kind(&self) -> ErrorKind {
+        match self {
+            ConfigError::Io { .. } => ErrorKind::Io,
+            _ => ErrorKind::BadInput,
+        }
+    }
+}
+
+impl Error {
+    pub fn kind(&self) -> ErrorKind {
+        match self {
+            Error::Output { .. } | Error::Input { .. } => ErrorKind::Io,
+            Error::Config(c) => c.kind(),
+            Error::Record(r) => r.kind(),
+            Error::Solver(_) | Error::Failed(_) => ErrorKind::Solve,
+        }
+    }
+}
+
 /// Everything a run can fail with.
 #[derive(Debug, Error)]
 pub enum Error {

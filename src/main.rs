@@ -459,28 +459,20 @@ fn main() -> ExitCode {
 /// The exit code of a failure (also in `--help` and the README): 1 an input or output file,
 /// 2 bad input, 4 the solve failed. 3 (some points failed) is [`PointsFailed`].
 fn exit_code(e: &anyhow::Error) -> u8 {
+    use motordyn::error::ErrorKind;
     use motordyn::measured::RecordError;
     use motordyn::{ConfigError, Error};
-    let io = 1;
-    let bad_input = 2;
-    let solve = 4;
-    match e.downcast_ref::<Error>() {
-        Some(Error::Output { .. } | Error::Input { .. }) => io,
-        Some(Error::Config(ConfigError::Io { .. }))
-        | Some(Error::Record(RecordError::Io { .. })) => io,
-        Some(Error::Solver(_) | Error::Failed(_)) => solve,
-        Some(Error::Config(_) | Error::Record(_)) => bad_input,
-        None => match e.downcast_ref::<ConfigError>() {
-            Some(ConfigError::Io { .. }) => io,
-            _ if e
-                .downcast_ref::<RecordError>()
-                .is_some_and(|r| matches!(r, RecordError::Io { .. })) =>
-            {
-                io
-            }
-            _ if e.downcast_ref::<std::io::Error>().is_some() => io,
-            _ => bad_input,
-        },
+    let kind = e
+        .downcast_ref::<Error>()
+        .map(Error::kind)
+        .or_else(|| e.downcast_ref::<ConfigError>().map(ConfigError::kind))
+        .or_else(|| e.downcast_ref::<RecordError>().map(RecordError::kind))
+        .or_else(|| e.downcast_ref::<std::io::Error>().map(|_| ErrorKind::Io))
+        .unwrap_or(ErrorKind::BadInput);
+    match kind {
+        ErrorKind::Io => 1,
+        ErrorKind::BadInput => 2,
+        ErrorKind::Solve => 4,
     }
 }
 
@@ -1094,22 +1086,8 @@ fn calibrate(args: CalibrateArgs) -> anyhow::Result<()> {
             anyhow::bail!("--fit {key}: the start value {initial} must lie inside the bounds ({lower}, {upper})");
         }
         // The fit may try any value within the bounds: they must lie within the key's range.
-        if let Some((_, lo, hi, lo_closed, hi_closed)) =
-            motordyn::config::numeric_keys().find(|(k, ..)| k == key)
-        {
-            let above = |v: f64| if lo_closed { v >= lo } else { v > lo };
-            let below = |v: f64| if hi_closed { v <= hi } else { v < hi };
-            if !(above(lower) && below(upper)) {
-                anyhow::bail!(
-                    "--bounds {key}={}:{} leaves the key's allowed range {}{}, {}{}",
-                    motordyn::error::number(lower),
-                    motordyn::error::number(upper),
-                    if lo_closed { '[' } else { '(' },
-                    motordyn::error::number(lo),
-                    motordyn::error::number(hi),
-                    if hi_closed { ']' } else { ')' }
-                );
-            }
+        for bound in [lower, upper] {
+            motordyn::config::check_key_range(key, &format!("--bounds {key}"), bound)?;
         }
         parameters.push(FitParameter {
             key: key.clone(),

@@ -6,6 +6,15 @@ use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
+impl RecordError {
+    pub fn kind(&self) -> crate::error::ErrorKind {
+        match self {
+            RecordError::Io { .. } => crate::error::ErrorKind::Io,
+            _ => crate::error::ErrorKind::BadInput,
+        }
+    }
+}
+
 /// A bad record.
 #[derive(Debug, Clone, Error, PartialEq)]
 pub enum RecordError {

@@ -254,12 +254,15 @@ impl Model {
         // The fastest excitation: the pull's 2 f_s or the ball passage f_vc.
         let fastest_hz = (2.0 * op.supply_hz).max(op.rotor_hz * geometry.ball_pass_ratio());
         let record_s = s.transient_s + (s.samples - 1) as f64 / s.sample_rate_hz;
+        // The bearing mode ω_n = √(k_b/m), rad/s, that both integrators must resolve.
+        let bearing_mode = (linear_stiffness.max(springs.stiffness_y) / r.mass_kg).sqrt();
         let integrator = match s.method {
             SolverMethod::Newmark => {
                 // Newmark's fixed step must resolve the bearing mode too (150-520 Hz).
-                let mode_hz = (linear_stiffness.max(springs.stiffness_y) / r.mass_kg).sqrt()
-                    / (2.0 * std::f64::consts::PI);
-                newmark_plan(s, fastest_hz.max(mode_hz))?
+                newmark_plan(
+                    s,
+                    fastest_hz.max(bearing_mode / (2.0 * std::f64::consts::PI)),
+                )?
             }
             SolverMethod::Dop853 => {
                 // A step of at most an eighth of the fastest period, so that the rub check of
@@ -280,9 +283,7 @@ impl Model {
                 // Velocity tolerance: the displacement tolerance times the larger of the bearing
                 // mode ω_n = √(k_b/m) and the fastest excitation, the rate at which the
                 // displacement can oscillate.
-                let omega = (linear_stiffness.max(springs.stiffness_y) / r.mass_kg)
-                    .sqrt()
-                    .max(2.0 * std::f64::consts::PI * fastest_hz);
+                let omega = bearing_mode.max(2.0 * std::f64::consts::PI * fastest_hz);
                 Integrator::Dop853(Dop853Settings {
                     rtol: s.rtol,
                     atol_displacement: s.atol_um * 1e-6,

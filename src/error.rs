@@ -175,7 +175,7 @@ impl ConfigError {
 impl Error {
     pub fn kind(&self) -> ErrorKind {
         match self {
-            Error::Output { .. } | Error::Input { .. } => ErrorKind::Io,
+            Error::Output { .. } | Error::Input { .. } | Error::SweepFolder { .. } => ErrorKind::Io,
             Error::Config(c) => c.kind(),
             Error::Record(r) => r.kind(),
             Error::Solver(_) | Error::Failed(_) => ErrorKind::Solve,
@@ -198,4 +198,8 @@ pub enum Error {
     Output { path: String, message: String },
     #[error("cannot read {path}: {message}")]
     Input { path: String, message: String },
+    /// A sweep folder that cannot be used as asked (another sweep in it, a different sweep,
+    /// another shard, missing points).
+    #[error("sweep folder {path}: {message}")]
+    SweepFolder { path: String, message: String },
 }

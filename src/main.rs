@@ -112,7 +112,7 @@ struct ConvergenceArgs {
     /// Relative bound of the criterion (the absolute floors are 1e-4 µm and 1e-3 N).
     #[arg(long, default_value_t = motordyn::convergence::RELATIVE_BOUND, allow_hyphen_values = true)]
     relative_bound: f64,
-    /// Worker threads (0: one per core). Results do not depend on it.
+    /// Worker threads (0: $SLURM_CPUS_PER_TASK under Slurm, else one per core). Results do not depend on it.
     #[arg(long, default_value_t = 0, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(0..=1024))]
     threads: usize,
 }
@@ -237,7 +237,7 @@ struct SweepArgs {
         default_value = "ump-only,nbb-only,coupled"
     )]
     cases: Vec<Case>,
-    /// Worker threads (0: one per core). Results do not depend on it.
+    /// Worker threads (0: $SLURM_CPUS_PER_TASK under Slurm, else one per core). Results do not depend on it.
     #[arg(long, default_value_t = 0, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(0..=1024))]
     threads: usize,
     /// Continue a killed sweep in the same --out folder, skipping finished points.
@@ -317,7 +317,7 @@ struct StudyArgs {
     /// Output folder.
     #[arg(long, default_value = "study")]
     out: PathBuf,
-    /// Worker threads (0: one per core).
+    /// Worker threads (0: $SLURM_CPUS_PER_TASK under Slurm, else one per core).
     #[arg(long, default_value_t = 0, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(0..=1024))]
     threads: usize,
     /// Continue a killed study in the same --out folder.
@@ -505,7 +505,12 @@ fn convergence(args: ConvergenceArgs) -> anyhow::Result<()> {
     {
         motordyn::convergence::refined(first)?;
     }
-    let results = check_grid(&grid, args.against, args.relative_bound, args.threads)?;
+    let results = check_grid(
+        &grid,
+        args.against,
+        args.relative_bound,
+        worker_threads(args.threads),
+    )?;
     out!(
         "{:<22} {:<34} {:>12} {:>12} {:>9} {:>7}",
         "point",
@@ -841,9 +846,22 @@ fn report(outcome: &SweepOutcome, out: &std::path::Path) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// `--threads 0` means the CPUs Slurm allocated to the task, where it says (with
+/// `TaskPlugin=task/none` the process sees every core of the node), else one per core.
+fn worker_threads(asked: usize) -> usize {
+    match asked {
+        0 => std::env::var("SLURM_CPUS_PER_TASK")
+            .ok()
+            .and_then(|v| v.trim().parse::<usize>().ok())
+            .filter(|&n| (1..=1024).contains(&n))
+            .unwrap_or(0),
+        n => n,
+    }
+}
+
 fn sweep_options(args: &SweepArgs) -> SweepOptions {
     SweepOptions {
-        threads: args.threads,
+        threads: worker_threads(args.threads),
         resume: args.resume,
         shard: args.shard,
         keep_records: args.keep_records,
@@ -894,7 +912,7 @@ fn sweep_temperature(args: TemperatureArgs) -> anyhow::Result<()> {
 fn study(args: StudyArgs) -> anyhow::Result<()> {
     let base = args.config.builder()?;
     let options = SweepOptions {
-        threads: args.threads,
+        threads: worker_threads(args.threads),
         resume: args.resume,
         plot_data: true,
         ..SweepOptions::default()

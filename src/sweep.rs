@@ -385,6 +385,28 @@ fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T, Error> {
     serde_json::from_str(&text).map_err(|e| input_error(&e))
 }
 
+/// Take the folder's sweep lock (created with the folder if need be); it is held while the
+/// returned handle lives.
+fn lock_folder(dir: &Path) -> Result<std::fs::File, Error> {
+    std::fs::create_dir_all(dir).map_err(|e| io_error(dir, e))?;
+    let lock_path = dir.join(".motordyn-sweep.lock");
+    let lock = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&lock_path)
+        .map_err(|e| io_error(&lock_path, e))?;
+    match lock.try_lock() {
+        Ok(()) => Ok(lock),
+        Err(std::fs::TryLockError::WouldBlock) => Err(Error::SweepFolder {
+            path: dir.display().to_string(),
+            message: "another sweep or merge is writing into this folder; wait for it to finish or choose another --out"
+                .into(),
+        }),
+        Err(std::fs::TryLockError::Error(e)) => Err(io_error(&lock_path, e)),
+    }
+}
+
 /// Run the points into `out`: `out/points/NNNNN.json` per finished point, then `sweep.csv` and
 /// `sweep.json` for this shard.
 pub fn run_sweep(
@@ -397,26 +419,7 @@ pub fn run_sweep(
     let base_config = base.clone().build()?.to_toml_string();
     // One sweep per folder at a time: a second one gets a clear error instead of mixing its
     // manifest with the first one's points. The lock goes with the file handle at return.
-    std::fs::create_dir_all(out).map_err(|e| io_error(out, e))?;
-    let lock_path = out.join(".motordyn-sweep.lock");
-    let lock = std::fs::OpenOptions::new()
-        .create(true)
-        .truncate(false)
-        .write(true)
-        .open(&lock_path)
-        .map_err(|e| io_error(&lock_path, e))?;
-    if let Err(e) = lock.try_lock() {
-        return Err(Error::Input {
-            path: out.display().to_string(),
-            message: match e {
-                std::fs::TryLockError::WouldBlock => {
-                    "another sweep is writing into this folder; wait for it to finish or choose another --out"
-                        .into()
-                }
-                std::fs::TryLockError::Error(e) => format!("cannot lock {}: {e}", lock_path.display()),
-            },
-        });
-    }
+    let _lock = lock_folder(out)?;
     let manifest = Manifest {
         points: points.to_vec(),
         base_config,
@@ -427,11 +430,24 @@ pub fn run_sweep(
     if options.resume && manifest_path.exists() {
         let old: Manifest = read_json(&manifest_path)?;
         if old != manifest {
-            return Err(Error::Input {
-                path: out.display().to_string(),
-                message: "--resume: this folder holds a different sweep (points, configuration or shard); \
-                          run without --resume to start over"
+            let message = match (old.shard, manifest.shard) {
+                (Some((i, n)), asked)
+                    if asked != Some((i, n))
+                        && old.points == manifest.points
+                        && old.base_config == manifest.base_config =>
+                {
+                    format!(
+                        "--resume: this folder was started as shard {i}/{n}; pass --shard {i}/{n} \
+                         (a rerun of one array task must keep the array's N)"
+                    )
+                }
+                _ => "--resume: this folder holds a different sweep (points, configuration or shard); \
+                      run without --resume to start over"
                     .into(),
+            };
+            return Err(Error::SweepFolder {
+                path: out.display().to_string(),
+                message,
             });
         }
     } else if points_dir.exists() {
@@ -639,20 +655,35 @@ pub fn write_tables(out: &Path, records: &[PointRecord]) -> Result<(), Error> {
 }
 
 /// Join the outputs of shards (or of any partial runs of one sweep) into `out`.
+///
+/// Every folder is read and checked first; the result is then written into a staging folder
+/// beside `out` and moved into place, so a refused or failed merge leaves `out` as it was.
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
     let started = Instant::now();
     let mut manifest: Option<Manifest> = None;
+    let mut folders: Vec<MergedFolder> = Vec::new();
     let mut records: Vec<PointRecord> = Vec::new();
     for dir in dirs {
-        let mut m: Manifest = read_json(&dir.join("sweep-manifest.json"))?;
-        m.shard = None;
+        let manifest_path = dir.join("sweep-manifest.json");
+        if !manifest_path.is_file() {
+            return Err(Error::Input {
+                path: dir.display().to_string(),
+                message:
+                    "not a sweep folder (it has no sweep-manifest.json); pass only the shards' \
+                          --out folders, and keep log files out of their glob"
+                        .into(),
+            });
+        }
+        let mut m: Manifest = read_json(&manifest_path)?;
+        let shard = m.shard.take();
         match &manifest {
             Some(first) if *first != m => {
-                return Err(Error::Input {
+                return Err(Error::SweepFolder {
                     path: dir.display().to_string(),
-                    message:
-                        "holds a different sweep (points or configuration) from the first folder"
-                            .into(),
+                    message: format!(
+                        "holds a different sweep (points or configuration) from {}",
+                        folders[0].dir.display()
+                    ),
                 })
             }
             _ => manifest = Some(m),
@@ -663,35 +694,51 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
                 records.push(read_json(&path)?);
             }
         }
+        folders.push(MergedFolder { dir, shard });
     }
     let manifest = manifest.ok_or_else(|| Error::Input {
         path: out.display().to_string(),
         message: "no folders to merge".into(),
     })?;
-    // Check first, so that a failed merge writes nothing.
     records.sort_by_key(|r| r.point.index);
-    let missing = manifest.points.len() - records.len();
-    if missing > 0 {
-        return Err(Error::Input {
+    if records.len() < manifest.points.len() {
+        return Err(Error::SweepFolder {
             path: out.display().to_string(),
-            message: format!(
-                "{missing} of {} points are in none of the folders",
-                manifest.points.len()
-            ),
+            message: missing_points_message(&manifest, &folders, &records),
         });
     }
-    std::fs::create_dir_all(out.join("points")).map_err(|e| io_error(out, e))?;
+    let _lock = lock_folder(out)?;
+    let parent = out
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let staging = tempfile::Builder::new()
+        .prefix(".motordyn-merge-")
+        .tempdir_in(parent)
+        .map_err(|e| io_error(out, e))?;
+    let stage = staging.path();
+    std::fs::create_dir_all(stage.join("points")).map_err(|e| io_error(stage, e))?;
     for r in &records {
         write_atomic(
-            &point_path(out, r.point.index),
+            &point_path(stage, r.point.index),
             &serde_json::to_vec(r).expect("record serialises"),
         )?;
     }
     write_atomic(
-        &out.join("sweep-manifest.json"),
+        &stage.join("sweep-manifest.json"),
         &serde_json::to_vec_pretty(&manifest).expect("manifest serialises"),
     )?;
-    write_tables(out, &records)?;
+    write_tables(stage, &records)?;
+    // Move the finished tables into `out`, then the points, replacing what a former merge or
+    // sweep left there. `out` itself stays (it holds the lock).
+    let old_points = out.join("points");
+    if old_points.exists() {
+        std::fs::remove_dir_all(&old_points).map_err(|e| io_error(&old_points, e))?;
+    }
+    for name in ["points", "sweep-manifest.json", "sweep.csv", "sweep.json"] {
+        std::fs::rename(stage.join(name), out.join(name))
+            .map_err(|e| io_error(&out.join(name), e))?;
+    }
     let failed = records.iter().filter(|r| r.error.is_some()).count();
     Ok(SweepOutcome {
         records,
@@ -699,4 +746,80 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
         failed,
         wall_s: started.elapsed().as_secs_f64(),
     })
+}
+
+/// A folder given to `merge`, with the shard it was started as.
+struct MergedFolder<'a> {
+    dir: &'a Path,
+    shard: Option<(usize, usize)>,
+}
+
+/// Which points a merge lacks, by the folder (shard) that should hold them:
+/// `part-7: 3 of 57 points missing (7, 23, 39)`.
+fn missing_points_message(
+    manifest: &Manifest,
+    folders: &[MergedFolder],
+    records: &[PointRecord],
+) -> String {
+    const SHOWN: usize = 10;
+    let list = |indices: &[usize]| {
+        let mut s: Vec<String> = indices.iter().take(SHOWN).map(usize::to_string).collect();
+        if indices.len() > SHOWN {
+            s.push(format!("… {} more", indices.len() - SHOWN));
+        }
+        s.join(", ")
+    };
+    let missing: Vec<usize> = manifest
+        .points
+        .iter()
+        .map(|p| p.index)
+        .filter(|i| records.binary_search_by_key(i, |r| r.point.index).is_err())
+        .collect();
+    let mut lines = vec![format!(
+        "{} of {} points are in none of the folders:",
+        missing.len(),
+        manifest.points.len()
+    )];
+    let mut unowned = missing.clone();
+    for MergedFolder { dir, shard } in folders {
+        let Some((i, n)) = *shard else { continue };
+        let owned = manifest.points.iter().filter(|p| p.index % n == i).count();
+        let lacking: Vec<usize> = missing.iter().copied().filter(|m| m % n == i).collect();
+        unowned.retain(|m| m % n != i);
+        if !lacking.is_empty() {
+            lines.push(format!(
+                "  {} (shard {i}/{n}): {} of {owned} points missing ({}); rerun it with --resume",
+                dir.display(),
+                lacking.len(),
+                list(&lacking)
+            ));
+        }
+    }
+    if !unowned.is_empty() {
+        // Shards whose folder was not given, when the given ones say what N is.
+        let shard_count = folders.iter().find_map(|f| f.shard.map(|(_, n)| n));
+        let detail = match shard_count {
+            Some(n) => {
+                let mut shards: Vec<usize> = unowned.iter().map(|m| m % n).collect();
+                shards.dedup();
+                shards.sort_unstable();
+                shards.dedup();
+                if let [one] = shards[..] {
+                    format!(" of shard {one}/{n}, whose folder was not given")
+                } else {
+                    format!(
+                        " of shards {} (of {n}), whose folders were not given",
+                        list(&shards)
+                    )
+                }
+            }
+            None => String::new(),
+        };
+        lines.push(format!(
+            "  {} points{detail} ({})",
+            unowned.len(),
+            list(&unowned)
+        ));
+    }
+    lines.join("\n")
 }

@@ -263,7 +263,8 @@ fn shards_merge_into_the_whole_sweep() {
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         assert_eq!(rows(&o_path).len(), 3);
     }
-    // One shard alone is incomplete: a read-side error (exit 1) that writes nothing.
+    // One shard alone is incomplete: a read-side error (exit 1) that writes nothing, and says
+    // which shard's points are missing.
     let o = motordyn(&[
         "sweep",
         "merge",
@@ -274,9 +275,43 @@ fn shards_merge_into_the_whole_sweep() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(
-        err.contains("3 of 6 points are in none of the folders"),
+        err.contains("3 of 6 points are in none of the folders")
+            && err.contains("3 points of shard 1/2, whose folder was not given (1, 3, 5)"),
         "{err}"
     );
+    // A point file lost from shard b: named with its folder and shard.
+    let lost = d("b").join("points").join("00003.json");
+    let kept = std::fs::read(&lost).unwrap();
+    std::fs::remove_file(&lost).unwrap();
+    let o = motordyn(&[
+        "sweep",
+        "merge",
+        d("a").to_str().unwrap(),
+        d("b").to_str().unwrap(),
+        "--out",
+        d("half").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("(shard 1/2): 1 of 3 points missing (3); rerun it with --resume"),
+        "{err}"
+    );
+    std::fs::write(&lost, kept).unwrap();
+    // A log file caught by the folders' glob is refused by name.
+    let log = d("part-9.out");
+    std::fs::write(&log, "slurm log").unwrap();
+    let o = motordyn(&[
+        "sweep",
+        "merge",
+        d("a").to_str().unwrap(),
+        log.to_str().unwrap(),
+        "--out",
+        d("half").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("part-9.out: not a sweep folder"), "{err}");
     assert!(
         !d("half").exists(),
         "a failed merge wrote {}",
@@ -292,7 +327,7 @@ fn shards_merge_into_the_whole_sweep() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(
-        err.contains("cannot read /nonexistent/sweep-manifest.json"),
+        err.contains("cannot read /nonexistent: not a sweep folder"),
         "{err}"
     );
     let o = motordyn(&[
@@ -304,6 +339,27 @@ fn shards_merge_into_the_whole_sweep() {
         d("m").to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // Merging again over a finished merge replaces it.
+    let o = motordyn(&[
+        "sweep",
+        "merge",
+        d("a").to_str().unwrap(),
+        d("b").to_str().unwrap(),
+        "--out",
+        d("m").to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // A rerun of one array task with the wrong N is told the folder's shard.
+    let mut a = common.to_vec();
+    let b = d("b");
+    a.extend(["--shard", "1/4", "--resume", "--out", b.to_str().unwrap()]);
+    let o = motordyn(&a);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("this folder was started as shard 1/2; pass --shard 1/2"),
+        "{err}"
+    );
     let mut a = common.to_vec();
     let whole = d("w");
     a.extend(["--out", whole.to_str().unwrap()]);
@@ -395,7 +451,7 @@ fn a_second_sweep_into_a_busy_folder_is_refused() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(
-        err.contains("another sweep is writing into this folder"),
+        err.contains("another sweep or merge is writing into this folder"),
         "{err}"
     );
     assert!(!out.join("sweep-manifest.json").exists());

@@ -275,17 +275,11 @@ fn parse_delimited(path: &Path, text: &str) -> Result<Table, RecordError> {
     })
 }
 
-fn parse_mat(path: &Path) -> Result<Table, RecordError> {
+fn parse_mat(path: &Path, bytes: &[u8]) -> Result<Table, RecordError> {
     let p = || path.display().to_string();
-    let file = std::fs::File::open(path).map_err(|e| RecordError::Io {
+    let mat = matfile::MatFile::parse(bytes).map_err(|e| RecordError::Format {
         path: p(),
-        message: e.to_string(),
-    })?;
-    let mat = matfile::MatFile::parse(std::io::BufReader::new(file)).map_err(|e| {
-        RecordError::Format {
-            path: p(),
-            message: format!("not a MATLAB v5 file: {e:?}"),
-        }
+        message: format!("not a MATLAB v5 file: {e:?}"),
     })?;
     let mut names = Vec::new();
     let mut columns = Vec::new();
@@ -344,21 +338,32 @@ fn normalized(name: &str) -> String {
 
 /// Load a record. `flags` override its sidecar; units come from the column name, else `unit`.
 pub fn load(path: &Path, flags: &Sidecar) -> Result<MeasuredRecord, RecordError> {
-    let p = || path.display().to_string();
     let meta = Sidecar::for_record(path)?
         .unwrap_or_default()
         .overridden_by(flags);
+    let bytes = std::fs::read(path).map_err(|e| RecordError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })?;
+    parse(path, &bytes, &meta)
+}
+
+/// Read a record's `bytes` with its metadata, `path` naming it (its extension `.mat` selects
+/// MATLAB v5, anything else delimited text) without being read.
+pub fn parse(path: &Path, bytes: &[u8], meta: &Sidecar) -> Result<MeasuredRecord, RecordError> {
+    let p = || path.display().to_string();
+    let meta = meta.clone();
     let is_mat = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("mat"));
     let table = if is_mat {
-        parse_mat(path)?
+        parse_mat(path, bytes)?
     } else {
-        let text = std::fs::read_to_string(path).map_err(|e| RecordError::Io {
+        let text = std::str::from_utf8(bytes).map_err(|e| RecordError::Format {
             path: p(),
-            message: e.to_string(),
+            message: format!("not UTF-8 text: {e}"),
         })?;
-        parse_delimited(path, &text)?
+        parse_delimited(path, text)?
     };
     let flag_unit = meta.unit.as_deref().map(LengthUnit::parse).transpose()?;
     let wanted = meta.column.clone().unwrap_or_else(|| "y".into());

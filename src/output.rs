@@ -15,9 +15,25 @@ fn output_error(path: &Path, e: impl std::fmt::Display) -> Error {
     }
 }
 
-/// Create the folder `dir` and its parents; the error names the folder.
+/// Create the folder `dir` and its parents; the error names the folder, and says so when a file
+/// stands where the folder should be.
 pub fn create_dir(dir: &Path) -> Result<(), Error> {
-    std::fs::create_dir_all(dir).map_err(|e| output_error(dir, e))
+    std::fs::create_dir_all(dir).map_err(|e| {
+        let file = dir
+            .ancestors()
+            .find(|a| a.exists())
+            .filter(|a| !a.is_dir());
+        match file {
+            Some(f) => output_error(
+                dir,
+                format!(
+                    "{} is a file, not a folder; the output goes into a folder: choose another --out",
+                    f.display()
+                ),
+            ),
+            None => output_error(dir, e),
+        }
+    })
 }
 
 /// Write `bytes` to `path` atomically.

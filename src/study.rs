@@ -96,12 +96,8 @@ pub fn run_study(
         path: out.display().to_string(),
         message: e.to_string(),
     })?;
-    let dir_error = |e: std::io::Error| Error::Output {
-        path: out.display().to_string(),
-        message: e.to_string(),
-    };
-    std::fs::create_dir_all(out.join("figures")).map_err(dir_error)?;
-    std::fs::create_dir_all(out.join("tables")).map_err(dir_error)?;
+    crate::output::create_dir(&out.join("figures"))?;
+    crate::output::create_dir(&out.join("tables"))?;
     for f in &figures {
         write_atomic(
             &out.join("figures").join(format!("{}.svg", f.name)),

@@ -385,10 +385,16 @@ fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T, Error> {
     serde_json::from_str(&text).map_err(|e| input_error(&e))
 }
 
+/// Equal as written to disk. A NaN (a point that fails for it) is `null` there, so a sweep that
+/// holds one still resumes and merges, where `PartialEq` would say NaN ≠ NaN.
+fn same_json<T: Serialize>(a: &T, b: &T) -> bool {
+    serde_json::to_value(a).ok() == serde_json::to_value(b).ok()
+}
+
 /// Take the folder's sweep lock (created with the folder if need be); it is held while the
 /// returned handle lives.
 fn lock_folder(dir: &Path) -> Result<std::fs::File, Error> {
-    std::fs::create_dir_all(dir).map_err(|e| io_error(dir, e))?;
+    crate::output::create_dir(dir)?;
     let lock_path = dir.join(".motordyn-sweep.lock");
     let lock = std::fs::OpenOptions::new()
         .create(true)
@@ -429,7 +435,7 @@ pub fn run_sweep(
     let points_dir = out.join("points");
     if options.resume && manifest_path.exists() {
         let old: Manifest = read_json(&manifest_path)?;
-        if old != manifest {
+        if !same_json(&old, &manifest) {
             let message = match (old.shard, manifest.shard) {
                 (Some((i, n)), asked)
                     if asked != Some((i, n))
@@ -453,7 +459,7 @@ pub fn run_sweep(
     } else if points_dir.exists() {
         std::fs::remove_dir_all(&points_dir).map_err(|e| io_error(&points_dir, e))?;
     }
-    std::fs::create_dir_all(&points_dir).map_err(|e| io_error(&points_dir, e))?;
+    crate::output::create_dir(&points_dir)?;
     // A killed run may leave the temporary file of a point it was writing.
     for entry in std::fs::read_dir(&points_dir)
         .map_err(|e| io_error(&points_dir, e))?
@@ -464,7 +470,7 @@ pub fn run_sweep(
         }
     }
     if options.keep_records {
-        std::fs::create_dir_all(out.join("records")).map_err(|e| io_error(out, e))?;
+        crate::output::create_dir(&out.join("records"))?;
     }
     write_atomic(
         &manifest_path,
@@ -484,7 +490,7 @@ pub fn run_sweep(
             .then(|| read_json::<PointRecord>(&point_path(out, p.index)).ok())
             .flatten()
             .filter(|r| {
-                r.point == *p
+                same_json(&r.point, p)
                     && r.config_hash.is_some()
                     && r.config_hash == p.builder(base).build().ok().map(|c| config_hash(&c))
                     && (!options.plot_data || r.plot.is_some() || r.error.is_some())
@@ -677,7 +683,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
         let mut m: Manifest = read_json(&manifest_path)?;
         let shard = m.shard.take();
         match &manifest {
-            Some(first) if *first != m => {
+            Some(first) if !same_json(first, &m) => {
                 return Err(Error::SweepFolder {
                     path: dir.display().to_string(),
                     message: format!(
@@ -717,7 +723,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
         .tempdir_in(parent)
         .map_err(|e| io_error(out, e))?;
     let stage = staging.path();
-    std::fs::create_dir_all(stage.join("points")).map_err(|e| io_error(stage, e))?;
+    crate::output::create_dir(&stage.join("points"))?;
     for r in &records {
         write_atomic(
             &point_path(stage, r.point.index),

@@ -433,3 +433,37 @@ fn a_write_error_on_stdout_is_an_error_but_a_closed_pipe_is_not() {
     let status = child.wait().unwrap();
     assert!(status.success(), "{status:?}");
 }
+
+#[test]
+fn an_out_folder_that_is_a_file_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("taken");
+    std::fs::write(&file, "not a folder").unwrap();
+    let record = dir.path().join("rec");
+    let o = motordyn(&[
+        "run",
+        "--set",
+        "solver.samples=8192",
+        "--out",
+        record.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = record.join("response.csv");
+    for command in ["analyze", "compare"] {
+        let o = motordyn(&[
+            command,
+            csv.to_str().unwrap(),
+            "--speed-rpm",
+            "1196",
+            "--out",
+            file.join("sub").to_str().unwrap(),
+        ]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{command}: {err}");
+        assert!(
+            err.contains(&format!("{} is a file, not a folder", file.display())),
+            "{command}: {err}"
+        );
+    }
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "not a folder");
+}

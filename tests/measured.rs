@@ -4,11 +4,10 @@
 //! the added noise; calibration must recover e_u and G_r; bad records are clear errors.
 
 mod common;
-use common::{assert_clean_error, motordyn};
+use common::{assert_clean_error, motordyn, write_mat};
 use motordyn::compare::analyze;
 use motordyn::measured::{load, Sidecar};
 use motordyn::{run, Config, ConfigBuilder, RunResult};
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -168,43 +167,6 @@ fn coarse_steps_without_dither_distort_sub_micron_lines() {
             ),
         "{got} vs {want}"
     );
-}
-
-/// A minimal MATLAB v5 writer for the test: real double column vectors.
-fn write_mat(path: &Path, arrays: &[(&str, &[f64])]) {
-    let mut out = Vec::new();
-    let mut header = b"MATLAB 5.0 MAT-file, written by the motordyn tests".to_vec();
-    header.resize(116, b' ');
-    out.extend(header);
-    out.extend([0u8; 8]);
-    out.extend(0x0100u16.to_le_bytes());
-    out.extend(b"IM");
-    for (name, data) in arrays {
-        let mut body = Vec::new();
-        let tag = |ty: u32, n: u32, b: &mut Vec<u8>| {
-            b.extend(ty.to_le_bytes());
-            b.extend(n.to_le_bytes());
-        };
-        tag(6, 8, &mut body); // array flags, miUINT32
-        body.extend(6u32.to_le_bytes()); // mxDOUBLE_CLASS
-        body.extend(0u32.to_le_bytes());
-        tag(5, 8, &mut body); // dimensions, miINT32
-        body.extend((data.len() as i32).to_le_bytes());
-        body.extend(1i32.to_le_bytes());
-        tag(1, name.len() as u32, &mut body); // name, miINT8
-        body.extend(name.as_bytes());
-        body.resize(body.len().div_ceil(8) * 8, 0);
-        tag(9, (data.len() * 8) as u32, &mut body); // real part, miDOUBLE
-        for v in *data {
-            body.extend(v.to_le_bytes());
-        }
-        tag(14, body.len() as u32, &mut out); // miMATRIX
-        out.extend(body);
-    }
-    std::fs::File::create(path)
-        .unwrap()
-        .write_all(&out)
-        .unwrap();
 }
 
 #[test]

@@ -460,6 +460,42 @@ fn a_second_sweep_into_a_busy_folder_is_refused() {
 }
 
 #[test]
+fn a_sweep_with_a_nan_speed_resumes() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s");
+    let run = |extra: &[&str]| {
+        let mut a = vec![
+            "sweep",
+            "speed",
+            "--speeds-rpm",
+            "1196,nan",
+            "--cases",
+            "ump-only",
+            SHORT[0],
+            SHORT[1],
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        a.extend(extra);
+        motordyn(&a)
+    };
+    // The NaN point fails (exit 3, its error in the table); the resume continues the same sweep.
+    assert_eq!(run(&[]).status.code(), Some(3));
+    let o = run(&["--resume"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert!(err.contains("2 points (1 resumed)"), "{err}");
+    assert!(
+        rows(&out)[1]["error"]
+            .as_str()
+            .unwrap()
+            .contains("`operating.speed_rpm` = NaN"),
+        "{:?}",
+        rows(&out)[1]
+    );
+}
+
+#[test]
 fn resume_takes_only_points_of_the_same_configuration() {
     let dir = tempfile::tempdir().unwrap();
     let (a, b) = (dir.path().join("a"), dir.path().join("b"));

@@ -32,3 +32,38 @@ pub fn assert_fails_with(code: i32, args: &[&str], must_name: &[&str]) {
         );
     }
 }
+
+/// A minimal MATLAB v5 writer for the tests: real double column vectors.
+#[allow(dead_code)]
+pub fn write_mat(path: &std::path::Path, arrays: &[(&str, &[f64])]) {
+    let mut out = Vec::new();
+    let mut header = b"MATLAB 5.0 MAT-file, written by the motordyn tests".to_vec();
+    header.resize(116, b' ');
+    out.extend(header);
+    out.extend([0u8; 8]);
+    out.extend(0x0100u16.to_le_bytes());
+    out.extend(b"IM");
+    for (name, data) in arrays {
+        let mut body = Vec::new();
+        let tag = |ty: u32, n: u32, b: &mut Vec<u8>| {
+            b.extend(ty.to_le_bytes());
+            b.extend(n.to_le_bytes());
+        };
+        tag(6, 8, &mut body); // array flags, miUINT32
+        body.extend(6u32.to_le_bytes()); // mxDOUBLE_CLASS
+        body.extend(0u32.to_le_bytes());
+        tag(5, 8, &mut body); // dimensions, miINT32
+        body.extend((data.len() as i32).to_le_bytes());
+        body.extend(1i32.to_le_bytes());
+        tag(1, name.len() as u32, &mut body); // name, miINT8
+        body.extend(name.as_bytes());
+        body.resize(body.len().div_ceil(8) * 8, 0);
+        tag(9, (data.len() * 8) as u32, &mut body); // real part, miDOUBLE
+        for v in *data {
+            body.extend(v.to_le_bytes());
+        }
+        tag(14, body.len() as u32, &mut out); // miMATRIX
+        out.extend(body);
+    }
+    std::fs::write(path, out).unwrap();
+}

@@ -216,7 +216,7 @@ fn mutate(bytes: &mut Vec<u8>, kind: u8, u: f64, v: f64, w: u64) {
             let (i, j) = (at(u, lines.len() - 1), at(v, lines.len() - 1));
             let mut lines = lines;
             let line = lines[i].clone();
-            if w % 2 == 0 {
+            if w.is_multiple_of(2) {
                 lines.insert(j, line);
             } else {
                 lines.swap(i, j);

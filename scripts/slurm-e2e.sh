@@ -5,8 +5,12 @@
 #   1. runs a 4-task array sweep of 36 short points and the dependent merge, and compares the
 #      merged sweep with an unsharded run, every cell but wall_s;
 #   2. submits a second array with one task cancelled: the merge is cancelled with it; the task
-#      is resubmitted alone (it resumes), merged again and compared again.
-# The daemons are stopped by PID at the end, also on failure. Not part of `cargo test`.
+#      is resubmitted alone, merged again and compared again;
+#   3. takes points away from one finished task, as a kill would: its rerun resumes the rest;
+#   4. runs a sweep in which some points fail (a rub): the tasks and the merge still complete,
+#      with the errors in the table.
+# The daemons are stopped by PID at the end, also on failure; the temporary folder is removed
+# when the check passes. Needs root (apt, munged) and python3. Not part of `cargo test`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 REPO=$(pwd)
@@ -28,7 +32,12 @@ cleanup() {
     sleep 1
     for pid in "${PIDS[@]}"; do kill -9 "$pid" 2> /dev/null || true; done
     if pgrep -f "$T" > /dev/null; then echo "warning: daemons still running" >&2; fi
-    echo "== daemons stopped; logs in $T/log"
+    if [[ -n ${PASSED:-} ]]; then
+        rm -rf "$T"
+        echo "== daemons stopped"
+    else
+        echo "== daemons stopped; logs in $T/log"
+    fi
 }
 trap cleanup EXIT
 
@@ -125,7 +134,6 @@ M=$(sbatch --parsable --dependency=afterok:"$J" ../slurm-merge.sh)
 wait_jobs "$J,$M"
 echo "   array $J: $(job_state "$J"); merge $M: $(job_state "$M")"
 [[ $(job_state "$M") == COMPLETED ]] || { cat motordyn-*.log >&2; exit 1; }
-ls
 compare sweep ../whole
 cd ..
 
@@ -144,7 +152,7 @@ echo "   array $J: $done of 4 tasks completed, task 2 cancelled; merge $M: $(job
     exit 1
 }
 [[ ! -e sweep ]] || { echo "FAIL: a cancelled merge left sweep/" >&2; exit 1; }
-echo "   shard folders: $(ls parts | tr '\n' ' ')"
+echo "   shard folders: $(cd parts && echo part-*)"
 if msg=$(motordyn sweep merge parts/part-*/ --out sweep 2>&1); then
     echo "FAIL: a merge without shard 2 succeeded" >&2
     exit 1
@@ -158,4 +166,30 @@ echo "   rerun ${J2}_2: $(job_state "$J2"); merge $M2: $(job_state "$M2")"
 [[ $(job_state "$M2") == COMPLETED ]] || { cat motordyn-*.log >&2; exit 1; }
 compare sweep ../whole
 cd ..
+
+echo "== 3. a task that lost points (as a kill leaves it) resumes the rest"
+cd one
+rm parts/part-1/points/0000[159].json parts/part-1/points/00013.json
+J3=$(sbatch --parsable --array=1 ../slurm-sweep.sh "${SWEEP[@]}")
+M3=$(sbatch --parsable --dependency=afterok:"$J3" ../slurm-merge.sh)
+wait_jobs "$J3,$M3"
+grep -h "resumed" motordyn-sweep-"${J3}"_1.log | sed 's/^/   rerun: /'
+grep -q "9 points (5 resumed)" motordyn-sweep-"${J3}"_1.log || { echo "FAIL: the rerun did not resume" >&2; exit 1; }
+[[ $(job_state "$M3") == COMPLETED ]] || { cat motordyn-*.log >&2; exit 1; }
+compare sweep ../whole
+cd ..
+
+echo "== 4. failing points are a result: the tasks and the merge complete"
+mkdir -p four && cd four
+# shellcheck disable=SC2054 # the commas separate one flag's speeds
+FAILING=(speed --speeds-rpm 600,1200,1800,2400 --cases coupled --set motor.max_eccentricity_ratio=0.025 --set solver.samples=2049)
+J4=$(sbatch --parsable --array=0-3 ../slurm-sweep.sh "${FAILING[@]}")
+M4=$(sbatch --parsable --dependency=afterok:"$J4" ../slurm-merge.sh)
+wait_jobs "$J4,$M4"
+completed=$(scontrol show job "$J4" | grep -c 'JobState=COMPLETED' || true)
+failed_rows=$(python3 -c 'import csv,sys; print(sum(1 for r in csv.DictReader(open("sweep/sweep.csv")) if r["error"]))')
+echo "   array $J4: $completed of 4 tasks completed; merge $M4: $(job_state "$M4"); $failed_rows of 4 points failed, errors in sweep.csv"
+[[ $completed == 4 && $(job_state "$M4") == COMPLETED && $failed_rows -gt 0 ]] || { cat motordyn-*.log >&2; exit 1; }
+cd ..
+PASSED=1
 echo "== slurm-e2e: passed"

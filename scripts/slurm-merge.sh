@@ -19,10 +19,21 @@ PARTS=${MOTORDYN_PARTS:-parts}
 OUT=${MOTORDYN_OUT:-sweep}
 MOTORDYN=${MOTORDYN:-motordyn}
 
+if ! command -v "$MOTORDYN" > /dev/null; then
+    echo "motordyn is not on the compute node's PATH ($PATH); install it there or set MOTORDYN=/path/to/motordyn" >&2
+    exit 1
+fi
 shopt -s nullglob
 parts=("$PARTS"/part-*/)
 if (( ${#parts[@]} == 0 )); then
     echo "no shard folders $PARTS/part-*/ in $(pwd)" >&2
     exit 1
 fi
-exec "$MOTORDYN" sweep merge "${parts[@]}" --out "$OUT"
+status=0
+"$MOTORDYN" sweep merge "${parts[@]%/}" --out "$OUT" || status=$?
+# Exit 3: merged, with some failed points (their errors are in the error column).
+if (( status == 3 )); then
+    echo "some points failed; their errors are in $OUT/sweep.csv" >&2
+    status=0
+fi
+exit "$status"

@@ -11,7 +11,7 @@
 #
 #SBATCH --job-name=motordyn-sweep
 #SBATCH --cpus-per-task=1
-#SBATCH --mem=200M
+#SBATCH --mem=500M
 #SBATCH --time=02:00:00
 #SBATCH --output=motordyn-sweep-%A_%a.log
 #SBATCH --requeue
@@ -33,11 +33,23 @@ if (( I >= N )); then
     echo "array task $I is outside the $N shards set in this script (MOTORDYN_SHARDS); submit --array=0-$((N - 1))" >&2
     exit 1
 fi
-if [[ -n ${SLURM_ARRAY_TASK_COUNT:-} ]] && (( SLURM_ARRAY_TASK_COUNT > 1 && SLURM_ARRAY_TASK_COUNT != N )); then
-    echo "warning: the array has $SLURM_ARRAY_TASK_COUNT tasks but the sweep has $N shards; the merge needs all $N" >&2
+# A whole array submitted from 0 with another task count than N is a mistake; a rerun of some
+# tasks (--array=2,5) is not.
+if [[ ${SLURM_ARRAY_TASK_MIN:-} == 0 && -n ${SLURM_ARRAY_TASK_COUNT:-} ]] \
+    && (( SLURM_ARRAY_TASK_COUNT > 1 && SLURM_ARRAY_TASK_MAX == SLURM_ARRAY_TASK_COUNT - 1 \
+        && SLURM_ARRAY_TASK_COUNT != N )); then
+    echo "warning: the array has $SLURM_ARRAY_TASK_COUNT tasks but the sweep has $N shards (MOTORDYN_SHARDS); the merge needs all $N" >&2
 fi
 
 mkdir -p "$PARTS"
 # --resume is harmless on a fresh folder and makes a requeued or rerun task continue its points.
-exec "$MOTORDYN" sweep "$@" \
-    --shard "$I/$N" --out "$PARTS/part-$I" --resume --threads "${SLURM_CPUS_PER_TASK:-1}"
+status=0
+"$MOTORDYN" sweep "$@" \
+    --shard "$I/$N" --out "$PARTS/part-$I" --resume --threads "${SLURM_CPUS_PER_TASK:-1}" || status=$?
+# Exit 3: the task ran, and some points failed; their errors are in its sweep.csv and the
+# merged one. That is a result, not a failed task: the merge must still run.
+if (( status == 3 )); then
+    echo "some points failed; their errors are in $PARTS/part-$I/sweep.csv" >&2
+    status=0
+fi
+exit "$status"

@@ -200,6 +200,6 @@ pub enum Error {
     Input { path: String, message: String },
     /// A sweep folder that cannot be used as asked (another sweep in it, a different sweep,
     /// another shard, missing points).
-    #[error("sweep folder {path}: {message}")]
+    #[error("{path}: {message}")]
     SweepFolder { path: String, message: String },
 }

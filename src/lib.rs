@@ -16,6 +16,7 @@ pub mod convergence;
 pub mod error;
 pub mod hertz;
 pub mod integrator;
+pub mod lines;
 pub mod magnetic;
 pub mod measured;
 pub mod operating;

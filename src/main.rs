@@ -833,10 +833,13 @@ const IN_SWEEP_CSV: &str = "failed; their errors are in the `error` column of sw
 impl std::error::Error for PointsFailed {}
 
 fn report(outcome: &SweepOutcome, out: &std::path::Path) -> anyhow::Result<()> {
+    let resumed = match outcome.resumed {
+        0 => String::new(),
+        n => format!(" ({n} resumed)"),
+    };
     eprintln!(
-        "{} points ({} resumed) in {:.2} s → {}",
+        "{} points{resumed} in {:.2} s → {}",
         outcome.records.len(),
-        outcome.resumed,
         outcome.wall_s,
         out.join("sweep.csv").display()
     );

@@ -391,6 +391,26 @@ fn same_json<T: Serialize>(a: &T, b: &T) -> bool {
     serde_json::to_value(a).ok() == serde_json::to_value(b).ok()
 }
 
+/// A folder that holds files but no sweep is not overwritten: a sweep or merge replaces its
+/// `points/` and tables.
+fn refuse_foreign_folder(dir: &Path) -> Result<(), Error> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Ok(()); // absent (created later), or unreadable (the lock names it)
+    };
+    let foreign = entries
+        .flatten()
+        .any(|e| !e.file_name().to_string_lossy().starts_with(".motordyn-"));
+    if foreign && !dir.join("sweep-manifest.json").is_file() {
+        return Err(Error::SweepFolder {
+            path: dir.display().to_string(),
+            message: "holds files but no sweep (no sweep-manifest.json), and a sweep replaces the \
+                      points/ and the tables of its folder: choose a new or empty --out"
+                .into(),
+        });
+    }
+    Ok(())
+}
+
 /// Take the folder's sweep lock (created with the folder if need be); it is held while the
 /// returned handle lives.
 fn lock_folder(dir: &Path) -> Result<std::fs::File, Error> {
@@ -423,6 +443,7 @@ pub fn run_sweep(
 ) -> Result<SweepOutcome, Error> {
     let started = Instant::now();
     let base_config = base.clone().build()?.to_toml_string();
+    refuse_foreign_folder(out)?;
     // One sweep per folder at a time: a second one gets a clear error instead of mixing its
     // manifest with the first one's points. The lock goes with the file handle at return.
     let _lock = lock_folder(out)?;
@@ -444,7 +465,8 @@ pub fn run_sweep(
                 {
                     format!(
                         "--resume: this folder was started as shard {i}/{n}; pass --shard {i}/{n} \
-                         (a rerun of one array task must keep the array's N)"
+                         (a rerun of one array task must keep the array's N; with \
+                         scripts/slurm-sweep.sh, set MOTORDYN_SHARDS={n})"
                     )
                 }
                 _ => "--resume: this folder holds a different sweep (points, configuration or shard); \
@@ -669,15 +691,29 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
     let mut manifest: Option<Manifest> = None;
     let mut folders: Vec<MergedFolder> = Vec::new();
     let mut records: Vec<PointRecord> = Vec::new();
+    let out_identity = std::fs::canonicalize(out).ok();
+    let mut seen = std::collections::HashSet::new();
     for dir in dirs {
         let manifest_path = dir.join("sweep-manifest.json");
         if !manifest_path.is_file() {
             return Err(Error::Input {
                 path: dir.display().to_string(),
-                message:
+                message: if dir.exists() {
                     "not a sweep folder (it has no sweep-manifest.json); pass only the shards' \
-                          --out folders, and keep log files out of their glob"
-                        .into(),
+                     --out folders, and keep log files out of their glob"
+                } else {
+                    "no such folder"
+                }
+                .into(),
+            });
+        }
+        if out_identity.is_some() && std::fs::canonicalize(dir).ok() == out_identity {
+            return Err(Error::SweepFolder {
+                path: out.display().to_string(),
+                message: format!(
+                    "is also an input ({}); merge into a folder of its own",
+                    dir.display()
+                ),
             });
         }
         let mut m: Manifest = read_json(&manifest_path)?;
@@ -694,11 +730,38 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
             }
             _ => manifest = Some(m),
         }
-        for p in &manifest.as_ref().expect("set above").points {
+        // A shard's folder holds only its own points: look for no others.
+        let mine = manifest
+            .as_ref()
+            .expect("set above")
+            .points
+            .iter()
+            .filter(|p| shard.is_none_or(|(i, n)| p.index % n == i));
+        for p in mine {
             let path = point_path(dir, p.index);
-            if path.exists() && !records.iter().any(|r| r.point.index == p.index) {
-                records.push(read_json(&path)?);
+            if seen.contains(&p.index) || !path.exists() {
+                continue;
             }
+            let record: PointRecord = read_json(&path).map_err(|e| Error::Input {
+                path: path.display().to_string(),
+                message: format!(
+                    "{e}; delete it and rerun that shard with --resume, which runs the point again"
+                ),
+            })?;
+            if !same_json(&record.point, p) {
+                return Err(Error::Input {
+                    path: path.display().to_string(),
+                    message: format!(
+                        "holds point {} ({}), not point {} ({}); delete it and rerun that shard with --resume",
+                        record.point.index,
+                        record.point.label(),
+                        p.index,
+                        p.label()
+                    ),
+                });
+            }
+            seen.insert(p.index);
+            records.push(record);
         }
         folders.push(MergedFolder { dir, shard });
     }
@@ -713,14 +776,25 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
             message: missing_points_message(&manifest, &folders, &records),
         });
     }
+    refuse_foreign_folder(out)?;
     let _lock = lock_folder(out)?;
-    let parent = out
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
+    // Staged inside `out`, so that the renames below never cross a filesystem; what a killed
+    // merge staged is removed first (the lock says no other merge is running).
+    for entry in std::fs::read_dir(out)
+        .map_err(|e| io_error(out, e))?
+        .flatten()
+    {
+        if entry
+            .file_name()
+            .to_string_lossy()
+            .starts_with(".motordyn-merge-")
+        {
+            let _ = std::fs::remove_dir_all(entry.path());
+        }
+    }
     let staging = tempfile::Builder::new()
         .prefix(".motordyn-merge-")
-        .tempdir_in(parent)
+        .tempdir_in(out)
         .map_err(|e| io_error(out, e))?;
     let stage = staging.path();
     crate::output::create_dir(&stage.join("points"))?;
@@ -735,11 +809,12 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
         &serde_json::to_vec_pretty(&manifest).expect("manifest serialises"),
     )?;
     write_tables(stage, &records)?;
-    // Move the finished tables into `out`, then the points, replacing what a former merge or
-    // sweep left there. `out` itself stays (it holds the lock).
+    // Swap in: the former points move aside into the staging folder (removed with it), then the
+    // new ones and the tables take their places, each by one rename.
     let old_points = out.join("points");
     if old_points.exists() {
-        std::fs::remove_dir_all(&old_points).map_err(|e| io_error(&old_points, e))?;
+        std::fs::rename(&old_points, stage.join("former-points"))
+            .map_err(|e| io_error(&old_points, e))?;
     }
     for name in ["points", "sweep-manifest.json", "sweep.csv", "sweep.json"] {
         std::fs::rename(stage.join(name), out.join(name))

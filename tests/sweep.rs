@@ -327,7 +327,7 @@ fn shards_merge_into_the_whole_sweep() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(
-        err.contains("cannot read /nonexistent: not a sweep folder"),
+        err.contains("cannot read /nonexistent: no such folder"),
         "{err}"
     );
     let o = motordyn(&[
@@ -339,6 +339,49 @@ fn shards_merge_into_the_whole_sweep() {
         d("m").to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // A point file copied over another is caught, naming both points.
+    let swapped = d("b").join("points").join("00003.json");
+    let kept = std::fs::read(&swapped).unwrap();
+    std::fs::copy(d("b").join("points").join("00001.json"), &swapped).unwrap();
+    let o = motordyn(&[
+        "sweep",
+        "merge",
+        d("a").to_str().unwrap(),
+        d("b").to_str().unwrap(),
+        "--out",
+        d("m2").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("holds point 1") && err.contains("not point 3"),
+        "{err}"
+    );
+    std::fs::write(&swapped, kept).unwrap();
+    // Neither a folder of other files nor one of the inputs is merged into.
+    let foreign = d("mine");
+    std::fs::create_dir_all(foreign.join("points")).unwrap();
+    std::fs::write(foreign.join("points").join("data.txt"), "precious").unwrap();
+    for (out, says) in [
+        (foreign.clone(), "holds files but no sweep"),
+        (d("a"), "is also an input"),
+    ] {
+        let o = motordyn(&[
+            "sweep",
+            "merge",
+            d("a").to_str().unwrap(),
+            d("b").to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        assert!(err.contains(says), "{err}");
+    }
+    assert_eq!(
+        std::fs::read_to_string(foreign.join("points").join("data.txt")).unwrap(),
+        "precious"
+    );
     // Merging again over a finished merge replaces it.
     let o = motordyn(&[
         "sweep",
@@ -357,7 +400,8 @@ fn shards_merge_into_the_whole_sweep() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(
-        err.contains("this folder was started as shard 1/2; pass --shard 1/2"),
+        err.contains("this folder was started as shard 1/2; pass --shard 1/2")
+            && err.contains("MOTORDYN_SHARDS=2"),
         "{err}"
     );
     let mut a = common.to_vec();
@@ -510,7 +554,7 @@ fn resume_takes_only_points_of_the_same_configuration() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
     assert!(
-        err.contains("(0 resumed)"),
+        err.contains("2 points in"),
         "a's points were taken for b's: {err}"
     );
     assert_same(&numbers(&a), &numbers(&b), "resumed over another config");
@@ -523,6 +567,7 @@ fn resume_takes_only_points_of_the_same_configuration() {
 fn an_io_failure_stops_the_sweep_and_is_not_stored_as_the_point_result() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("s");
+    assert!(speed_sweep(&out, &[]).status.success());
     // A folder where point 0's record file must go: its write fails (even for root).
     std::fs::create_dir_all(out.join("records").join("00000-ump-only.csv")).unwrap();
     let o = speed_sweep(&out, &["--keep-records", "--threads", "1"]);

@@ -1,0 +1,354 @@
+//! Line identification (docs/model.md §7): every spectral peak up to the analysis band, named as
+//! the simplest integer combination a·fr + b·fs + c·fvc + d·fc, then fitted jointly with the
+//! named set so that it no longer leaks into the named lines.
+//!
+//! - **Peaks** come from a 4-term Blackman-Harris spectrum (sidelobes −92 dB), so that the
+//!   leakage of a large line never reads as a line of its own. A peak counts when it exceeds
+//!   max(1e-4 µm, 1e-3 × the largest line, 5 × the local noise floor), the floor being the median
+//!   amplitude over ±64 bins. Peaks within 2 bins of a named line belong to it.
+//! - **Names.** The coefficients are bounded (|a| ≤ 6, |b| ≤ 8, |c| ≤ 3, |d| ≤ 3) and the
+//!   simplest combination within half a bin of the peak wins: the smallest |a|+|b|+|c|+|d| (at
+//!   most 6), then the fewest base frequencies, then the nearest. The name lists the positive
+//!   terms first, each group in the order fvc, fs, fr, fc: `4fs`, `fvc-2fs`, `3fr`, `fvc+2fs`.
+//!   The ten named lines of §7 keep their names and are never identified again.
+
+use num_complex::Complex64;
+use serde::Serialize;
+use std::f64::consts::PI;
+
+use crate::analysis::{joint_fit, FitStatus, JointFit, NamedFrequency};
+
+/// The base frequencies lines are combinations of, Hz.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LineBasis {
+    pub rotor_hz: f64,
+    pub supply_hz: f64,
+    pub ball_pass_hz: f64,
+    pub cage_hz: f64,
+}
+
+/// a·fr + b·fs + c·fvc + d·fc.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct Combination {
+    pub fr: i32,
+    pub fs: i32,
+    pub fvc: i32,
+    pub fc: i32,
+}
+
+impl Combination {
+    pub fn hz(&self, b: &LineBasis) -> f64 {
+        self.fr as f64 * b.rotor_hz
+            + self.fs as f64 * b.supply_hz
+            + self.fvc as f64 * b.ball_pass_hz
+            + self.fc as f64 * b.cage_hz
+    }
+
+    /// |a| + |b| + |c| + |d|.
+    pub fn order(&self) -> i32 {
+        self.fr.abs() + self.fs.abs() + self.fvc.abs() + self.fc.abs()
+    }
+
+    fn bases(&self) -> usize {
+        [self.fr, self.fs, self.fvc, self.fc]
+            .iter()
+            .filter(|&&c| c != 0)
+            .count()
+    }
+
+    /// The documented spelling: positive terms first, each group in the order fvc, fs, fr, fc.
+    pub fn name(&self) -> String {
+        let terms = [
+            (self.fvc, "fvc"),
+            (self.fs, "fs"),
+            (self.fr, "fr"),
+            (self.fc, "fc"),
+        ];
+        let mut out = String::new();
+        for positive in [true, false] {
+            for &(c, base) in terms
+                .iter()
+                .filter(|(c, _)| *c != 0 && (*c > 0) == positive)
+            {
+                if !out.is_empty() || c < 0 {
+                    out.push(if c > 0 { '+' } else { '-' });
+                }
+                if c.abs() != 1 {
+                    out.push_str(&c.abs().to_string());
+                }
+                out.push_str(base);
+            }
+        }
+        out
+    }
+}
+
+/// The largest |a|+|b|+|c|+|d| a name may have.
+pub const MAX_ORDER: i32 = 6;
+/// How far, in bins, a peak may sit from the combination it is named after.
+pub const MATCH_BINS: f64 = 0.5;
+/// Peaks this close to a named line (in bins) are that line.
+pub const NAMED_GUARD_BINS: f64 = 2.0;
+/// The absolute floor of the peak threshold, in the signals' unit per µm (1e-4 µm).
+pub const FLOOR_UM: f64 = 1e-4;
+
+/// A spectral peak: its frequency (interpolated between bins) and its amplitude per signal.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Peak {
+    pub hz: f64,
+    pub amplitudes: Vec<f64>,
+}
+
+/// A peak with its name.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct IdentifiedPeak {
+    pub name: String,
+    pub combination: Combination,
+    /// The combination's frequency, which the joint fit uses.
+    pub hz: f64,
+    pub peak_hz: f64,
+    /// (peak − combination)/bin.
+    pub offset_bins: f64,
+}
+
+/// The peaks beyond the named set: identified, and not.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct LineSearch {
+    pub identified: Vec<IdentifiedPeak>,
+    pub unidentified: Vec<Peak>,
+}
+
+/// 4-term Blackman-Harris window (Harris 1978, Proc. IEEE 66(1), table 1: −92 dB sidelobes).
+fn blackman_harris(n: usize) -> Vec<f64> {
+    const A: [f64; 4] = [0.35875, 0.48829, 0.14128, 0.01168];
+    (0..n)
+        .map(|i| {
+            let x = 2.0 * PI * i as f64 / n as f64;
+            A[0] - A[1] * x.cos() + A[2] * (2.0 * x).cos() - A[3] * (3.0 * x).cos()
+        })
+        .collect()
+}
+
+fn median(mut values: Vec<f64>) -> f64 {
+    if values.is_empty() {
+        return 0.0;
+    }
+    values.sort_by(f64::total_cmp);
+    values[values.len() / 2]
+}
+
+/// The peaks of `signals` (equal lengths, in metres) in (2 bins, `max_hz`], away from the named
+/// lines, above the threshold of the module's documentation. `largest` is the largest named
+/// amplitude (metres), which sets the relative part of the threshold.
+pub fn find_peaks(
+    signals: &[&[f64]],
+    sample_rate: f64,
+    max_hz: f64,
+    named: &[NamedFrequency],
+    largest: f64,
+) -> Vec<Peak> {
+    let n = signals.first().map_or(0, |s| s.len());
+    if n < 16 {
+        return Vec::new();
+    }
+    let window = blackman_harris(n);
+    let spectrum = crate::analysis::windowed_spectrum(signals, sample_rate, &window, max_hz);
+    let bin = sample_rate / n as f64;
+    let bins = spectrum.frequency_hz.len();
+    // The combined amplitude over the signals finds peaks that show in either.
+    let combined: Vec<f64> = (0..bins)
+        .map(|k| {
+            spectrum
+                .amplitudes
+                .iter()
+                .map(|a| a[k] * a[k])
+                .sum::<f64>()
+                .sqrt()
+        })
+        .collect();
+    let largest = combined.iter().skip(3).fold(largest, |m, &a| m.max(a));
+    let mut peaks = Vec::new();
+    for k in 3..bins.saturating_sub(1) {
+        let a = combined[k];
+        if !(a > combined[k - 1] && a >= combined[k + 1]) {
+            continue;
+        }
+        let (lo, hi) = (k.saturating_sub(64).max(1), (k + 65).min(bins));
+        let floor = median(combined[lo..hi].to_vec());
+        let threshold = (FLOOR_UM * 1e-6).max(1e-3 * largest).max(5.0 * floor);
+        if a <= threshold {
+            continue;
+        }
+        // Parabola through the log amplitudes of the three bins: the peak between bins.
+        let (l, c, r) = (
+            combined[k - 1].max(1e-300).ln(),
+            a.ln(),
+            combined[k + 1].max(1e-300).ln(),
+        );
+        let curvature = l - 2.0 * c + r;
+        let shift = if curvature < 0.0 {
+            (0.5 * (l - r) / curvature).clamp(-0.5, 0.5)
+        } else {
+            0.0
+        };
+        let hz = (k as f64 + shift) * bin;
+        if named
+            .iter()
+            .any(|nf| (nf.hz - hz).abs() <= NAMED_GUARD_BINS * bin)
+        {
+            continue;
+        }
+        peaks.push(Peak {
+            hz,
+            amplitudes: spectrum.amplitudes.iter().map(|s| s[k]).collect(),
+        });
+    }
+    peaks
+}
+
+/// Name each peak as the simplest combination within [`MATCH_BINS`] of it; a combination that
+/// is a named line, or that names an earlier (larger) peak, is not taken again.
+pub fn identify(
+    peaks: &[Peak],
+    basis: &LineBasis,
+    bin_hz: f64,
+    named: &[NamedFrequency],
+) -> LineSearch {
+    let mut candidates: Vec<Combination> = Vec::new();
+    for fvc in -3..=3 {
+        for fc in -3..=3 {
+            for fs in -8..=8 {
+                for fr in -6..=6 {
+                    let c = Combination { fr, fs, fvc, fc };
+                    if c.order() >= 1 && c.order() <= MAX_ORDER && c.hz(basis) > 0.0 {
+                        candidates.push(c);
+                    }
+                }
+            }
+        }
+    }
+    candidates.retain(|c| {
+        let hz = c.hz(basis);
+        !named
+            .iter()
+            .any(|nf| (nf.hz - hz).abs() < 1e-9 * hz.max(1.0))
+    });
+    candidates.sort_by_key(|c| (c.order(), c.bases()));
+    let mut order: Vec<usize> = (0..peaks.len()).collect();
+    let size = |p: &Peak| p.amplitudes.iter().map(|a| a * a).sum::<f64>();
+    order.sort_by(|&i, &j| size(&peaks[j]).total_cmp(&size(&peaks[i])));
+    let mut search = LineSearch::default();
+    for i in order {
+        let peak = &peaks[i];
+        let mut best: Option<(Combination, f64)> = None;
+        for c in &candidates {
+            if let Some((b, _)) = best {
+                if (c.order(), c.bases()) > (b.order(), b.bases()) {
+                    break; // the candidates are sorted: nothing simpler follows
+                }
+            }
+            let offset = (peak.hz - c.hz(basis)) / bin_hz;
+            let taken = search.identified.iter().any(|l| l.combination == *c);
+            if offset.abs() <= MATCH_BINS
+                && !taken
+                && best.is_none_or(|(_, o)| offset.abs() < o.abs())
+            {
+                best = Some((*c, offset));
+            }
+        }
+        match best {
+            Some((combination, offset_bins)) => search.identified.push(IdentifiedPeak {
+                name: combination.name(),
+                combination,
+                hz: combination.hz(basis),
+                peak_hz: peak.hz,
+                offset_bins,
+            }),
+            None => search.unidentified.push(peak.clone()),
+        }
+    }
+    search.identified.sort_by(|a, b| a.hz.total_cmp(&b.hz));
+    search.unidentified.sort_by(|a, b| a.hz.total_cmp(&b.hz));
+    search
+}
+
+/// An identified line as fitted: phasors per signal as in [`crate::analysis::ComponentFit`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FittedLine {
+    pub name: String,
+    pub combination: Combination,
+    pub hz: f64,
+    pub phasors: Vec<Complex64>,
+}
+
+/// The joint fit of the named lines and the identified ones.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LineFit {
+    /// The fit, its components the named set only.
+    pub fit: JointFit,
+    pub lines: Vec<FittedLine>,
+    pub unidentified: Vec<Peak>,
+}
+
+/// Find and name the peaks up to `max_hz`, then fit them jointly with the named set.
+pub fn fit_with_lines(
+    signals: &[&[f64]],
+    sample_rate: f64,
+    start_time: f64,
+    named: &[NamedFrequency],
+    basis: &LineBasis,
+    max_hz: f64,
+) -> LineFit {
+    let n = signals.first().map_or(0, |s| s.len());
+    let bin = sample_rate / n.max(1) as f64;
+    let peaks = find_peaks(signals, sample_rate, max_hz, named, 0.0);
+    let search = identify(&peaks, basis, bin, named);
+    let mut all = named.to_vec();
+    all.extend(search.identified.iter().map(|l| NamedFrequency {
+        name: "identified",
+        hz: l.hz,
+    }));
+    let mut fit = joint_fit(signals, sample_rate, start_time, &all);
+    let extra = fit.components.split_off(named.len());
+    let lines = search
+        .identified
+        .into_iter()
+        .zip(extra)
+        .filter_map(|(line, c)| match (c.status, c.phasors) {
+            (FitStatus::Fitted, Some(phasors)) => Some(FittedLine {
+                name: line.name,
+                combination: line.combination,
+                hz: line.hz,
+                phasors,
+            }),
+            _ => None, // beyond the band, or the same column as another line
+        })
+        .collect();
+    LineFit {
+        fit,
+        lines,
+        unidentified: search.unidentified,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_follow_the_grammar() {
+        let c = |fr, fs, fvc, fc| Combination { fr, fs, fvc, fc }.name();
+        assert_eq!(c(0, 4, 0, 0), "4fs");
+        assert_eq!(c(0, -2, 1, 0), "fvc-2fs");
+        assert_eq!(c(3, 0, 0, 0), "3fr");
+        assert_eq!(c(0, 2, 1, 0), "fvc+2fs");
+        // The spellings of §7's named lines.
+        assert_eq!(c(-1, 0, 1, 0), "fvc-fr");
+        assert_eq!(c(1, 0, 1, 0), "fvc+fr");
+        assert_eq!(c(-1, 2, 0, 0), "2fs-fr");
+        assert_eq!(c(3, -2, 0, 0), "3fr-2fs");
+        assert_eq!(c(0, 0, 2, 0), "2fvc");
+        assert_eq!(c(0, 0, 0, 1), "fc");
+        assert_eq!(c(-2, 0, 0, 3), "3fc-2fr");
+    }
+}

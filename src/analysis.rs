@@ -275,17 +275,28 @@ pub struct QuickFit {
     pub amplitudes: Vec<Option<f64>>,
 }
 
-/// [`joint_fit`] by the normal equations in O(n·m + m³) instead of the QR's O(n·m²): the
+/// The least-squares solution of the joint fit by the normal equations.
+struct NormalSolution {
+    /// (1 + 2·columns) × signals: the constant, then cos and sin per column.
+    coefficients: DMatrix<f64>,
+    column_of: Vec<Option<usize>>,
+    statuses: Vec<FitStatus>,
+    /// Σ residual² per signal.
+    residual_sq: Vec<f64>,
+    /// √(λ_max/λ_min) of the Gram matrix: σ_max/σ_min of the design, as the QR's.
+    condition_number: f64,
+}
+
+/// The joint fit by the normal equations in O(n·m + m³) instead of the QR's O(n·m²): the
 /// projections onto each line are phasor sums over the record, and the Gram matrix of sines and
-/// cosines at equally spaced times has a closed form (geometric sums). For scanning the speed;
-/// the residual agrees with the QR's to about 1e-9 relative, and the reported amplitudes come
-/// from [`joint_fit`]. `None` when the Gram matrix is singular (lines not separable).
-pub fn joint_fit_normal(
+/// cosines at equally spaced times has a closed form (geometric sums). `None` when the Gram
+/// matrix is singular (lines not separable).
+fn normal_solution(
     signals: &[&[f64]],
     sample_rate: f64,
     start_time: f64,
     names: &[NamedFrequency],
-) -> Option<QuickFit> {
+) -> Option<NormalSolution> {
     let n = signals.first().map_or(0, |s| s.len());
     let (columns, column_of, statuses) = fit_columns(n, sample_rate, names);
     let m = 1 + 2 * columns.len();
@@ -325,7 +336,7 @@ pub fn joint_fit_normal(
     // Projections Aᵀb (column j of signal s at s·m + j), by phasors rotated sample by sample and
     // re-anchored each block.
     let mut projections = vec![0.0; m * signals.len()];
-    let mut energy = 0.0;
+    let mut energy = vec![0.0; signals.len()];
     let steps: Vec<Complex64> = omegas
         .iter()
         .map(|&w| Complex64::from_polar(1.0, w / sample_rate))
@@ -337,9 +348,13 @@ pub fn joint_fit_normal(
             *z = Complex64::from_polar(1.0, w * t);
         }
         for k in start..(start + FIT_BLOCK_ROWS).min(n) {
-            for (signal, acc) in signals.iter().zip(projections.chunks_exact_mut(m)) {
+            for ((signal, acc), e) in signals
+                .iter()
+                .zip(projections.chunks_exact_mut(m))
+                .zip(energy.iter_mut())
+            {
                 let b = signal[k];
-                energy += b * b;
+                *e += b * b;
                 acc[0] += b;
                 for (pair, z) in acc[1..].chunks_exact_mut(2).zip(&current) {
                     pair[0] += b * z.re;
@@ -352,23 +367,94 @@ pub fn joint_fit_normal(
         }
     }
     let projections = DMatrix::from_column_slice(m, signals.len(), &projections);
+    let eigenvalues = gram.symmetric_eigenvalues();
+    let condition_number = (eigenvalues.max() / eigenvalues.min()).sqrt();
     let coefficients = gram.cholesky()?.solve(&projections);
-    let amplitudes = column_of
+    let residual_sq = energy
         .iter()
-        .zip(&statuses)
+        .enumerate()
+        .map(|(s, e)| (e - projections.column(s).dot(&coefficients.column(s))).max(0.0))
+        .collect();
+    Some(NormalSolution {
+        coefficients,
+        column_of,
+        statuses,
+        residual_sq,
+        condition_number,
+    })
+}
+
+/// [`joint_fit`] by the normal equations: what the speed scan needs. The residual agrees with
+/// the QR's to about 1e-9 relative.
+pub fn joint_fit_normal(
+    signals: &[&[f64]],
+    sample_rate: f64,
+    start_time: f64,
+    names: &[NamedFrequency],
+) -> Option<QuickFit> {
+    let n = signals.first().map_or(0, |s| s.len());
+    let solution = normal_solution(signals, sample_rate, start_time, names)?;
+    let c = &solution.coefficients;
+    let amplitudes = solution
+        .column_of
+        .iter()
+        .zip(&solution.statuses)
         .map(|(col, status)| {
-            let c = (*col).filter(|_| matches!(status, FitStatus::Fitted))?;
+            let k = (*col).filter(|_| matches!(status, FitStatus::Fitted))?;
             Some(
                 (0..signals.len())
-                    .map(|s| coefficients[(1 + 2 * c, s)].hypot(coefficients[(2 + 2 * c, s)]))
+                    .map(|s| c[(1 + 2 * k, s)].hypot(c[(2 + 2 * k, s)]))
                     .fold(0.0, f64::max),
             )
         })
         .collect();
     Some(QuickFit {
-        mean_square_residual: (energy - projections.dot(&coefficients)) / n.max(1) as f64,
+        mean_square_residual: solution.residual_sq.iter().sum::<f64>() / n.max(1) as f64,
         amplitudes,
     })
+}
+
+/// [`joint_fit`] by the normal equations when the design is well conditioned (σ_max/σ_min
+/// below 1e3, so the Gram matrix loses at most 6 of 16 digits); by the QR otherwise. For fits
+/// with many lines, where the QR's O(n·m²) dominates the analysis.
+pub fn joint_fit_many(
+    signals: &[&[f64]],
+    sample_rate: f64,
+    start_time: f64,
+    names: &[NamedFrequency],
+) -> JointFit {
+    let n = signals.first().map_or(0, |s| s.len());
+    match normal_solution(signals, sample_rate, start_time, names) {
+        Some(solution) if solution.condition_number < 1e3 => {
+            let c = &solution.coefficients;
+            let components = names
+                .iter()
+                .zip(solution.statuses)
+                .zip(&solution.column_of)
+                .map(|((nf, status), col)| ComponentFit {
+                    name: nf.name,
+                    hz: nf.hz,
+                    status,
+                    phasors: col.map(|k| {
+                        (0..signals.len())
+                            .map(|s| Complex64::new(c[(1 + 2 * k, s)], -c[(2 + 2 * k, s)]))
+                            .collect()
+                    }),
+                })
+                .collect();
+            JointFit {
+                constants: (0..signals.len()).map(|s| c[(0, s)]).collect(),
+                components,
+                residual_rms: solution
+                    .residual_sq
+                    .iter()
+                    .map(|r| (r / n.max(1) as f64).sqrt())
+                    .collect(),
+                condition_number: solution.condition_number,
+            }
+        }
+        _ => joint_fit(signals, sample_rate, start_time, names),
+    }
 }
 
 /// Single-sided amplitude spectrum of one or more signals of equal length.

@@ -5,12 +5,13 @@ use serde::Serialize;
 use serde_json::{json, Map, Value};
 
 use crate::analysis::{
-    amplitude_spectrum, joint_fit, joint_fit_normal, named_frequencies, FitStatus, JointFit,
-    QuickFit, Spectrum,
+    amplitude_spectrum, joint_fit_normal, named_frequencies, FitStatus, JointFit, QuickFit,
+    Spectrum,
 };
 use crate::bearing::BearingGeometry;
 use crate::config::{Config, ConfigBuilder, OperatingConfig, OperatingOverride};
 use crate::error::Error;
+use crate::lines::{fit_with_lines, LineBasis, LineFit};
 use crate::measured::{quantization_step, MeasuredRecord, RecordError};
 use crate::operating::OperatingPoint;
 use crate::run::RunResult;
@@ -32,6 +33,25 @@ pub struct ComponentReading {
     pub merged_into: Option<&'static str>,
 }
 
+/// An identified line of a record: its fitted amplitudes, µm.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LineReading {
+    pub name: String,
+    pub hz: f64,
+    pub y_um: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub x_um: Option<f64>,
+}
+
+/// A peak no combination names: its spectral amplitudes, µm.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PeakReading {
+    pub hz: f64,
+    pub y_um: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub x_um: Option<f64>,
+}
+
 /// A record analysed as in §7.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RecordAnalysis {
@@ -47,6 +67,10 @@ pub struct RecordAnalysis {
     /// Median amplitude of the y spectrum up to 5 f_s, µm.
     pub noise_floor_um: f64,
     pub components: Vec<ComponentReading>,
+    /// The identified lines beyond the named set (§7), by frequency.
+    pub lines: Vec<LineReading>,
+    /// Peaks above the threshold that no combination names.
+    pub unidentified: Vec<PeakReading>,
     /// What limits this record's analysis (e.g. lines beyond the Nyquist frequency).
     pub warnings: Vec<String>,
     #[serde(skip)]
@@ -82,6 +106,8 @@ impl RecordAnalysis {
             "noise_floor_um": self.noise_floor_um,
             "warnings": self.warnings,
             "components": components,
+            "lines": self.lines,
+            "unidentified": self.unidentified,
         })
     }
 
@@ -334,8 +360,36 @@ pub fn analyze(
     }
     let supply_hz = supply_of(rotor_hz);
     let names = names_at(rotor_hz);
-    let fit = joint_fit(&signals, rate, record.start_time_s, &names);
+    let basis = LineBasis {
+        rotor_hz,
+        supply_hz,
+        ball_pass_hz: rotor_hz * geometry.ball_pass_ratio(),
+        cage_hz: rotor_hz * geometry.cage_ratio(),
+    };
+    let LineFit {
+        fit,
+        lines,
+        unidentified,
+    } = fit_with_lines(&signals, rate, record.start_time_s, &names, &basis, max_hz);
     let components = readings(&fit, &spectrum, record.x.is_some());
+    let has_x = record.x.is_some();
+    let lines = lines
+        .into_iter()
+        .map(|l| LineReading {
+            y_um: l.phasors[0].norm() * 1e6,
+            x_um: has_x.then(|| l.phasors[1].norm() * 1e6),
+            name: l.name,
+            hz: l.hz,
+        })
+        .collect();
+    let unidentified = unidentified
+        .into_iter()
+        .map(|p| PeakReading {
+            hz: p.hz,
+            y_um: p.amplitudes[0] * 1e6,
+            x_um: has_x.then(|| p.amplitudes[1] * 1e6),
+        })
+        .collect();
     let in_band: Vec<f64> = spectrum
         .frequency_hz
         .iter()
@@ -358,6 +412,8 @@ pub fn analyze(
             .chain(ambiguity)
             .collect(),
         components,
+        lines,
+        unidentified,
         spectrum,
     })
 }

@@ -16,7 +16,7 @@ use num_complex::Complex64;
 use serde::Serialize;
 use std::f64::consts::PI;
 
-use crate::analysis::{joint_fit, FitStatus, JointFit, NamedFrequency};
+use crate::analysis::{joint_fit_many, FitStatus, JointFit, NamedFrequency};
 
 /// The base frequencies lines are combinations of, Hz.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -308,7 +308,7 @@ pub fn fit_with_lines(
         name: "identified",
         hz: l.hz,
     }));
-    let mut fit = joint_fit(signals, sample_rate, start_time, &all);
+    let mut fit = joint_fit_many(signals, sample_rate, start_time, &all);
     let extra = fit.components.split_off(named.len());
     let lines = search
         .identified

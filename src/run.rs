@@ -5,9 +5,7 @@
 use serde::Serialize;
 use std::time::Instant;
 
-use crate::analysis::{
-    amplitude_spectrum, joint_fit, named_frequencies, JointFit, NamedFrequency, Spectrum,
-};
+use crate::analysis::{amplitude_spectrum, named_frequencies, JointFit, NamedFrequency, Spectrum};
 use crate::bearing::{BearingGeometry, EquivalentSprings, NbbBearing};
 use crate::config::{Config, SolverMethod, UmpModelKind};
 use crate::error::{ConfigError, Error, SolverError};
@@ -15,6 +13,7 @@ use crate::integrator::{
     initial_state, integrate, integrate_sampled, Dop853Settings, DynamicSystem, NewmarkSettings,
     SampleTimes, SolverStats,
 };
+use crate::lines::{fit_with_lines, FittedLine, LineBasis, LineFit};
 use crate::magnetic::MagneticPull;
 use crate::operating::OperatingPoint;
 use crate::rotor::{RotorSystem, StaticEquilibrium, StepContext, Support};
@@ -85,6 +84,8 @@ pub struct RunResult {
     pub summary: Summary,
     pub record: Record,
     pub fit: JointFit,
+    /// The lines beyond the named set, identified and fitted jointly with it (§7).
+    pub lines: Vec<FittedLine>,
     pub spectrum: Spectrum,
     pub stats: SolverStats,
 }
@@ -338,6 +339,16 @@ impl Model {
         )
     }
 
+    /// The base frequencies of line identification at this operating point.
+    pub fn line_basis(&self) -> LineBasis {
+        LineBasis {
+            rotor_hz: self.operating.rotor_hz,
+            supply_hz: self.operating.supply_hz,
+            ball_pass_hz: self.ball_pass_hz(),
+            cage_hz: self.cage_hz(),
+        }
+    }
+
     /// Integrate from the static equilibrium at rest and record the samples after the transient.
     pub fn integrate_record(&self) -> Result<(Record, SolverStats), Error> {
         let sys = &self.system;
@@ -408,17 +419,23 @@ impl Model {
         let started = Instant::now();
         let (record, stats) = self.integrate_record()?;
         let fs = self.config.solver.sample_rate_hz;
-        let fit = joint_fit(
-            &[&record.x, &record.y],
-            fs,
-            record.t[0],
-            &self.named_frequencies(),
-        );
         let max_hz = self
             .config
             .analysis
             .spectrum_max_hz
             .unwrap_or(5.0 * self.operating.supply_hz);
+        let LineFit {
+            fit,
+            lines,
+            unidentified,
+        } = fit_with_lines(
+            &[&record.x, &record.y],
+            fs,
+            record.t[0],
+            &self.named_frequencies(),
+            &self.line_basis(),
+            max_hz,
+        );
         let spectrum = amplitude_spectrum(
             &[&record.x, &record.y],
             fs,
@@ -426,11 +443,13 @@ impl Model {
             max_hz,
         );
         let wall_s = started.elapsed().as_secs_f64();
-        let summary = Summary::new(self, &record, &fit, &stats, wall_s);
+        let mut summary = Summary::new(self, &record, &fit, &stats, wall_s);
+        summary.set_lines(&lines, &unidentified);
         Ok(RunResult {
             summary,
             record,
             fit,
+            lines,
             spectrum,
             stats,
         })

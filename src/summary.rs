@@ -21,9 +21,34 @@ pub struct Summary {
     pub response: ResponseSummary,
     #[serde(serialize_with = "components_as_map")]
     pub components: Vec<ComponentSummary>,
+    /// The identified lines beyond the named set, by frequency (§7).
+    pub lines: Vec<LineSummary>,
+    /// Peaks above the threshold that no combination names.
+    pub unidentified: Vec<PeakSummary>,
     pub forces: ForceSummary,
     pub fit: FitSummary,
     pub solver: SolverSummary,
+}
+
+/// An identified line: its name, the combination a·fr + b·fs + c·fvc + d·fc, and its fitted
+/// amplitudes (µm) and cosine phases (degrees), as for a named component.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LineSummary {
+    pub name: String,
+    pub hz: f64,
+    pub combination: crate::lines::Combination,
+    pub x_um: f64,
+    pub y_um: f64,
+    pub x_phase_deg: f64,
+    pub y_phase_deg: f64,
+}
+
+/// A peak no combination names: its frequency and its spectral amplitudes (µm).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PeakSummary {
+    pub hz: f64,
+    pub x_um: f64,
+    pub y_um: f64,
 }
 
 /// Quality of the joint fit (§7).
@@ -269,6 +294,8 @@ impl Summary {
                 .iter()
                 .map(ComponentSummary::from_fit)
                 .collect(),
+            lines: Vec::new(),
+            unidentified: Vec::new(),
             forces: ForceSummary {
                 bearing_y_max_n: fby.max_abs(),
                 ump_y_max_n: fuy.max_abs(),
@@ -299,6 +326,35 @@ impl Summary {
                 wall_s,
             },
         }
+    }
+
+    /// Record the identified lines and the unidentified peaks (signals x, y in metres).
+    pub fn set_lines(&mut self, lines: &[crate::lines::FittedLine], peaks: &[crate::lines::Peak]) {
+        self.lines = lines
+            .iter()
+            .map(|l| LineSummary {
+                name: l.name.clone(),
+                hz: l.hz,
+                combination: l.combination,
+                x_um: l.phasors[0].norm() * 1e6,
+                y_um: l.phasors[1].norm() * 1e6,
+                x_phase_deg: l.phasors[0].arg().to_degrees(),
+                y_phase_deg: l.phasors[1].arg().to_degrees(),
+            })
+            .collect();
+        self.unidentified = peaks
+            .iter()
+            .map(|p| PeakSummary {
+                hz: p.hz,
+                x_um: p.amplitudes[0] * 1e6,
+                y_um: p.amplitudes[1] * 1e6,
+            })
+            .collect();
+    }
+
+    /// The identified line of that name.
+    pub fn line(&self, name: &str) -> Option<&LineSummary> {
+        self.lines.iter().find(|l| l.name == name)
     }
 
     /// The component of that name.

@@ -309,6 +309,8 @@ pub fn flatten_summary(result: &RunResult) -> Map<String, Value> {
                     row.insert(format!("{prefix}{k}"), v);
                 }
             }
+            // The identified lines differ from point to point: the table keeps the named set.
+            Value::Array(_) => {}
             other => {
                 row.insert(group, other);
             }

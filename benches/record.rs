@@ -84,3 +84,37 @@ fn stage_context(bencher: Bencher) {
             .advance_context(black_box(&base), 15.0123, black_box(1.3e-4))
     });
 }
+
+/// The analysis of one default record at 1196 and 2695 rpm: the joint fit of the named set alone
+/// (by QR) against line identification with the joint fit of every line (what `simulate` runs).
+#[divan::bench(args = [1196.0, 2695.0], sample_count = 10, sample_size = 1)]
+fn analysis_named_only(bencher: Bencher, speed_rpm: f64) {
+    let model = model(SolverMethod::Dop853, speed_rpm);
+    let (record, _) = model.integrate_record().expect("record");
+    let rate = model.config.solver.sample_rate_hz;
+    bencher.bench(|| {
+        motordyn::analysis::joint_fit(
+            &[&record.x, &record.y],
+            rate,
+            record.t[0],
+            &model.named_frequencies(),
+        )
+    });
+}
+
+#[divan::bench(args = [1196.0, 2695.0], sample_count = 10, sample_size = 1)]
+fn analysis_with_lines(bencher: Bencher, speed_rpm: f64) {
+    let model = model(SolverMethod::Dop853, speed_rpm);
+    let (record, _) = model.integrate_record().expect("record");
+    let rate = model.config.solver.sample_rate_hz;
+    bencher.bench(|| {
+        motordyn::lines::fit_with_lines(
+            &[&record.x, &record.y],
+            rate,
+            record.t[0],
+            &model.named_frequencies(),
+            &model.line_basis(),
+            5.0 * model.operating.supply_hz,
+        )
+    });
+}

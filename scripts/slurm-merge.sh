@@ -20,7 +20,7 @@ OUT=${MOTORDYN_OUT:-sweep}
 MOTORDYN=${MOTORDYN:-motordyn}
 
 if ! command -v "$MOTORDYN" > /dev/null; then
-    echo "motordyn is not on the compute node's PATH ($PATH); install it there or set MOTORDYN=/path/to/motordyn" >&2
+    echo "motordyn (\"$MOTORDYN\") is not found on the compute node (PATH=$PATH); install it there or set MOTORDYN=/path/to/motordyn" >&2
     exit 1
 fi
 shopt -s nullglob

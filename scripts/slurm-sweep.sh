@@ -26,7 +26,7 @@ MOTORDYN=${MOTORDYN:-motordyn}
 
 I=${SLURM_ARRAY_TASK_ID:?submit this script as an array job: sbatch --array=0-$((N - 1)) $0 ...}
 if ! command -v "$MOTORDYN" > /dev/null; then
-    echo "motordyn is not on the compute node's PATH ($PATH); install it there or set MOTORDYN=/path/to/motordyn" >&2
+    echo "motordyn (\"$MOTORDYN\") is not found on the compute node (PATH=$PATH); install it there or set MOTORDYN=/path/to/motordyn" >&2
     exit 1
 fi
 if (( I >= N )); then

@@ -354,6 +354,10 @@ pub struct Manifest {
     /// The base configuration, resolved, as TOML.
     pub base_config: String,
     pub shard: Option<(usize, usize)>,
+    /// [`config_hash`] of each point's resolved configuration (`None` where it does not build),
+    /// in the order of `points`: `merge` checks each point file against it.
+    #[serde(default)]
+    pub config_hashes: Vec<Option<String>>,
 }
 
 /// The finished (part of a) sweep.
@@ -449,10 +453,15 @@ pub fn run_sweep(
     // One sweep per folder at a time: a second one gets a clear error instead of mixing its
     // manifest with the first one's points. The lock goes with the file handle at return.
     let _lock = lock_folder(out)?;
+    let config_hashes: Vec<Option<String>> = points
+        .iter()
+        .map(|p| p.builder(base).build().ok().map(|c| config_hash(&c)))
+        .collect();
     let manifest = Manifest {
         points: points.to_vec(),
         base_config,
         shard: options.shard,
+        config_hashes: config_hashes.clone(),
     };
     let manifest_path = out.join("sweep-manifest.json");
     let points_dir = out.join("points");
@@ -472,7 +481,9 @@ pub fn run_sweep(
                     )
                 }
                 _ => "--resume: this folder holds a different sweep (points, configuration or shard); \
-                      run without --resume to start over"
+                      run without --resume to start over (with scripts/slurm-sweep.sh, which always \
+                      resumes: delete this folder, or submit from another folder or with another \
+                      MOTORDYN_PARTS)"
                     .into(),
             };
             return Err(Error::SweepFolder {
@@ -501,13 +512,14 @@ pub fn run_sweep(
         &serde_json::to_vec_pretty(&manifest).expect("manifest serialises"),
     )?;
 
-    let mine: Vec<&SweepPoint> = points
+    let mine: Vec<(&SweepPoint, &Option<String>)> = points
         .iter()
-        .filter(|p| options.shard.is_none_or(|(i, n)| p.index % n == i))
+        .zip(&config_hashes)
+        .filter(|(p, _)| options.shard.is_none_or(|(i, n)| p.index % n == i))
         .collect();
     let mut done: Vec<PointRecord> = Vec::new();
     let mut todo: Vec<&SweepPoint> = Vec::new();
-    for p in mine {
+    for (p, hash) in mine {
         // Without --resume the folder was cleared above: nothing to read.
         let finished = options
             .resume
@@ -516,7 +528,7 @@ pub fn run_sweep(
             .filter(|r| {
                 same_json(&r.point, p)
                     && r.config_hash.is_some()
-                    && r.config_hash == p.builder(base).build().ok().map(|c| config_hash(&c))
+                    && r.config_hash == *hash
                     && (!options.plot_data || r.plot.is_some() || r.error.is_some())
             });
         match finished {
@@ -733,30 +745,46 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
             _ => manifest = Some(m),
         }
         // A shard's folder holds only its own points: look for no others.
-        let mine = manifest
-            .as_ref()
-            .expect("set above")
+        let this = manifest.as_ref().expect("set above");
+        let mine = this
             .points
             .iter()
-            .filter(|p| shard.is_none_or(|(i, n)| p.index % n == i));
-        for p in mine {
+            .enumerate()
+            .filter(|(_, p)| shard.is_none_or(|(i, n)| p.index % n == i));
+        for (position, p) in mine {
             let path = point_path(dir, p.index);
             if seen.contains(&p.index) || !path.exists() {
                 continue;
             }
-            let record: PointRecord = read_json(&path).map_err(|e| Error::Input {
-                path: path.display().to_string(),
-                message: format!(
-                    "{e}; delete it and rerun that shard with --resume, which runs the point again"
-                ),
+            let record: PointRecord = read_json(&path).map_err(|e| match e {
+                Error::Input { path, message } => Error::Input {
+                    path,
+                    message: format!(
+                        "{message}; delete it and rerun that shard with --resume, which runs the point again"
+                    ),
+                },
+                other => other,
             })?;
             if !same_json(&record.point, p) {
-                return Err(Error::Input {
+                return Err(Error::SweepFolder {
                     path: path.display().to_string(),
                     message: format!(
                         "holds point {} ({}), not point {} ({}); delete it and rerun that shard with --resume",
                         record.point.index,
                         record.point.label(),
+                        p.index,
+                        p.label()
+                    ),
+                });
+            }
+            // Folders from before the manifest kept the hashes have none to check against.
+            let expected_hash = this.config_hashes.get(position);
+            if expected_hash.is_some_and(|h| *h != record.config_hash) {
+                return Err(Error::SweepFolder {
+                    path: path.display().to_string(),
+                    message: format!(
+                        "point {} ({}) was run with another configuration than this sweep's; \
+                         delete it and rerun that shard with --resume",
                         p.index,
                         p.label()
                     ),

@@ -467,3 +467,36 @@ fn an_out_folder_that_is_a_file_is_named() {
     }
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "not a folder");
 }
+
+#[test]
+fn settings_that_cannot_give_a_right_answer_are_refused_up_front() {
+    // A Newmark step that does not resolve the bearing mode.
+    assert_clean_error(
+        &[
+            "run",
+            "--set",
+            "solver.method=\"newmark\"",
+            "--set",
+            "solver.substeps=5",
+        ],
+        &["solver.substeps", "bearing mode", "6 or more"],
+    );
+    // More worker threads than any machine has.
+    assert_clean_error(
+        &["sweep", "speed", "--threads", "100000000000"],
+        &["--threads", "0..=1024"],
+    );
+    // A convergence check whose finer run would leave the tolerance's range.
+    assert_clean_error(
+        &[
+            "convergence",
+            "--speeds-rpm",
+            "1196",
+            "--cases",
+            "coupled",
+            "--set",
+            "solver.rtol=1e-13",
+        ],
+        &["solver.rtol", "1e-14", "[1e-13, 0.01]"],
+    );
+}

@@ -519,3 +519,18 @@ fn a_lone_line_is_read_as_fr_not_as_a_sideband_of_another_speed() {
         assert!((amp / 5.0 - 1.0).abs() < 1e-3, "{n}: fr {amp} µm");
     }
 }
+
+#[test]
+fn compare_reads_a_lone_line_as_fr() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = sine_record(dir.path(), 40000, 0.0, false);
+    let o = motordyn(&["compare", path.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let text = v.to_string();
+    let speed = v
+        .pointer("/speed_rpm")
+        .and_then(serde_json::Value::as_f64)
+        .unwrap_or_else(|| panic!("no measured speed in {text}"));
+    assert!((speed - 1196.0).abs() < 0.01, "compare read {speed} rpm");
+}

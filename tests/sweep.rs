@@ -358,6 +358,32 @@ fn shards_merge_into_the_whole_sweep() {
         "{err}"
     );
     std::fs::write(&swapped, kept).unwrap();
+    // A point file of the same point from a sweep of another configuration is caught too.
+    let mut other = common.to_vec();
+    let c = d("c");
+    other.extend([
+        "--set",
+        "bearing.radial_clearance_um=20",
+        "--shard",
+        "1/2",
+        "--out",
+        c.to_str().unwrap(),
+    ]);
+    assert!(motordyn(&other).status.success());
+    let kept = std::fs::read(&swapped).unwrap();
+    std::fs::copy(c.join("points").join("00003.json"), &swapped).unwrap();
+    let o = motordyn(&[
+        "sweep",
+        "merge",
+        d("a").to_str().unwrap(),
+        d("b").to_str().unwrap(),
+        "--out",
+        d("m2").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("was run with another configuration"), "{err}");
+    std::fs::write(&swapped, kept).unwrap();
     // Neither a folder of other files nor one of the inputs is merged into.
     let foreign = d("mine");
     std::fs::create_dir_all(foreign.join("points")).unwrap();
@@ -537,6 +563,18 @@ fn a_sweep_with_a_nan_speed_resumes() {
         "{:?}",
         rows(&out)[1]
     );
+    // And it merges: the same sweep, its failed point kept.
+    let merged = dir.path().join("m");
+    let o = motordyn(&[
+        "sweep",
+        "merge",
+        out.to_str().unwrap(),
+        "--out",
+        merged.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert_eq!(rows(&merged).len(), 2);
 }
 
 #[test]

@@ -534,3 +534,46 @@ fn compare_reads_a_lone_line_as_fr() {
         .unwrap_or_else(|| panic!("no measured speed in {text}"));
     assert!((speed - 1196.0).abs() < 0.01, "compare read {speed} rpm");
 }
+
+#[test]
+fn a_record_two_speeds_explain_equally_well_is_flagged() {
+    // Two equal lines 2 s f_s apart, each with its 2 f_s: read at the lower one, the upper is
+    // its 2fs-fr sideband; read at the upper one, the lower is its 3fr-2fs. Broadband noise
+    // far above the one leftover 2 f_s line makes the two residuals equal to within 2 %.
+    let dir = tempfile::tempdir().unwrap();
+    let slip = 0.0033;
+    let f = 1196.0 / 60.0;
+    let delta = 2.0 * f / (1.0 - slip) - 2.0 * f;
+    let two_fs = |fr: f64| 2.0 * fr / (1.0 - slip);
+    let lines = [
+        (f, 5.0),
+        (f + delta, 5.0),
+        (two_fs(f), 1.0),
+        (two_fs(f + delta), 1.0),
+    ];
+    let mut rng = fastrand::Rng::with_seed(3);
+    let mut text = String::from("t_s,y_um\n");
+    for i in 0..40_000 {
+        let t = i as f64 / 2049.0;
+        let v: f64 = lines
+            .iter()
+            .enumerate()
+            .map(|(k, (hz, a))| a * (2.0 * std::f64::consts::PI * hz * t + k as f64).cos())
+            .sum::<f64>()
+            + 10.0 * (rng.f64() - 0.5);
+        text.push_str(&format!("{t:.10},{v:.9}\n"));
+    }
+    let path = dir.path().join("twin.csv");
+    std::fs::write(&path, text).unwrap();
+    std::fs::write(dir.path().join("twin.toml"), "speed_rpm = 1196.0\n").unwrap();
+    let record = load(&path, &Sidecar::default()).unwrap();
+    let a = analyze(&record, &Config::default(), None).unwrap();
+    assert!(
+        a.warnings
+            .iter()
+            .any(|w| w.contains("the speed is ambiguous")),
+        "{:.4} rpm, {:?}",
+        a.speed_rpm,
+        a.warnings
+    );
+}

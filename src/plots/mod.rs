@@ -117,7 +117,7 @@ pub fn orbit_svg(result: &RunResult) -> PlotResult {
     })
 }
 
-/// Amplitude spectra of x and y with the named components marked.
+/// Amplitude spectra of x and y with the named components and the identified lines marked.
 pub fn spectrum_svg(result: &RunResult) -> PlotResult {
     let s = &result.spectrum;
     let f_max = s.frequency_hz.last().copied().unwrap_or(1.0).max(1e-3);
@@ -152,33 +152,42 @@ pub fn spectrum_svg(result: &RunResult) -> PlotResult {
                 .label(format!("{label} (µm)"))
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
         }
-        let mut marked: Vec<_> = result
+        // The named lines in black, the identified ones in grey.
+        let mut marked: Vec<(f64, String, RGBColor)> = result
             .fit
             .components
             .iter()
             .filter(|c| c.status == FitStatus::Fitted && c.hz < f_max)
+            .map(|c| (c.hz, c.name.to_string(), BLACK))
+            .chain(
+                result
+                    .lines
+                    .iter()
+                    .filter(|l| l.hz < f_max)
+                    .map(|l| (l.hz, l.name.clone(), RGBColor(110, 110, 110))),
+            )
             .collect();
-        marked.sort_by(|a, b| a.hz.total_cmp(&b.hz));
+        marked.sort_by(|a, b| a.0.total_cmp(&b.0));
         // Labels of lines closer than 4 % of the axis step down a row so they stay legible.
         let (mut row, mut last_hz) = (0usize, f64::NEG_INFINITY);
-        for c in marked {
-            row = if c.hz - last_hz < 0.04 * f_max {
-                row + 1
+        for (hz, name, color) in marked {
+            row = if hz - last_hz < 0.04 * f_max {
+                (row + 1) % 8
             } else {
                 0
             };
-            last_hz = c.hz;
+            last_hz = hz;
             let label_y = (1.1 - 0.05 * row as f64) * peak;
             chart.draw_series(DashedLineSeries::new(
-                vec![(c.hz, 0.0), (c.hz, label_y - 0.02 * peak)],
+                vec![(hz, 0.0), (hz, label_y - 0.02 * peak)],
                 4,
                 4,
-                BLACK.mix(0.4).stroke_width(1),
+                color.mix(0.4).stroke_width(1),
             ))?;
             chart.draw_series(std::iter::once(Text::new(
-                c.name.to_string(),
-                (c.hz, label_y),
-                ("sans-serif", 13).into_font().color(&BLACK),
+                name,
+                (hz, label_y),
+                ("sans-serif", 13).into_font().color(&color),
             )))?;
         }
         chart

@@ -159,6 +159,48 @@ fn fit_columns(
     (columns, column_of, statuses)
 }
 
+/// The fit's components and constants from its coefficients ((1 + 2·columns) × signals).
+fn assemble_fit(
+    names: &[NamedFrequency],
+    statuses: Vec<FitStatus>,
+    column_of: &[Option<usize>],
+    coef: &DMatrix<f64>,
+    residual_rms: Vec<f64>,
+    condition_number: f64,
+) -> JointFit {
+    let signals = coef.ncols();
+    let components = names
+        .iter()
+        .zip(statuses)
+        .zip(column_of)
+        .map(|((nf, status), col)| ComponentFit {
+            name: nf.name,
+            hz: nf.hz,
+            status,
+            phasors: col.map(|k| {
+                (0..signals)
+                    .map(|s| Complex64::new(coef[(1 + 2 * k, s)], -coef[(2 + 2 * k, s)]))
+                    .collect()
+            }),
+        })
+        .collect();
+    JointFit {
+        constants: (0..signals).map(|s| coef[(0, s)]).collect(),
+        components,
+        residual_rms,
+        condition_number,
+    }
+}
+
+/// The median of `values` (empty: 0).
+pub(crate) fn median(mut values: Vec<f64>) -> f64 {
+    if values.is_empty() {
+        return 0.0;
+    }
+    values.sort_by(f64::total_cmp);
+    values[values.len() / 2]
+}
+
 pub fn joint_fit(
     signals: &[&[f64]],
     sample_rate: f64,
@@ -242,27 +284,14 @@ pub fn joint_fit(
         None
     }
     .unwrap_or_else(|| DMatrix::from_element(m, k, f64::NAN));
-    let components = names
-        .iter()
-        .zip(statuses)
-        .zip(&column_of)
-        .map(|((nf, status), col)| ComponentFit {
-            name: nf.name,
-            hz: nf.hz,
-            status,
-            phasors: col.map(|k| {
-                (0..signals.len())
-                    .map(|s| Complex64::new(coef[(1 + 2 * k, s)], -coef[(2 + 2 * k, s)]))
-                    .collect()
-            }),
-        })
-        .collect();
-    JointFit {
-        condition_number,
-        constants: (0..signals.len()).map(|s| coef[(0, s)]).collect(),
-        components,
+    assemble_fit(
+        names,
+        statuses,
+        &column_of,
+        &coef,
         residual_rms,
-    }
+        condition_number,
+    )
 }
 
 /// What the speed scan needs of a joint fit, from [`joint_fit_normal`].
@@ -425,34 +454,18 @@ pub fn joint_fit_many(
 ) -> JointFit {
     let n = signals.first().map_or(0, |s| s.len());
     match normal_solution(signals, sample_rate, start_time, names) {
-        Some(solution) if solution.condition_number < 1e3 => {
-            let c = &solution.coefficients;
-            let components = names
+        Some(solution) if solution.condition_number < 1e3 => assemble_fit(
+            names,
+            solution.statuses,
+            &solution.column_of,
+            &solution.coefficients,
+            solution
+                .residual_sq
                 .iter()
-                .zip(solution.statuses)
-                .zip(&solution.column_of)
-                .map(|((nf, status), col)| ComponentFit {
-                    name: nf.name,
-                    hz: nf.hz,
-                    status,
-                    phasors: col.map(|k| {
-                        (0..signals.len())
-                            .map(|s| Complex64::new(c[(1 + 2 * k, s)], -c[(2 + 2 * k, s)]))
-                            .collect()
-                    }),
-                })
-                .collect();
-            JointFit {
-                constants: (0..signals.len()).map(|s| c[(0, s)]).collect(),
-                components,
-                residual_rms: solution
-                    .residual_sq
-                    .iter()
-                    .map(|r| (r / n.max(1) as f64).sqrt())
-                    .collect(),
-                condition_number: solution.condition_number,
-            }
-        }
+                .map(|r| (r / n.max(1) as f64).sqrt())
+                .collect(),
+            solution.condition_number,
+        ),
         _ => joint_fit(signals, sample_rate, start_time, names),
     }
 }

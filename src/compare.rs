@@ -5,7 +5,7 @@ use serde::Serialize;
 use serde_json::{json, Map, Value};
 
 use crate::analysis::{
-    amplitude_spectrum, joint_fit_normal, named_frequencies, FitStatus, JointFit, QuickFit,
+    amplitude_spectrum, joint_fit_normal, median, named_frequencies, FitStatus, JointFit, QuickFit,
     Spectrum,
 };
 use crate::bearing::BearingGeometry;
@@ -172,15 +172,6 @@ pub fn nominal_operating_point(
         case: config.operating.case,
     };
     Ok(OperatingPoint::from_config(&op, config.motor.pole_pairs)?)
-}
-
-/// The median of `values` (empty: 0).
-fn median(mut values: Vec<f64>) -> f64 {
-    if values.is_empty() {
-        return 0.0;
-    }
-    values.sort_by(f64::total_cmp);
-    values[values.len() / 2]
 }
 
 /// Analyse a record: the mean-removed spectrum, the running speed, and the named lines by the

@@ -16,7 +16,7 @@ use num_complex::Complex64;
 use serde::Serialize;
 use std::f64::consts::PI;
 
-use crate::analysis::{joint_fit_many, FitStatus, JointFit, NamedFrequency};
+use crate::analysis::{joint_fit_many, median, FitStatus, JointFit, NamedFrequency};
 
 /// The base frequencies lines are combinations of, Hz.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -127,14 +127,6 @@ fn blackman_harris(n: usize) -> Vec<f64> {
             A[0] - A[1] * x.cos() + A[2] * (2.0 * x).cos() - A[3] * (3.0 * x).cos()
         })
         .collect()
-}
-
-fn median(mut values: Vec<f64>) -> f64 {
-    if values.is_empty() {
-        return 0.0;
-    }
-    values.sort_by(f64::total_cmp);
-    values[values.len() / 2]
 }
 
 /// The peaks of `signals` (equal lengths, in metres) in (2 bins, `max_hz`], away from the named

@@ -103,5 +103,20 @@ fn the_closed_form_residual_equals_the_qr_residual() {
             let b = p.iter().map(|z| z.norm()).fold(0.0, f64::max);
             assert!((a - b).abs() < 1e-9 * 5.0, "{}: {a} vs {b}", c.name);
         }
+        // The whole fit by the normal equations: the same phasors, constants and residual.
+        let many = motordyn::analysis::joint_fit_many(&[&y, &x], rate, 2.0, &names);
+        assert!((many.condition_number / qr.condition_number - 1.0).abs() < 1e-6);
+        for (m, q) in many.components.iter().zip(&qr.components) {
+            assert_eq!(m.status, q.status);
+            for (zm, zq) in m.phasors.iter().flatten().zip(q.phasors.iter().flatten()) {
+                assert!((zm - zq).norm() < 1e-9, "{}: {zm} vs {zq}", m.name);
+            }
+        }
+        for (a, b) in many.constants.iter().zip(&qr.constants) {
+            assert!((a - b).abs() < 1e-9, "constant {a} vs {b}");
+        }
+        for (a, b) in many.residual_rms.iter().zip(&qr.residual_rms) {
+            assert!((a / b - 1.0).abs() < 1e-6, "residual {a} vs {b}");
+        }
     }
 }

@@ -292,6 +292,20 @@ fn parse_mat(path: &Path, bytes: &[u8]) -> Result<Table, RecordError> {
             _ => continue,
         };
         let size = array.size();
+        let cells = size.iter().try_fold(1usize, |n, &d| n.checked_mul(d));
+        if cells != Some(values.len()) {
+            return Err(RecordError::Format {
+                path: p(),
+                message: format!(
+                    "array `{}`: its dimensions {} do not match its {} values (a damaged file?)",
+                    crate::error::echo(array.name()),
+                    crate::error::echo(
+                        &size.iter().map(usize::to_string).collect::<Vec<_>>().join("×")
+                    ),
+                    values.len()
+                ),
+            });
+        }
         if size.len() == 2 && size[0] > 1 && size[1] > 1 {
             // A matrix: each column a signal, named NAME_1, NAME_2, ...
             for c in 0..size[1] {

@@ -577,3 +577,30 @@ fn a_record_two_speeds_explain_equally_well_is_flagged() {
         a.warnings
     );
 }
+
+#[test]
+fn a_mat_array_whose_dimensions_do_not_match_its_values_is_refused() {
+    // Found by the damaged-record property: one flipped bit makes a 3000 × 1 array's column
+    // count 2^29 + 1 over its 3000 values.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bad.mat");
+    let y: Vec<f64> = (0..3000).map(|i| (i as f64 * 0.1).sin()).collect();
+    write_mat(&path, &[("y_um", &y)]);
+    let mut bytes = std::fs::read(&path).unwrap();
+    // 128-byte header, the matrix tag, the array flags (16) and the dimensions' tag (8): then
+    // rows and columns, little-endian.
+    let columns_at = 128 + 8 + 16 + 8 + 4;
+    assert_eq!(bytes[columns_at..columns_at + 4], 1i32.to_le_bytes());
+    bytes[columns_at + 3] ^= 0x20;
+    std::fs::write(&path, bytes).unwrap();
+    let sidecar = Sidecar {
+        sample_rate_hz: Some(2049.0),
+        speed_rpm: Some(1196.0),
+        ..Sidecar::default()
+    };
+    let err = load(&path, &sidecar).unwrap_err().to_string();
+    assert!(
+        err.contains("bad.mat") && err.contains("3000×536870913") && err.contains("3000 values"),
+        "{err}"
+    );
+}

@@ -128,8 +128,20 @@ pub fn largest_peak_hz(spectrum: &Spectrum, nominal_hz: f64) -> Option<f64> {
         .filter(|&k| spectrum.frequency_hz[k] >= lo && spectrum.frequency_hz[k] <= hi)
         .collect();
     let k = *band.iter().max_by(|&&a, &&b| amps[a].total_cmp(&amps[b]))?;
-    (amps[k] > 3.0 * median(band.iter().map(|&i| amps[i]).collect()))
-        .then(|| spectrum.frequency_hz[k])
+    // The level a line must stand above: the median over the band, or over ±16 bins when the
+    // band holds fewer (a short record's band is a few bins, all of them the line's own).
+    let bin = spectrum.frequency_hz.get(1).copied().unwrap_or(1.0);
+    let centre = (nominal_hz / bin).round() as usize;
+    let level = if band.len() >= 33 {
+        median(band.iter().map(|&i| amps[i]).collect())
+    } else {
+        let (from, to) = (
+            centre.saturating_sub(16).max(1),
+            (centre + 17).min(amps.len()),
+        );
+        median(amps[from..to].to_vec())
+    };
+    (amps[k] > 3.0 * level).then(|| spectrum.frequency_hz[k])
 }
 
 /// The minimum of a unimodal `f` on [a, b] by golden-section search, to `tolerance`.
@@ -255,6 +267,28 @@ pub fn analyze(
         .into());
     };
     let bin = rate / n as f64;
+    // A peak on the band's edge with more amplitude just outside is likely the skirt of a line
+    // outside the band: the nominal speed is off by more than the search allows.
+    let edge = {
+        let k = (peak_hz / bin).round() as usize;
+        let amps = &spectrum.amplitudes[0];
+        let outside = |j: usize| {
+            let f = j as f64 * bin;
+            f < nominal.rotor_hz * (1.0 - SPEED_SEARCH)
+                || f > nominal.rotor_hz * (1.0 + SPEED_SEARCH)
+        };
+        [k.saturating_sub(1), k + 1]
+            .into_iter()
+            .any(|j| j < amps.len() && outside(j) && amps[j] > amps[k])
+            .then(|| {
+                format!(
+                    "the largest line within ±3 % of the nominal f_r = {:.4} Hz sits on the band's edge, \
+                     below a larger line just outside it: the nominal speed ({:.1} rpm) may be off by more \
+                     than 3 %; check speed_rpm or supply_frequency_hz",
+                    nominal.rotor_hz, nominal.speed_rpm
+                )
+            })
+    };
     let quick = |f: f64| joint_fit_normal(&signals, rate, record.start_time_s, &names_at(f));
     let residual = |f: f64| quick(f).map_or(f64::INFINITY, |q| q.mean_square_residual);
     let band = (
@@ -281,13 +315,14 @@ pub fn analyze(
     // The best point of each reading's scan.
     // A sideband reading says the peak is the pull's modulation of fr by 2 f_s, so it stands
     // only where both of its carriers, fr and 2fs, are there too (each at least a tenth of the
-    // sideband). Otherwise a lone line (a pure unbalance, say) would be explained as a
+    // sideband, when the sideband is larger than fr). Otherwise a lone line (a pure unbalance, say) would be explained as a
     // sideband of a shifted speed. The best point of each reading's scan is judged with the fit
     // the scan already made there.
-    let supported = |name: &str, f: f64, fit: &QuickFit| {
-        if name == "fr" {
-            return true;
-        }
+    // This is judged at every speed scanned, whatever reading the scan started from: when a
+    // bin is wider than 2 s f_s, the scan around the fr reading reaches speeds where a sideband
+    // sits on the peak. Merged sidebands are no distinct reading; a 2fs merged into 2fr is
+    // carried by 2fr.
+    let supported = |f: f64, fit: &QuickFit| {
         let names = names_at(f);
         let amplitude = |line: &str| {
             names
@@ -295,10 +330,12 @@ pub fn analyze(
                 .position(|l| l.name == line)
                 .and_then(|i| fit.amplitudes[i])
         };
-        match (amplitude(name), amplitude("fr"), amplitude("2fs")) {
-            (Some(side), Some(fr), Some(two_fs)) => fr >= 0.1 * side && two_fs >= 0.1 * side,
-            _ => false, // merged or excluded: not a distinct reading
-        }
+        let fr = amplitude("fr").unwrap_or(0.0);
+        let two_fs = amplitude("2fs").or(amplitude("2fr")).unwrap_or(0.0);
+        // A sideband larger than fr claims the peak: it needs both carriers.
+        ["2fs-fr", "3fr-2fs"].into_iter().all(|side| {
+            amplitude(side).is_none_or(|a| a <= fr || (fr >= 0.1 * a && two_fs >= 0.1 * a))
+        })
     };
     let candidates: Vec<(&str, f64, f64)> = readings_of_peak
         .iter()
@@ -308,11 +345,11 @@ pub fn analyze(
                     let f = c + i as f64 * step;
                     quick(f).map(|q| (f, q))
                 })
+                .filter(|(f, q)| supported(*f, q))
                 .min_by(|a, b| {
                     a.1.mean_square_residual
                         .total_cmp(&b.1.mean_square_residual)
                 })
-                .filter(|(f, q)| supported(name, *f, q))
                 .map(|(f, q)| (name, f, q.mean_square_residual))
         })
         .collect();
@@ -401,6 +438,7 @@ pub fn analyze(
         warnings: warnings(&fit, rate, supply_hz)
             .into_iter()
             .chain(ambiguity)
+            .chain(edge)
             .collect(),
         components,
         lines,

@@ -300,7 +300,11 @@ fn parse_mat(path: &Path, bytes: &[u8]) -> Result<Table, RecordError> {
                     "array `{}`: its dimensions {} do not match its {} values (a damaged file?)",
                     crate::error::echo(array.name()),
                     crate::error::echo(
-                        &size.iter().map(usize::to_string).collect::<Vec<_>>().join("×")
+                        &size
+                            .iter()
+                            .map(usize::to_string)
+                            .collect::<Vec<_>>()
+                            .join("×")
                     ),
                     values.len()
                 ),

@@ -470,16 +470,20 @@ fn calibrate_recovers_unbalance_and_clearance_from_three_speeds() {
 
 /// A pure sine at f_r (and optionally a 2 f_s line) as a CSV record with its sidecar.
 fn sine_record(dir: &Path, n: usize, with_2fs_um: f64, column_x: bool) -> PathBuf {
+    sine_record_at(dir, n, 2049.0, with_2fs_um, column_x)
+}
+
+fn sine_record_at(dir: &Path, n: usize, rate: f64, with_2fs_um: f64, column_x: bool) -> PathBuf {
     let f_r = 1196.0 / 60.0;
     let f_s = f_r / (1.0 - 0.0033); // the default slip, p = 1
     let mut text = String::from(if column_x { "t_s,x_um\n" } else { "t_s,y_um\n" });
     for i in 0..n {
-        let t = i as f64 / 2049.0;
+        let t = i as f64 / rate;
         let v = 5.0 * (2.0 * std::f64::consts::PI * f_r * t).sin()
             + with_2fs_um * (2.0 * std::f64::consts::PI * 2.0 * f_s * t + 0.3).cos();
         text.push_str(&format!("{t:.10},{v:.9}\n"));
     }
-    let name = format!("sine-{n}-{with_2fs_um}-{column_x}");
+    let name = format!("sine-{n}-{rate}-{with_2fs_um}-{column_x}");
     let path = dir.join(format!("{name}.csv"));
     std::fs::write(&path, text).unwrap();
     let column = if column_x { "column = \"x\"\n" } else { "" };
@@ -494,14 +498,22 @@ fn sine_record(dir: &Path, n: usize, with_2fs_um: f64, column_x: bool) -> PathBu
 #[test]
 fn a_lone_line_is_read_as_fr_not_as_a_sideband_of_another_speed() {
     let dir = tempfile::tempdir().unwrap();
-    for (n, two_fs, x) in [
-        (8192, 0.0, false),
-        (16384, 0.0, false),
-        (40000, 0.0, false),
-        (40000, 0.0, true),
-        (40000, 1.0, false),
+    // Lengths and rates whose bin is wider than 2 s f_s (4,096-12,000 samples at 2,049 Hz; 8 s
+    // at 1-51.2 kHz) once read a sideband of a shifted speed, or found no line at all.
+    for (n, rate, two_fs, x) in [
+        (4096, 2049.0, 0.0, false),
+        (6000, 2049.0, 0.0, false),
+        (8192, 2049.0, 0.0, false),
+        (12000, 2049.0, 0.0, false),
+        (16384, 2049.0, 0.0, false),
+        (40000, 2049.0, 0.0, false),
+        (40000, 2049.0, 0.0, true),
+        (40000, 2049.0, 1.0, false),
+        (8000, 1000.0, 0.0, false),
+        (80000, 10000.0, 0.0, false),
+        (409600, 51200.0, 0.0, false),
     ] {
-        let path = sine_record(dir.path(), n, two_fs, x);
+        let path = sine_record_at(dir.path(), n, rate, two_fs, x);
         let record = load(&path, &Sidecar::default()).unwrap();
         let a = analyze(&record, &Config::default(), None).unwrap();
         let fr = a.component("fr").unwrap();
@@ -602,5 +614,24 @@ fn a_mat_array_whose_dimensions_do_not_match_its_values_is_refused() {
     assert!(
         err.contains("bad.mat") && err.contains("3000×536870913") && err.contains("3000 values"),
         "{err}"
+    );
+}
+
+#[test]
+fn a_nominal_speed_more_than_3_percent_off_is_flagged() {
+    // The line at 1196 rpm lies just outside ±3 % of 1160 rpm: its skirt is the band's largest.
+    let dir = tempfile::tempdir().unwrap();
+    let path = sine_record(dir.path(), 40000, 0.0, false);
+    let flags = Sidecar {
+        speed_rpm: Some(1160.0),
+        ..Sidecar::default()
+    };
+    let record = load(&path, &flags).unwrap();
+    let a = analyze(&record, &Config::default(), None).unwrap();
+    assert!(
+        a.warnings.iter().any(|w| w.contains("band's edge")),
+        "{:.3} rpm, {:?}",
+        a.speed_rpm,
+        a.warnings
     );
 }

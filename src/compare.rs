@@ -10,7 +10,7 @@ use crate::analysis::{
 };
 use crate::bearing::BearingGeometry;
 use crate::config::{Config, ConfigBuilder, OperatingConfig, OperatingOverride};
-use crate::error::Error;
+use crate::error::{number, Error};
 use crate::lines::{fit_with_lines, LineBasis, LineFit};
 use crate::measured::{quantization_step, MeasuredRecord, RecordError};
 use crate::operating::OperatingPoint;
@@ -209,7 +209,10 @@ pub fn analyze(
     if let Some(r) = resolution_hz.filter(|r| !(r.is_finite() && *r >= 0.0)) {
         return Err(RecordError::Format {
             path: p(),
-            message: format!("--resolution-hz {r} must be a finite frequency ≥ 0 Hz"),
+            message: format!(
+                "--resolution-hz {} must be a finite frequency ≥ 0 Hz",
+                number(r)
+            ),
         }
         .into());
     }
@@ -223,10 +226,23 @@ pub fn analyze(
         return Err(RecordError::TooShort {
             path: p(),
             message: format!(
-                "a {record_s:.3} s record resolves lines 1/(4T) = {:.4} Hz apart, not the {wanted:.4} Hz requested \
-                 (fr against its UMP sidebands); it needs at least {:.0} samples at {rate} Hz, or give --resolution-hz",
-                1.0 / (4.0 * record_s),
-                (rate / (4.0 * wanted)).ceil()
+                "a {} s record resolves lines 1/(4T) = {} Hz apart, not the {} Hz {}; it needs at \
+                 least {} samples at {} Hz{}",
+                number(record_s),
+                number(1.0 / (4.0 * record_s)),
+                number(wanted),
+                if resolution_hz.is_some() {
+                    "given by --resolution-hz"
+                } else {
+                    "requested (fr against its UMP sidebands)"
+                },
+                number((rate / (4.0 * wanted)).ceil()),
+                number(rate),
+                if resolution_hz.is_some() {
+                    ""
+                } else {
+                    ", or give --resolution-hz"
+                }
             ),
         }
         .into());

@@ -71,8 +71,17 @@ impl OperatingPoint {
         .flatten()
         .collect();
         let how = format!("derived from {}", from.join(", "));
-        check_derived("operating.speed_rpm", rotor_hz * 60.0, &how)?;
-        check_derived("operating.supply_frequency_hz", supply_hz, &how)?;
+        // A value the user gave is checked as itself; one derived names its sources.
+        let check = |key: &str, given: Option<f64>, value: f64| match given {
+            Some(v) => crate::config::check_key_range(key, key, v),
+            None => check_derived(key, value, &how),
+        };
+        check("operating.speed_rpm", op.speed_rpm, rotor_hz * 60.0)?;
+        check(
+            "operating.supply_frequency_hz",
+            op.supply_frequency_hz,
+            supply_hz,
+        )?;
         Ok(OperatingPoint {
             speed_rpm: rotor_hz * 60.0,
             rotor_hz,

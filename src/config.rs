@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 use toml::{Table, Value};
 
-use crate::error::ConfigError;
+use crate::error::{number, ConfigError};
 
 /// The full default configuration file, with a comment (unit and range) per key.
 pub const DEFAULT_TOML: &str = include_str!("default_motor.toml");
@@ -326,7 +326,8 @@ impl Config {
                 "bearing.ball_diameter_mm, bearing.pitch_diameter_mm",
                 format!(
                     "ball diameter {} mm must be smaller than the pitch diameter {} mm",
-                    b.ball_diameter_mm, b.pitch_diameter_mm
+                    number(b.ball_diameter_mm),
+                    number(b.pitch_diameter_mm)
                 ),
             );
         }
@@ -335,7 +336,8 @@ impl Config {
                 "bearing.bore_diameter_mm, bearing.housing_diameter_mm",
                 format!(
                     "bore {} mm must be smaller than the housing diameter {} mm",
-                    b.bore_diameter_mm, b.housing_diameter_mm
+                    number(b.bore_diameter_mm),
+                    number(b.housing_diameter_mm)
                 ),
             );
         }
@@ -345,7 +347,8 @@ impl Config {
                 "lubricant.nu40_cst, lubricant.nu100_cst",
                 format!(
                     "the viscosity at 100 °C ({} cSt) must be below that at 40 °C ({} cSt)",
-                    l.nu100_cst, l.nu40_cst
+                    number(l.nu100_cst),
+                    number(l.nu40_cst)
                 ),
             );
         }

@@ -14,6 +14,16 @@ pub fn number(v: f64) -> String {
     }
 }
 
+/// A measured value with `decimals` places, or in exponent form (4 significant digits) when it
+/// is too large or too small for them, so that a diverged state never prints as 100 digits.
+pub fn fixed(v: f64, decimals: usize) -> String {
+    if v.is_finite() && v != 0.0 && !(1e-4..1e6).contains(&v.abs()) {
+        format!("{v:.3e}")
+    } else {
+        format!("{v:.decimals$}")
+    }
+}
+
 /// An echoed input value, cut to a readable length.
 pub fn echo(text: &str) -> String {
     const LIMIT: usize = 80;
@@ -95,8 +105,11 @@ impl std::fmt::Display for StateSnapshot {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "x = {:.4} µm, y = {:.4} µm, vx = {:.4} mm/s, vy = {:.4} mm/s",
-            self.x_um, self.y_um, self.vx_mm_s, self.vy_mm_s
+            "x = {} µm, y = {} µm, vx = {} mm/s, vy = {} mm/s",
+            fixed(self.x_um, 4),
+            fixed(self.y_um, 4),
+            fixed(self.vx_mm_s, 4),
+            fixed(self.vy_mm_s, 4)
         )
     }
 }

@@ -401,7 +401,7 @@ pub fn parse(path: &Path, bytes: &[u8], meta: &Sidecar) -> Result<MeasuredRecord
             let yi = find(&wanted).ok_or_else(|| RecordError::MissingColumn {
                 path: p(),
                 column: wanted.clone(),
-                available: names.join(", "),
+                available: crate::error::echo(&names.join(", ")),
             })?;
             let y_name = &n[yi];
             // x pairs with y: the same name with its leading "y" replaced by "x".

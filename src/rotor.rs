@@ -217,13 +217,13 @@ impl RotorSystem {
                 Ok(s) => s,
                 Err(SolverError::Rub { state: at, .. }) => {
                     return Err(fail(format!(
-                    "the rotor settles against the stator (x = {:.2} µm, y = {:.2} µm passes {} \
-                         of the {:.2} µm air gap): the bearings cannot hold the rotor there",
-                    at.x_um,
-                    at.y_um,
-                    self.max_eccentricity_ratio,
-                    self.air_gap * 1e6
-                )))
+                        "the rotor settles against the stator (x = {} µm, y = {} µm passes {} \
+                         of the {} µm air gap): the bearings cannot hold the rotor there",
+                        crate::error::fixed(at.x_um, 2),
+                        crate::error::fixed(at.y_um, 2),
+                        self.max_eccentricity_ratio,
+                        crate::error::fixed(self.air_gap * 1e6, 2)
+                    )))
                 }
                 Err(e) => return Err(fail(format!("the relaxation toward it failed: {e}"))),
             };

@@ -304,10 +304,10 @@ impl ThermalState {
             return Err(ConfigError::Inconsistent {
                 keys: "motor.air_gap_mm, motor.core_expansion_per_k, core temperature".into(),
                 message: format!(
-                    "the air gap {} mm closes to {:.4} mm at a core temperature of {:.2} °C: \
+                    "the air gap {} mm closes to {} mm at a core temperature of {:.2} °C: \
                      the rotor touches the stator",
-                    motor.air_gap_mm,
-                    air_gap * 1e3,
+                    crate::error::number(motor.air_gap_mm),
+                    crate::error::fixed(air_gap * 1e3, 4),
                     t.reference_temperature_c + core_rise
                 ),
             }

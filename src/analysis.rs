@@ -487,27 +487,32 @@ pub fn amplitude_spectrum(
     max_hz: f64,
 ) -> Spectrum {
     let n = signals.first().map_or(0, |s| s.len());
-    let weights: Vec<f64> = match window {
-        Window::Rectangular => vec![1.0; n],
-        Window::Hann => (0..n)
-            .map(|i| 0.5 - 0.5 * (2.0 * PI * i as f64 / n as f64).cos())
-            .collect(),
-    };
-    windowed_spectrum(signals, sample_rate, &weights, max_hz)
+    match window {
+        Window::Rectangular => windowed_spectrum(signals, sample_rate, |_| 1.0, 1.0, max_hz),
+        Window::Hann => windowed_spectrum(
+            signals,
+            sample_rate,
+            |i| 0.5 - 0.5 * (2.0 * PI * i as f64 / n as f64).cos(),
+            0.5,
+            max_hz,
+        ),
+    }
 }
 
-/// The amplitude spectrum with the window `weights` (one per sample), divided by the window's
-/// coherent gain so that a line on a bin reads its amplitude; bins up to `max_hz`.
+/// The amplitude spectrum with the window `weight(i)` of sample i, divided by the window's
+/// coherent gain (its mean) so that a line on a bin reads its amplitude; bins up to `max_hz`.
+/// The weights are computed as they are applied, never stored: a record of 10 M samples would
+/// otherwise hold another 80 MB.
 pub fn windowed_spectrum(
     signals: &[&[f64]],
     sample_rate: f64,
-    weights: &[f64],
+    weight: impl Fn(usize) -> f64,
+    gain: f64,
     max_hz: f64,
 ) -> Spectrum {
     let n = signals.first().map_or(0, |s| s.len());
     let mut planner = RealFftPlanner::<f64>::new();
     let fft = planner.plan_fft_forward(n);
-    let gain = weights.iter().sum::<f64>() / n as f64;
     let bins = (n / 2 + 1).min(((max_hz * n as f64 / sample_rate).floor() as usize) + 1);
     let mut input = fft.make_input_vec();
     let mut output = fft.make_output_vec();
@@ -515,8 +520,8 @@ pub fn windowed_spectrum(
         .iter()
         .map(|s| {
             let mean = s.iter().sum::<f64>() / n as f64;
-            for ((dst, &v), &w) in input.iter_mut().zip(s.iter()).zip(weights) {
-                *dst = (v - mean) * w;
+            for (i, (dst, &v)) in input.iter_mut().zip(s.iter()).enumerate() {
+                *dst = (v - mean) * weight(i);
             }
             fft.process(&mut input, &mut output)
                 .expect("buffers come from the plan");

@@ -252,8 +252,13 @@ pub fn analyze(
     let signals: Vec<&[f64]> = std::iter::once(record.y.as_slice())
         .chain(record.x.as_deref())
         .collect();
-    // The whole band to Nyquist, so every named line has a noise floor around it.
-    let spectrum = amplitude_spectrum(&signals, rate, config.analysis.window, rate / 2.0);
+    // To beyond the highest named line (2 fvc, with the speed's ±3 %) and 5 f_s, so that every
+    // named line has its noise floor around it; not to Nyquist, which for a long fast record
+    // would hold as many bins as samples.
+    let spectrum_hz = (1.1 * (2.0 * nominal.rotor_hz * geometry.ball_pass_ratio()).max(max_hz)
+        + 1.0)
+        .min(rate / 2.0);
+    let spectrum = amplitude_spectrum(&signals, rate, config.analysis.window, spectrum_hz);
     let supply_of = |rotor_hz: f64| match record.meta.supply_frequency_hz {
         Some(f) => f,
         None => nominal.pole_pairs as f64 * rotor_hz / (1.0 - nominal.slip),

@@ -118,15 +118,14 @@ pub struct LineSearch {
     pub unidentified: Vec<Peak>,
 }
 
-/// 4-term Blackman-Harris window (Harris 1978, Proc. IEEE 66(1), table 1: −92 dB sidelobes).
-fn blackman_harris(n: usize) -> Vec<f64> {
-    const A: [f64; 4] = [0.35875, 0.48829, 0.14128, 0.01168];
-    (0..n)
-        .map(|i| {
-            let x = 2.0 * PI * i as f64 / n as f64;
-            A[0] - A[1] * x.cos() + A[2] * (2.0 * x).cos() - A[3] * (3.0 * x).cos()
-        })
-        .collect()
+/// 4-term Blackman-Harris window (Harris 1978, Proc. IEEE 66(1), table 1: −92 dB sidelobes):
+/// its weight at sample i of n; its coherent gain is a₀.
+const BLACKMAN_HARRIS: [f64; 4] = [0.35875, 0.48829, 0.14128, 0.01168];
+
+fn blackman_harris(i: usize, n: usize) -> f64 {
+    let a = BLACKMAN_HARRIS;
+    let x = 2.0 * PI * i as f64 / n as f64;
+    a[0] - a[1] * x.cos() + a[2] * (2.0 * x).cos() - a[3] * (3.0 * x).cos()
 }
 
 /// The peaks of `signals` (equal lengths, in metres) in (2 bins, `max_hz`], away from the named
@@ -143,8 +142,13 @@ pub fn find_peaks(
     if n < 16 {
         return Vec::new();
     }
-    let window = blackman_harris(n);
-    let spectrum = crate::analysis::windowed_spectrum(signals, sample_rate, &window, max_hz);
+    let spectrum = crate::analysis::windowed_spectrum(
+        signals,
+        sample_rate,
+        |i| blackman_harris(i, n),
+        BLACKMAN_HARRIS[0],
+        max_hz,
+    );
     let bin = sample_rate / n as f64;
     let bins = spectrum.frequency_hz.len();
     // The combined amplitude over the signals finds peaks that show in either.

@@ -219,7 +219,10 @@ fn parse_delimited(path: &Path, text: &str) -> Result<Table, RecordError> {
         .any(|f| !numeric(f) && !["nan", "inf", "-inf"].contains(&f.to_ascii_lowercase().as_str()));
     let names = has_header.then(|| head.clone());
     let width = head.len();
-    let mut columns = vec![Vec::new(); width];
+    // One allocation per column of the right size: growing by doubling would hold up to twice
+    // the record while the text is still in memory.
+    let lines = text.bytes().filter(|&b| b == b'\n').count() + 1;
+    let mut columns = vec![Vec::with_capacity(lines); width];
     let name_of = |i: usize| {
         names
             .as_ref()
@@ -385,7 +388,10 @@ pub fn parse(path: &Path, bytes: &[u8], meta: &Sidecar) -> Result<MeasuredRecord
     };
     let flag_unit = meta.unit.as_deref().map(LengthUnit::parse).transpose()?;
     let wanted = meta.column.clone().unwrap_or_else(|| "y".into());
-    let (t, y, x, y_unit) = match &table.names {
+    // The columns move out of the table (no copies: a long record is large).
+    let mut table = table;
+    let names = table.names.take();
+    let (t, y, x, y_unit) = match &names {
         Some(names) => {
             let n: Vec<String> = names.iter().map(|s| normalized(s)).collect();
             let find = |want: &str| {
@@ -418,21 +424,20 @@ pub fn parse(path: &Path, bytes: &[u8], meta: &Sidecar) -> Result<MeasuredRecord
             let unit = LengthUnit::from_name(&names[yi]).or(flag_unit);
             let time = ti.map(|i| {
                 let scale = if n[i].ends_with("ms") { 1e-3 } else { 1.0 };
-                table.columns[i]
-                    .iter()
-                    .map(|v| v * scale)
-                    .collect::<Vec<f64>>()
+                let mut t = std::mem::take(&mut table.columns[i]);
+                t.iter_mut().for_each(|v| *v *= scale);
+                t
             });
             (
                 time,
-                table.columns[yi].clone(),
-                xi.map(|i| table.columns[i].clone()),
+                std::mem::take(&mut table.columns[yi]),
+                xi.map(|i| std::mem::take(&mut table.columns[i])),
                 unit,
             )
         }
         None => {
             // Without a header: y [x] with a given sample rate, else t y [x].
-            let c = &table.columns;
+            let c = &mut table.columns;
             let offset = usize::from(meta.sample_rate_hz.is_none());
             if c.len() <= offset {
                 return Err(RecordError::MissingColumn {
@@ -444,13 +449,9 @@ pub fn parse(path: &Path, bytes: &[u8], meta: &Sidecar) -> Result<MeasuredRecord
                     ),
                 });
             }
-            let time = (offset == 1).then(|| c[0].clone());
-            (
-                time,
-                c[offset].clone(),
-                c.get(offset + 1).cloned(),
-                flag_unit,
-            )
+            let time = (offset == 1).then(|| std::mem::take(&mut c[0]));
+            let x = c.get_mut(offset + 1).map(std::mem::take);
+            (time, std::mem::take(&mut c[offset]), x, flag_unit)
         }
     };
     let unit = y_unit.ok_or_else(|| RecordError::Format {

@@ -22,6 +22,8 @@ fn peak_rss() -> u64 {
 }
 
 fn main() {
+    // The process before any record: the binary, its libraries and the allocator.
+    let baseline = peak_rss();
     let dir = tempfile::tempdir().expect("a temporary folder");
     let f_r = 1196.0 / 60.0;
     let f_s = f_r / (1.0 - 0.0033);
@@ -48,12 +50,15 @@ fn main() {
         let record_bytes = (rows * 2 * std::mem::size_of::<f64>()) as f64;
         println!(
             "{rows:>9} rows: load {loaded:.2} s, analysis {:.2} s, total {total:.2} s; speed {:.3} rpm, \
-             fr {:.4} µm; peak RSS {:.0} MB = {:.1}× the record's {:.0} MB",
+             fr {:.4} µm; peak RSS {:.0} MB, {:.0} MB above the process's {:.0} MB at start = {:.1}× \
+             the record's {:.0} MB",
             total - loaded,
             a.speed_rpm,
             a.component("fr").and_then(|c| c.y_um).unwrap_or(f64::NAN),
             peak_rss() as f64 / 1e6,
-            peak_rss() as f64 / record_bytes,
+            (peak_rss() - baseline) as f64 / 1e6,
+            baseline as f64 / 1e6,
+            (peak_rss() - baseline) as f64 / record_bytes,
             record_bytes / 1e6
         );
         drop(record);

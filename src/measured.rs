@@ -155,15 +155,74 @@ struct Table {
     first_row: usize,
 }
 
-fn parse_delimited(path: &Path, text: &str) -> Result<Table, RecordError> {
+/// What a delimited record's first pass finds: its first line of content (which sets the
+/// delimiter) and its line count (which sizes the columns).
+struct TextLayout {
+    first: Option<String>,
+    lines: usize,
+    /// The 0-based index of the first line that is not blank.
+    first_filled: usize,
+}
+
+fn is_content(line: &str) -> bool {
+    !line.trim().is_empty() && !line.trim_start().starts_with('#')
+}
+
+impl TextLayout {
+    fn of_text(text: &str) -> Self {
+        TextLayout {
+            first: text.lines().find(|l| is_content(l)).map(str::to_string),
+            lines: text.bytes().filter(|&b| b == b'\n').count() + 1,
+            first_filled: text.lines().position(|l| !l.trim().is_empty()).unwrap_or(0),
+        }
+    }
+
+    /// One streaming pass over a file, holding one line at a time.
+    fn of_file(path: &Path) -> Result<Self, RecordError> {
+        use std::io::BufRead;
+        let io = |e: std::io::Error| RecordError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        };
+        let mut reader = std::io::BufReader::new(std::fs::File::open(path).map_err(io)?);
+        let (mut first, mut lines, mut line) = (None, 1, Vec::new());
+        let mut first_filled = None;
+        loop {
+            line.clear();
+            if reader.read_until(b'\n', &mut line).map_err(io)? == 0 {
+                break;
+            }
+            if first.is_none() {
+                let text = String::from_utf8_lossy(&line);
+                if first_filled.is_none() && !text.trim().is_empty() {
+                    first_filled = Some(lines - 1);
+                }
+                if is_content(&text) {
+                    first = Some(text.trim_end_matches(['\r', '\n']).to_string());
+                }
+            }
+            if line.last() == Some(&b'\n') {
+                lines += 1;
+            }
+        }
+        Ok(TextLayout {
+            first,
+            lines,
+            first_filled: first_filled.unwrap_or(0),
+        })
+    }
+}
+
+fn parse_delimited(
+    path: &Path,
+    source: impl std::io::Read,
+    layout: &TextLayout,
+) -> Result<Table, RecordError> {
     let p = || path.display().to_string();
-    let first = text
-        .lines()
-        .find(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
-        .ok_or_else(|| RecordError::Format {
-            path: p(),
-            message: "the file is empty".into(),
-        })?;
+    let first = layout.first.as_deref().ok_or_else(|| RecordError::Format {
+        path: p(),
+        message: "the file is empty".into(),
+    })?;
     // A semicolon before a comma: semicolon files often write decimal commas.
     let delimiter = if first.contains('\t') {
         b'\t'
@@ -180,7 +239,7 @@ fn parse_delimited(path: &Path, text: &str) -> Result<Table, RecordError> {
         .flexible(true)
         .trim(csv::Trim::All)
         .comment(Some(b'#'))
-        .from_reader(text.as_bytes());
+        .from_reader(source);
     let mut rows = reader.records();
     let head = rows
         .next()
@@ -220,9 +279,8 @@ fn parse_delimited(path: &Path, text: &str) -> Result<Table, RecordError> {
     let names = has_header.then(|| head.clone());
     let width = head.len();
     // One allocation per column of the right size: growing by doubling would hold up to twice
-    // the record while the text is still in memory.
-    let lines = text.bytes().filter(|&b| b == b'\n').count() + 1;
-    let mut columns = vec![Vec::with_capacity(lines); width];
+    // the record.
+    let mut columns = vec![Vec::with_capacity(layout.lines); width];
     let name_of = |i: usize| {
         names
             .as_ref()
@@ -269,8 +327,7 @@ fn parse_delimited(path: &Path, text: &str) -> Result<Table, RecordError> {
             message: "the file holds no data rows".into(),
         });
     }
-    let first_row =
-        text.lines().position(|l| !l.trim().is_empty()).unwrap_or(0) + 1 + usize::from(has_header);
+    let first_row = layout.first_filled + 1 + usize::from(has_header);
     Ok(Table {
         names,
         columns,
@@ -358,34 +415,52 @@ fn normalized(name: &str) -> String {
 }
 
 /// Load a record. `flags` override its sidecar; units come from the column name, else `unit`.
+/// Delimited text is read in two streaming passes, so that the file's text is never held
+/// whole beside its columns.
 pub fn load(path: &Path, flags: &Sidecar) -> Result<MeasuredRecord, RecordError> {
     let meta = Sidecar::for_record(path)?
         .unwrap_or_default()
         .overridden_by(flags);
-    let bytes = std::fs::read(path).map_err(|e| RecordError::Io {
+    if is_mat(path) {
+        let bytes = std::fs::read(path).map_err(|e| RecordError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        return parse(path, &bytes, &meta);
+    }
+    let layout = TextLayout::of_file(path)?;
+    let file = std::fs::File::open(path).map_err(|e| RecordError::Io {
         path: path.display().to_string(),
         message: e.to_string(),
     })?;
-    parse(path, &bytes, &meta)
+    let table = parse_delimited(path, std::io::BufReader::new(file), &layout)?;
+    record_of(path, table, &meta)
+}
+
+fn is_mat(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("mat"))
 }
 
 /// Read a record's `bytes` with its metadata, `path` naming it (its extension `.mat` selects
 /// MATLAB v5, anything else delimited text) without being read.
 pub fn parse(path: &Path, bytes: &[u8], meta: &Sidecar) -> Result<MeasuredRecord, RecordError> {
-    let p = || path.display().to_string();
-    let meta = meta.clone();
-    let is_mat = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("mat"));
-    let table = if is_mat {
+    let table = if is_mat(path) {
         parse_mat(path, bytes)?
     } else {
         let text = std::str::from_utf8(bytes).map_err(|e| RecordError::Format {
-            path: p(),
+            path: path.display().to_string(),
             message: format!("not UTF-8 text: {e}"),
         })?;
-        parse_delimited(path, text)?
+        parse_delimited(path, text.as_bytes(), &TextLayout::of_text(text))?
     };
+    record_of(path, table, meta)
+}
+
+/// The record of a parsed table: its time, displacement columns and unit.
+fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord, RecordError> {
+    let p = || path.display().to_string();
+    let meta = meta.clone();
     let flag_unit = meta.unit.as_deref().map(LengthUnit::parse).transpose()?;
     let wanted = meta.column.clone().unwrap_or_else(|| "y".into());
     // The columns move out of the table (no copies: a long record is large).

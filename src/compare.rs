@@ -71,6 +71,9 @@ pub struct RecordAnalysis {
     pub lines: Vec<LineReading>,
     /// Peaks above the threshold that no combination names.
     pub unidentified: Vec<PeakReading>,
+    /// The model's axis the analysed column is compared with: `x` for a horizontal column
+    /// (`--column x`), else `y`.
+    pub axis: &'static str,
     /// What limits this record's analysis (e.g. lines beyond the Nyquist frequency).
     pub warnings: Vec<String>,
     #[serde(skip)]
@@ -102,6 +105,7 @@ impl RecordAnalysis {
             "supply_hz": self.supply_hz,
             "sample_rate_hz": self.sample_rate_hz,
             "samples": self.samples,
+            "axis": self.axis,
             "quantization_um": self.quantization_um,
             "noise_floor_um": self.noise_floor_um,
             "warnings": self.warnings,
@@ -464,6 +468,7 @@ pub fn analyze(
         components,
         lines,
         unidentified,
+        axis: if record.horizontal() { "x" } else { "y" },
         spectrum,
     })
 }
@@ -582,7 +587,8 @@ pub fn compare_components(
         .iter()
         .map(|m| {
             let s = simulated.summary.component(m.name);
-            let sim_y = s.and_then(|s| s.y_um);
+            // The analysed column against the model's same axis.
+            let sim_y = s.and_then(|s| if measured.axis == "x" { s.x_um } else { s.y_um });
             ComponentComparison {
                 name: m.name,
                 hz: m.hz,
@@ -641,7 +647,7 @@ pub fn overlay_plots(
         .spectrum
         .frequency_hz
         .iter()
-        .zip(&simulated.spectrum.amplitudes[1])
+        .zip(&simulated.spectrum.amplitudes[usize::from(measured.axis == "y")])
         .filter(|(f, _)| **f <= max_hz)
         .map(|(f, a)| (*f, a * 1e6))
         .collect();
@@ -688,7 +694,10 @@ pub fn overlay_plots(
                 "simulated",
                 Case::NbbOnly,
                 (0..window.min(r.y.len()))
-                    .map(|i| (i as f64 / rate, r.y[i] * 1e6))
+                    .map(|i| {
+                        let model = if measured.axis == "x" { &r.x } else { &r.y };
+                        (i as f64 / rate, model[i] * 1e6)
+                    })
                     .collect(),
             ),
         ],

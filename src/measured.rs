@@ -148,6 +148,17 @@ pub struct MeasuredRecord {
     pub meta: Sidecar,
 }
 
+impl MeasuredRecord {
+    /// Whether the analysed column (`y` here) is a horizontal displacement: a `column` whose
+    /// name starts with `x`. The model is then compared with its x.
+    pub fn horizontal(&self) -> bool {
+        self.meta
+            .column
+            .as_deref()
+            .is_some_and(|c| c.trim().to_ascii_lowercase().starts_with('x'))
+    }
+}
+
 struct Table {
     names: Option<Vec<String>>,
     columns: Vec<Vec<f64>>,

@@ -635,3 +635,27 @@ fn a_nominal_speed_more_than_3_percent_off_is_flagged() {
         a.warnings
     );
 }
+
+#[test]
+fn compare_of_the_x_column_is_against_the_model_x() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r");
+    let o = motordyn(&["run", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = out.join("response.csv");
+    let o = motordyn(&[
+        "compare",
+        csv.to_str().unwrap(),
+        "--speed-rpm",
+        "1196",
+        "--column",
+        "x",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["axis"], "x");
+    // The model's own record: measured and simulated x agree.
+    let deviation = v["components"]["fr"]["deviation_pct"].as_f64().unwrap();
+    assert!(deviation.abs() < 0.1, "fr x deviates {deviation} %");
+}

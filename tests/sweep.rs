@@ -41,6 +41,14 @@ fn assert_same(
 
 const SHORT: [&str; 2] = ["--set", "solver.samples=2049"];
 
+/// `motordyn sweep merge INPUTS… --out OUT`.
+fn merge(inputs: &[&Path], out: &Path) -> std::process::Output {
+    let mut args = vec!["sweep", "merge"];
+    args.extend(inputs.iter().map(|p| p.to_str().unwrap()));
+    args.extend(["--out", out.to_str().unwrap()]);
+    motordyn(&args)
+}
+
 #[test]
 fn a_point_equals_motordyn_run_and_threads_do_not_matter() {
     let dir = tempfile::tempdir().unwrap();
@@ -265,13 +273,7 @@ fn shards_merge_into_the_whole_sweep() {
     }
     // One shard alone is incomplete: a read-side error (exit 1) that writes nothing, and says
     // which shard's points are missing.
-    let o = motordyn(&[
-        "sweep",
-        "merge",
-        d("a").to_str().unwrap(),
-        "--out",
-        d("half").to_str().unwrap(),
-    ]);
+    let o = merge(&[&d("a")], &d("half"));
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(
@@ -283,14 +285,7 @@ fn shards_merge_into_the_whole_sweep() {
     let lost = d("b").join("points").join("00003.json");
     let kept = std::fs::read(&lost).unwrap();
     std::fs::remove_file(&lost).unwrap();
-    let o = motordyn(&[
-        "sweep",
-        "merge",
-        d("a").to_str().unwrap(),
-        d("b").to_str().unwrap(),
-        "--out",
-        d("half").to_str().unwrap(),
-    ]);
+    let o = merge(&[&d("a"), &d("b")], &d("half"));
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(
@@ -301,14 +296,7 @@ fn shards_merge_into_the_whole_sweep() {
     // A log file caught by the folders' glob is refused by name.
     let log = d("part-9.out");
     std::fs::write(&log, "slurm log").unwrap();
-    let o = motordyn(&[
-        "sweep",
-        "merge",
-        d("a").to_str().unwrap(),
-        log.to_str().unwrap(),
-        "--out",
-        d("half").to_str().unwrap(),
-    ]);
+    let o = merge(&[&d("a"), &log], &d("half"));
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(err.contains("part-9.out: not a sweep folder"), "{err}");
@@ -330,27 +318,13 @@ fn shards_merge_into_the_whole_sweep() {
         err.contains("cannot read /nonexistent: no such folder"),
         "{err}"
     );
-    let o = motordyn(&[
-        "sweep",
-        "merge",
-        d("a").to_str().unwrap(),
-        d("b").to_str().unwrap(),
-        "--out",
-        d("m").to_str().unwrap(),
-    ]);
+    let o = merge(&[&d("a"), &d("b")], &d("m"));
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     // A point file copied over another is caught, naming both points.
     let swapped = d("b").join("points").join("00003.json");
     let kept = std::fs::read(&swapped).unwrap();
     std::fs::copy(d("b").join("points").join("00001.json"), &swapped).unwrap();
-    let o = motordyn(&[
-        "sweep",
-        "merge",
-        d("a").to_str().unwrap(),
-        d("b").to_str().unwrap(),
-        "--out",
-        d("m2").to_str().unwrap(),
-    ]);
+    let o = merge(&[&d("a"), &d("b")], &d("m2"));
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(
@@ -372,14 +346,7 @@ fn shards_merge_into_the_whole_sweep() {
     assert!(motordyn(&other).status.success());
     let kept = std::fs::read(&swapped).unwrap();
     std::fs::copy(c.join("points").join("00003.json"), &swapped).unwrap();
-    let o = motordyn(&[
-        "sweep",
-        "merge",
-        d("a").to_str().unwrap(),
-        d("b").to_str().unwrap(),
-        "--out",
-        d("m2").to_str().unwrap(),
-    ]);
+    let o = merge(&[&d("a"), &d("b")], &d("m2"));
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(err.contains("was run with another configuration"), "{err}");
@@ -392,14 +359,7 @@ fn shards_merge_into_the_whole_sweep() {
         (foreign.clone(), "holds files but no sweep"),
         (d("a"), "is also an input"),
     ] {
-        let o = motordyn(&[
-            "sweep",
-            "merge",
-            d("a").to_str().unwrap(),
-            d("b").to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ]);
+        let o = merge(&[&d("a"), &d("b")], &out);
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(1), "{err}");
         assert!(err.contains(says), "{err}");
@@ -409,14 +369,7 @@ fn shards_merge_into_the_whole_sweep() {
         "precious"
     );
     // Merging again over a finished merge replaces it.
-    let o = motordyn(&[
-        "sweep",
-        "merge",
-        d("a").to_str().unwrap(),
-        d("b").to_str().unwrap(),
-        "--out",
-        d("m").to_str().unwrap(),
-    ]);
+    let o = merge(&[&d("a"), &d("b")], &d("m"));
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     // A rerun of one array task with the wrong N is told the folder's shard.
     let mut a = common.to_vec();
@@ -565,13 +518,7 @@ fn a_sweep_with_a_nan_speed_resumes() {
     );
     // And it merges: the same sweep, its failed point kept.
     let merged = dir.path().join("m");
-    let o = motordyn(&[
-        "sweep",
-        "merge",
-        out.to_str().unwrap(),
-        "--out",
-        merged.to_str().unwrap(),
-    ]);
+    let o = merge(&[&out], &merged);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(3), "{err}");
     assert_eq!(rows(&merged).len(), 2);

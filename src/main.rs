@@ -962,6 +962,19 @@ fn print_readings(a: &motordyn::compare::RecordAnalysis) {
             if c.above_noise { "yes" } else { "no" }
         );
     }
+    for l in &a.lines {
+        let x = l.x_um.map_or("        —".into(), |v| format!("{v:9.5}"));
+        out!(
+            "  {:<9} {:>9.4} {:9.5} {x}   (identified)",
+            l.name,
+            l.hz,
+            l.y_um
+        );
+    }
+    // What limits the reading goes where a user looks when the numbers seem wrong.
+    for w in &a.warnings {
+        eprintln!("warning: {w}");
+    }
 }
 
 fn analyze(args: AnalyzeArgs) -> anyhow::Result<()> {

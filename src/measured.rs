@@ -22,7 +22,7 @@ pub enum RecordError {
     Io { path: String, message: String },
     #[error("{path}: {message}")]
     Format { path: String, message: String },
-    #[error("{path}: row {row}, column `{column}` is `{}`, not a finite number", crate::error::echo(.value))]
+    #[error("{path}: row {row}, column `{}` is `{}`, not a finite number", crate::error::echo(.column), crate::error::echo(.value))]
     NotFinite {
         path: String,
         row: usize,
@@ -35,7 +35,7 @@ pub enum RecordError {
         column: String,
         available: String,
     },
-    #[error("{path}: the time column is not increasing at row {row} ({previous} s then {next} s)")]
+    #[error("{path}: the time column is not increasing at row {row} ({} s then {} s)", crate::error::number(*.previous), crate::error::number(*.next))]
     NonMonotonicTime {
         path: String,
         row: usize,
@@ -159,11 +159,22 @@ impl MeasuredRecord {
     }
 }
 
+impl Table {
+    /// The file line (1-based) of value `i`.
+    fn line(&self, i: usize) -> usize {
+        let at = self.row_lines.partition_point(|&(k, _)| k <= i);
+        self.row_lines
+            .get(at.wrapping_sub(1))
+            .map_or(i + 1, |&(k, line)| line + (i - k))
+    }
+}
+
 struct Table {
     names: Option<Vec<String>>,
     columns: Vec<Vec<f64>>,
-    /// The file row (1-based) of the first value, so errors name the row a user sees.
-    first_row: usize,
+    /// Where the values sit in the file, so that errors name the line a user sees: (value
+    /// index, file line) at the first value and after every skipped comment or blank line.
+    row_lines: Vec<(usize, usize)>,
 }
 
 /// What a delimited record's first pass finds: its first line of content (which sets the
@@ -171,12 +182,11 @@ struct Table {
 struct TextLayout {
     first: Option<String>,
     lines: usize,
-    /// The 0-based index of the first line that is not blank.
-    first_filled: usize,
 }
 
 fn is_content(line: &str) -> bool {
-    !line.trim().is_empty() && !line.trim_start().starts_with('#')
+    let line = line.trim_start_matches('\u{feff}').trim();
+    !line.is_empty() && !line.starts_with('#')
 }
 
 impl TextLayout {
@@ -184,7 +194,6 @@ impl TextLayout {
         TextLayout {
             first: text.lines().find(|l| is_content(l)).map(str::to_string),
             lines: text.bytes().filter(|&b| b == b'\n').count() + 1,
-            first_filled: text.lines().position(|l| !l.trim().is_empty()).unwrap_or(0),
         }
     }
 
@@ -197,7 +206,6 @@ impl TextLayout {
         };
         let mut reader = std::io::BufReader::new(std::fs::File::open(path).map_err(io)?);
         let (mut first, mut lines, mut line) = (None, 1, Vec::new());
-        let mut first_filled = None;
         loop {
             line.clear();
             if reader.read_until(b'\n', &mut line).map_err(io)? == 0 {
@@ -205,9 +213,6 @@ impl TextLayout {
             }
             if first.is_none() {
                 let text = String::from_utf8_lossy(&line);
-                if first_filled.is_none() && !text.trim().is_empty() {
-                    first_filled = Some(lines - 1);
-                }
                 if is_content(&text) {
                     first = Some(text.trim_end_matches(['\r', '\n']).to_string());
                 }
@@ -216,11 +221,7 @@ impl TextLayout {
                 lines += 1;
             }
         }
-        Ok(TextLayout {
-            first,
-            lines,
-            first_filled: first_filled.unwrap_or(0),
-        })
+        Ok(TextLayout { first, lines })
     }
 }
 
@@ -249,10 +250,21 @@ fn parse_delimited(
         .has_headers(false)
         .flexible(true)
         .trim(csv::Trim::All)
-        .comment(Some(b'#'))
         .from_reader(source);
-    let mut rows = reader.records();
-    let head = rows
+    // Comment lines (a `#` first, after blanks) and blank lines are skipped here rather than by
+    // the parser, which knows only a `#` in the first column; the line of each record is kept.
+    let mut rows = reader.records().filter_map(|row| match row {
+        Ok(row) => {
+            let first = row.get(0).unwrap_or("").trim_start_matches('\u{feff}');
+            let blank = row.iter().all(|f| f.trim().is_empty());
+            (!(blank || first.starts_with('#'))).then(|| {
+                let line = row.position().map_or(0, |p| p.line() as usize);
+                Ok((line, row))
+            })
+        }
+        Err(e) => Some(Err(e)),
+    });
+    let (head_line, head) = rows
         .next()
         .ok_or_else(|| RecordError::Format {
             path: p(),
@@ -267,7 +279,7 @@ fn parse_delimited(
         let mut f: Vec<String> = row
             .iter()
             .filter(|f| !(delimiter == b' ' && f.is_empty()))
-            .map(String::from)
+            .map(|f| f.trim_start_matches('\u{feff}').to_string())
             .collect();
         while f.last().is_some_and(|l| l.is_empty()) {
             f.pop();
@@ -290,14 +302,25 @@ fn parse_delimited(
     let names = has_header.then(|| head.clone());
     let width = head.len();
     // One allocation per column of the right size: growing by doubling would hold up to twice
-    // the record.
-    let mut columns = vec![Vec::with_capacity(layout.lines); width];
+    // the record. (Built one by one: a cloned Vec does not keep its capacity.)
+    let mut columns: Vec<Vec<f64>> = (0..width)
+        .map(|_| Vec::with_capacity(layout.lines))
+        .collect();
+    let mut row_lines: Vec<(usize, usize)> = Vec::new();
+    let mut values = 0usize;
     let name_of = |i: usize| {
         names
             .as_ref()
             .map_or(format!("{}", i + 1), |n| n[i].clone())
     };
     let mut push = |row_number: usize, fields: Vec<String>| -> Result<(), RecordError> {
+        if row_lines
+            .last()
+            .is_none_or(|&(k, line)| line + (values - k) != row_number)
+        {
+            row_lines.push((values, row_number));
+        }
+        values += 1;
         if fields.len() != width {
             return Err(RecordError::Format {
                 path: p(),
@@ -323,14 +346,14 @@ fn parse_delimited(
         Ok(())
     };
     if !has_header {
-        push(1, head)?;
+        push(head_line, head)?;
     }
-    for (i, row) in rows.enumerate() {
-        let row = row.map_err(|e| RecordError::Format {
+    for row in rows {
+        let (line, row) = row.map_err(|e| RecordError::Format {
             path: p(),
             message: e.to_string(),
         })?;
-        push(i + 2, fields_of(&row))?;
+        push(line, fields_of(&row))?;
     }
     if columns.first().is_none_or(|c| c.is_empty()) {
         return Err(RecordError::Format {
@@ -338,11 +361,10 @@ fn parse_delimited(
             message: "the file holds no data rows".into(),
         });
     }
-    let first_row = layout.first_filled + 1 + usize::from(has_header);
     Ok(Table {
         names,
         columns,
-        first_row,
+        row_lines,
     })
 }
 
@@ -411,7 +433,7 @@ fn parse_mat(path: &Path, bytes: &[u8]) -> Result<Table, RecordError> {
     Ok(Table {
         names: Some(names),
         columns,
-        first_row: 1,
+        row_lines: vec![(0, 1)],
     })
 }
 
@@ -561,7 +583,7 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
                 if t[i] <= t[i - 1] {
                     return Err(RecordError::NonMonotonicTime {
                         path: p(),
-                        row: table.first_row + i,
+                        row: table.line(i),
                         previous: t[i - 1],
                         next: t[i],
                     });
@@ -579,9 +601,10 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
                 return Err(RecordError::Format {
                     path: p(),
                     message: format!(
-                        "the time column is not evenly spaced at row {} ({} s step against {dt} s)",
-                        table.first_row + i,
-                        t[i] - t[i - 1]
+                        "the time column is not evenly spaced at row {} ({} s step against {} s)",
+                        table.line(i),
+                        crate::error::number(t[i] - t[i - 1]),
+                        crate::error::number(dt)
                     ),
                 });
             }
@@ -594,7 +617,11 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
             if let Some(rate) = rate.filter(|r| (r / from_time - 1.0).abs() > 1e-3) {
                 return Err(RecordError::Format {
                     path: p(),
-                    message: format!("the time column gives {from_time:.6} Hz but the sample rate is set to {rate} Hz: drop one"),
+                    message: format!(
+                        "the time column gives {} Hz but the sample rate is set to {} Hz: drop one",
+                        crate::error::number(from_time),
+                        crate::error::number(rate)
+                    ),
                 });
             }
             (from_time, t[0])

@@ -659,3 +659,46 @@ fn compare_of_the_x_column_is_against_the_model_x() {
     let deviation = v["components"]["fr"]["deviation_pct"].as_f64().unwrap();
     assert!(deviation.abs() < 0.1, "fr x deviates {deviation} %");
 }
+
+#[test]
+fn errors_name_the_file_line_past_comments_blank_lines_and_a_bom() {
+    let dir = tempfile::tempdir().unwrap();
+    let check = |name: &str, text: &str, says: &str| {
+        let path = dir.path().join(name);
+        std::fs::write(&path, text).unwrap();
+        let flags = Sidecar {
+            speed_rpm: Some(1196.0),
+            ..Sidecar::default()
+        };
+        let err = load(&path, &flags).map(|_| ()).unwrap_err().to_string();
+        assert!(err.contains(says), "{name}: {err}");
+    };
+    let rows = "0,1\n0.001,2\n0.002,3\n";
+    check(
+        "a.csv",
+        &format!("# c1\n# c2\nt_s,y_um\n{rows}0.003,abc\n"),
+        "row 7, column `y_um`",
+    );
+    check(
+        "b.csv",
+        &format!("# c1\n# c2\nt_s,y_um\n{rows}0.0005,4\n"),
+        "not increasing at row 7",
+    );
+    check(
+        "c.csv",
+        "t_s,y_um\n0,1\n0.001,2\n\n# note\n0.002,3\n0.003,4,5\n",
+        "row 7 has 3 fields",
+    );
+    // A BOM before a comment, an indented comment, and lines of blanks read as comments do.
+    for (name, head) in [
+        ("d.csv", "\u{feff}# rig A\n"),
+        ("e.csv", "  # rig A\n"),
+        ("f.csv", "   \n"),
+    ] {
+        check(
+            name,
+            &format!("{head}t_s,y_um\n{rows} \n0.003,abc\n"),
+            "row 7, column `y_um`",
+        );
+    }
+}

@@ -29,7 +29,7 @@ pub enum RecordError {
         column: String,
         value: String,
     },
-    #[error("{path}: column `{column}` not found; columns here: {available}")]
+    #[error("{path}: column `{}` not found; columns here: {available}", crate::error::echo(.column))]
     MissingColumn {
         path: String,
         column: String,
@@ -42,7 +42,7 @@ pub enum RecordError {
         previous: f64,
         next: f64,
     },
-    #[error("unit `{unit}` is not known; allowed: m, mm, um (µm)")]
+    #[error("unit `{}` is not known; allowed: m, mm, um (µm)", crate::error::echo(.unit))]
     Unit { unit: String },
     #[error("{path}: {message}")]
     TooShort { path: String, message: String },

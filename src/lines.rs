@@ -89,7 +89,7 @@ pub const MAX_ORDER: i32 = 6;
 pub const MATCH_BINS: f64 = 0.5;
 /// Peaks this close to a named line (in bins) are that line.
 pub const NAMED_GUARD_BINS: f64 = 2.0;
-/// The absolute floor of the peak threshold, in the signals' unit per µm (1e-4 µm).
+/// The absolute floor of the peak threshold, µm.
 pub const FLOOR_UM: f64 = 1e-4;
 
 /// A spectral peak: its frequency (interpolated between bins) and its amplitude per signal.
@@ -129,14 +129,13 @@ fn blackman_harris(i: usize, n: usize) -> f64 {
 }
 
 /// The peaks of `signals` (equal lengths, in metres) in (2 bins, `max_hz`], away from the named
-/// lines, above the threshold of the module's documentation. `largest` is the largest named
-/// amplitude (metres), which sets the relative part of the threshold.
+/// lines, above the threshold of the module's documentation (its relative part taken from the
+/// largest line of the spectrum).
 pub fn find_peaks(
     signals: &[&[f64]],
     sample_rate: f64,
     max_hz: f64,
     named: &[NamedFrequency],
-    largest: f64,
 ) -> Vec<Peak> {
     let n = signals.first().map_or(0, |s| s.len());
     if n < 16 {
@@ -162,7 +161,7 @@ pub fn find_peaks(
                 .sqrt()
         })
         .collect();
-    let largest = combined.iter().skip(3).fold(largest, |m, &a| m.max(a));
+    let largest = combined.iter().skip(3).fold(0.0_f64, |m, &a| m.max(a));
     let mut peaks = Vec::new();
     for k in 3..bins.saturating_sub(1) {
         let a = combined[k];
@@ -297,7 +296,7 @@ pub fn fit_with_lines(
 ) -> LineFit {
     let n = signals.first().map_or(0, |s| s.len());
     let bin = sample_rate / n.max(1) as f64;
-    let peaks = find_peaks(signals, sample_rate, max_hz, named, 0.0);
+    let peaks = find_peaks(signals, sample_rate, max_hz, named);
     let search = identify(&peaks, basis, bin, named);
     let mut all = named.to_vec();
     all.extend(search.identified.iter().map(|l| NamedFrequency {

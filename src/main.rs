@@ -10,7 +10,7 @@ use serde::Serialize;
 use motordyn::bearing::{static_deflection, BearingGeometry};
 use motordyn::config::{OperatingOverride, SolverMethod, Window, DEFAULT_TOML};
 use motordyn::measured::Sidecar;
-use motordyn::output::{create_dir, write_atomic};
+use motordyn::output::{check_folder, create_dir, write_atomic};
 use motordyn::sweep::{
     inclusive_range, run_sweep, speed_points, temperature_points, Heated, SpeedList, SweepOptions,
     SweepOutcome,
@@ -616,6 +616,8 @@ fn finish(failed: usize, points: usize) -> anyhow::Result<()> {
 }
 
 fn run(args: RunArgs) -> anyhow::Result<()> {
+    // An --out that cannot be a folder is refused before the work, not after it.
+    args.out.as_deref().map(check_folder).transpose()?;
     let mut builder = args.config.builder()?.with_operating(&OperatingOverride {
         speed_rpm: args.speed_rpm,
         supply_frequency_hz: args.supply_hz,
@@ -913,6 +915,7 @@ fn sweep_temperature(args: TemperatureArgs) -> anyhow::Result<()> {
 }
 
 fn study(args: StudyArgs) -> anyhow::Result<()> {
+    check_folder(&args.out)?;
     let base = args.config.builder()?;
     let options = SweepOptions {
         threads: worker_threads(args.threads),
@@ -978,6 +981,7 @@ fn print_readings(a: &motordyn::compare::RecordAnalysis) {
 }
 
 fn analyze(args: AnalyzeArgs) -> anyhow::Result<()> {
+    args.out.as_deref().map(check_folder).transpose()?;
     let config = args.config.builder()?.build()?;
     let record = motordyn::measured::load(&args.file, &args.record.flags(None))?;
     let a = motordyn::compare::analyze(&record, &config, args.record.resolution_hz)?;
@@ -1008,6 +1012,7 @@ fn analyze(args: AnalyzeArgs) -> anyhow::Result<()> {
 }
 
 fn compare(args: CompareArgs) -> anyhow::Result<()> {
+    args.out.as_deref().map(check_folder).transpose()?;
     let base = args.config.builder()?;
     let config = base.clone().build()?;
     let record = motordyn::measured::load(&args.file, &args.record.flags(args.temperature_c))?;
@@ -1073,6 +1078,7 @@ fn compare(args: CompareArgs) -> anyhow::Result<()> {
 
 fn calibrate(args: CalibrateArgs) -> anyhow::Result<()> {
     use motordyn::calibrate::{calibrate, calibrated_config, default_bounds, FitParameter};
+    check_folder(&args.out)?;
     let base = args.config.builder()?;
     let config = base.clone().build()?;
     let table: toml::Table = config.to_toml_string().parse()?;

@@ -15,25 +15,26 @@ fn output_error(path: &Path, e: impl std::fmt::Display) -> Error {
     }
 }
 
+/// Check, before any work, that `dir` can be an output folder: neither it nor a parent is a
+/// file. (Whether it can be written shows only when it is.)
+pub fn check_folder(dir: &Path) -> Result<(), Error> {
+    match dir.ancestors().find(|a| a.exists()).filter(|a| !a.is_dir()) {
+        Some(f) => Err(output_error(
+            dir,
+            format!(
+                "{} is a file, not a folder; the output goes into a folder: choose another --out",
+                f.display()
+            ),
+        )),
+        None => Ok(()),
+    }
+}
+
 /// Create the folder `dir` and its parents; the error names the folder, and says so when a file
 /// stands where the folder should be.
 pub fn create_dir(dir: &Path) -> Result<(), Error> {
-    std::fs::create_dir_all(dir).map_err(|e| {
-        let file = dir
-            .ancestors()
-            .find(|a| a.exists())
-            .filter(|a| !a.is_dir());
-        match file {
-            Some(f) => output_error(
-                dir,
-                format!(
-                    "{} is a file, not a folder; the output goes into a folder: choose another --out",
-                    f.display()
-                ),
-            ),
-            None => output_error(dir, e),
-        }
-    })
+    check_folder(dir)?;
+    std::fs::create_dir_all(dir).map_err(|e| output_error(dir, e))
 }
 
 /// Write `bytes` to `path` atomically.

@@ -465,6 +465,23 @@ fn an_out_folder_that_is_a_file_is_named() {
             "{command}: {err}"
         );
     }
+    // Refused before the work: a long run and the study stop at once.
+    let sub = file.join("sub");
+    for args in [
+        vec![
+            "run",
+            "--set",
+            "solver.samples=2000000",
+            "--out",
+            sub.to_str().unwrap(),
+        ],
+        vec!["study", "--out", file.to_str().unwrap()],
+    ] {
+        let o = motordyn(&args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.contains("is a file, not a folder"), "{args:?}: {err}");
+    }
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "not a folder");
 }
 

@@ -518,7 +518,7 @@ pub fn run_sweep(
         .filter(|(p, _)| options.shard.is_none_or(|(i, n)| p.index % n == i))
         .collect();
     let mut done: Vec<PointRecord> = Vec::new();
-    let mut todo: Vec<&SweepPoint> = Vec::new();
+    let mut todo: Vec<(&SweepPoint, &Option<String>)> = Vec::new();
     for (p, hash) in mine {
         // Without --resume the folder was cleared above: nothing to read.
         let finished = options
@@ -533,7 +533,7 @@ pub fn run_sweep(
             });
         match finished {
             Some(r) => done.push(r),
-            None => todo.push(p),
+            None => todo.push((p, hash)),
         }
     }
     let resumed = done.len();
@@ -555,11 +555,11 @@ pub fn run_sweep(
     let first_io_error: Mutex<Option<Error>> = Mutex::new(None);
     // Longest first, handed out one at a time (greedy LPT), so no thread idles on a long tail.
     // The order of execution does not touch the results: each point is independent.
-    todo.sort_by(|a, b| estimated_cost(b).total_cmp(&estimated_cost(a)));
+    todo.sort_by(|a, b| estimated_cost(b.0).total_cmp(&estimated_cost(a.0)));
     let fresh: Vec<Option<PointRecord>> = pool.install(|| {
         todo.into_iter()
             .par_bridge()
-            .map(|p| {
+            .map(|(p, hash)| {
                 bar.set_message(p.label());
                 // After an I/O error the remaining points are skipped: the sweep stops with it.
                 if first_io_error
@@ -569,7 +569,7 @@ pub fn run_sweep(
                 {
                     return None;
                 }
-                let written = run_point(base, p, out, options).and_then(|record| {
+                let written = run_point(base, p, hash, out, options).and_then(|record| {
                     write_atomic(
                         &point_path(out, p.index),
                         &serde_json::to_vec(&record).expect("record serialises"),
@@ -622,16 +622,17 @@ fn estimated_cost(p: &SweepPoint) -> f64 {
     law * (1.0 + speed / 3000.0)
 }
 
-/// Run one point. A model failure is the point's result (its `error`); a failure to write its
-/// record is an I/O error for the whole sweep, never stored as the point's result.
+/// Run one point, whose configuration hashes to `hash` (the manifest's). A model failure is the
+/// point's result (its `error`); a failure to write its record is an I/O error for the whole
+/// sweep, never stored as the point's result.
 fn run_point(
     base: &ConfigBuilder,
     p: &SweepPoint,
+    hash: &Option<String>,
     out: &Path,
     options: &SweepOptions,
 ) -> Result<PointRecord, Error> {
     let config = p.builder(base).build();
-    let hash = config.as_ref().ok().map(config_hash);
     let failed = |e: Error| PointRecord {
         point: p.clone(),
         row: None,
@@ -655,7 +656,7 @@ fn run_point(
         row: Some(flatten_summary(&result)),
         error: None,
         plot: options.plot_data.then(|| PlotData::of(&result)),
-        config_hash: hash,
+        config_hash: hash.clone(),
     })
 }
 

@@ -465,17 +465,24 @@ fn an_out_folder_that_is_a_file_is_named() {
             "{command}: {err}"
         );
     }
-    // Refused before the work: a long run and the study stop at once.
+    // Refused before the work: with a step cap of 1 the work itself would fail first (exit 4,
+    // or failed points), so the folder's error shows that the check came before it.
     let sub = file.join("sub");
     for args in [
         vec![
             "run",
             "--set",
-            "solver.samples=2000000",
+            "solver.max_steps=1",
             "--out",
             sub.to_str().unwrap(),
         ],
-        vec!["study", "--out", file.to_str().unwrap()],
+        vec![
+            "study",
+            "--set",
+            "solver.max_steps=1",
+            "--out",
+            file.to_str().unwrap(),
+        ],
     ] {
         let o = motordyn(&args);
         let err = stderr(&o);

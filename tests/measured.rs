@@ -547,6 +547,16 @@ fn compare_reads_a_lone_line_as_fr() {
     assert!((speed - 1196.0).abs() < 0.01, "compare read {speed} rpm");
 }
 
+/// The analysis warns with `text`.
+fn assert_warns(a: &motordyn::compare::RecordAnalysis, text: &str) {
+    assert!(
+        a.warnings.iter().any(|w| w.contains(text)),
+        "{:.4} rpm, {:?}",
+        a.speed_rpm,
+        a.warnings
+    );
+}
+
 #[test]
 fn a_record_two_speeds_explain_equally_well_is_flagged() {
     // Two equal lines 2 s f_s apart, each with its 2 f_s: read at the lower one, the upper is
@@ -580,14 +590,7 @@ fn a_record_two_speeds_explain_equally_well_is_flagged() {
     std::fs::write(dir.path().join("twin.toml"), "speed_rpm = 1196.0\n").unwrap();
     let record = load(&path, &Sidecar::default()).unwrap();
     let a = analyze(&record, &Config::default(), None).unwrap();
-    assert!(
-        a.warnings
-            .iter()
-            .any(|w| w.contains("the speed is ambiguous")),
-        "{:.4} rpm, {:?}",
-        a.speed_rpm,
-        a.warnings
-    );
+    assert_warns(&a, "the speed is ambiguous");
 }
 
 #[test]
@@ -628,12 +631,7 @@ fn a_nominal_speed_more_than_3_percent_off_is_flagged() {
     };
     let record = load(&path, &flags).unwrap();
     let a = analyze(&record, &Config::default(), None).unwrap();
-    assert!(
-        a.warnings.iter().any(|w| w.contains("band's edge")),
-        "{:.3} rpm, {:?}",
-        a.speed_rpm,
-        a.warnings
-    );
+    assert_warns(&a, "band's edge");
 }
 
 #[test]

@@ -446,11 +446,16 @@ fn the_study_writes_every_figure_and_table() {
 }
 
 fn speed_sweep(out: &Path, extra: &[&str]) -> std::process::Output {
+    speed_sweep_at("597,1196", out, extra)
+}
+
+/// A short ump-only speed sweep at `speeds` (rpm, comma-separated) into `out`.
+fn speed_sweep_at(speeds: &str, out: &Path, extra: &[&str]) -> std::process::Output {
     let mut a = vec![
         "sweep",
         "speed",
         "--speeds-rpm",
-        "597,1196",
+        speeds,
         "--cases",
         "ump-only",
         SHORT[0],
@@ -486,22 +491,7 @@ fn a_second_sweep_into_a_busy_folder_is_refused() {
 fn a_sweep_with_a_nan_speed_resumes() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("s");
-    let run = |extra: &[&str]| {
-        let mut a = vec![
-            "sweep",
-            "speed",
-            "--speeds-rpm",
-            "1196,nan",
-            "--cases",
-            "ump-only",
-            SHORT[0],
-            SHORT[1],
-            "--out",
-            out.to_str().unwrap(),
-        ];
-        a.extend(extra);
-        motordyn(&a)
-    };
+    let run = |extra: &[&str]| speed_sweep_at("1196,nan", &out, extra);
     // The NaN point fails (exit 3, its error in the table); the resume continues the same sweep.
     assert_eq!(run(&[]).status.code(), Some(3));
     let o = run(&["--resume"]);

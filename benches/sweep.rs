@@ -59,8 +59,8 @@ fn main() {
         ..SweepOptions::default()
     };
     timed(
-        "motordyn study (sweep, figures, report), 2 threads",
-        123,
+        "motordyn study (sweep, findings, figures, PNGs, report), 2 threads",
+        motordyn::study::study_points().len(),
         2,
         || {
             run_study(&base, &dir.path().join("study"), &options).expect("study");

@@ -16,6 +16,11 @@ pub struct NamedFrequency {
     pub hz: f64,
 }
 
+/// Every name [`named_frequencies`] can give (2fs-fr and 3fr-2fs for p = 1 only).
+pub const NAMED_COMPONENTS: [&str; 10] = [
+    "fr", "2fr", "2fs", "2fs-fr", "3fr-2fs", "fc", "fvc", "fvc-fr", "fvc+fr", "2fvc",
+];
+
 /// The named components of §7, in their list order (which decides merging).
 pub fn named_frequencies(
     rotor_hz: f64,

@@ -683,6 +683,16 @@ impl ConfigBuilder {
         self
     }
 
+    /// `thermal.mode`.
+    pub fn with_thermal_mode(mut self, mode: ThermalMode) -> Self {
+        let name = match mode {
+            ThermalMode::Prescribed => "prescribed",
+            ThermalMode::Computed => "computed",
+        };
+        self.set("thermal", "mode", Value::String(name.into()));
+        self
+    }
+
     /// `--case`.
     pub fn with_case(mut self, case: Case) -> Self {
         self.set("operating", "case", Value::String(case.name().into()));

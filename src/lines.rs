@@ -28,7 +28,7 @@ pub struct LineBasis {
 }
 
 /// a·fr + b·fs + c·fvc + d·fc.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 pub struct Combination {
     pub fr: i32,
     pub fs: i32,

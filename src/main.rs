@@ -870,8 +870,7 @@ fn sweep_options(args: &SweepArgs) -> SweepOptions {
         resume: args.resume,
         shard: args.shard,
         keep_records: args.keep_records,
-        plot_data: false,
-        progress: true,
+        ..SweepOptions::default()
     }
 }
 

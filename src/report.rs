@@ -5,6 +5,7 @@
 use std::fmt::Write;
 
 use crate::config::Config;
+use crate::study::findings::{Finding, Verdict};
 use crate::study::{Figure, Table};
 use crate::sweep::SweepOutcome;
 
@@ -67,61 +68,107 @@ fn parameters_html(config: &Config) -> String {
     h
 }
 
+/// The findings: a verdict table, then each statement's checks and explanation.
+fn findings_html(findings: &[Finding]) -> String {
+    let mut h = String::from(
+        "<table class=\"findings\">\n<tr><th>#</th><th>statement</th><th>verdict</th></tr>\n",
+    );
+    for f in findings {
+        let class = match f.verdict {
+            Verdict::Holds => "holds",
+            Verdict::Partly => "partly",
+            Verdict::DoesNotHold => "no",
+            Verdict::CannotBeChecked => "na",
+        };
+        let _ = writeln!(
+            h,
+            "<tr><td>{}</td><td class=\"text\"><a href=\"#finding{}\">{}</a></td><td class=\"{class}\">{}</td></tr>",
+            f.number,
+            f.number,
+            escape(f.statement),
+            f.verdict.text()
+        );
+    }
+    h.push_str("</table>\n");
+    for f in findings {
+        let _ = writeln!(
+            h,
+            "<details id=\"finding{}\"><summary>{}. {} — <b>{}</b></summary>\n<ul>",
+            f.number,
+            f.number,
+            escape(f.statement),
+            f.verdict.text()
+        );
+        for c in &f.checks {
+            let _ = writeln!(
+                h,
+                "<li>{} {}: {}</li>",
+                if c.passed { "✓" } else { "✗" },
+                escape(&c.criterion),
+                escape(&c.numbers)
+            );
+        }
+        let _ = writeln!(h, "</ul>\n<p>{}</p>", escape(&f.explanation));
+        let links: Vec<String> = f
+            .figures
+            .iter()
+            .map(|n| format!("<a href=\"#{n}\">{n}</a>"))
+            .chain(f.tables.iter().map(|n| format!("<a href=\"#{n}\">{n}</a>")))
+            .collect();
+        if !links.is_empty() {
+            let _ = writeln!(h, "<p class=\"file\">shown in {}</p>", links.join(", "));
+        }
+        h.push_str("</details>\n");
+    }
+    h
+}
+
 pub fn index_html(
     config: &Config,
     sweep: &SweepOutcome,
+    findings: &[Finding],
     figures: &[Figure],
     tables: &[Table],
 ) -> String {
     let rows = &sweep.records;
-    let values = |c: &str| rows.iter().filter_map(|r| r.value(c)).collect::<Vec<f64>>();
-    let steps: f64 = values("steps").iter().sum();
-    let rejected: f64 = values("rejected_steps").iter().sum();
-    let evaluations: f64 = values("force_evaluations").iter().sum();
-    let newton = values("newton_iterations_mean");
+    let newton = rows
+        .iter()
+        .filter_map(|r| r.value("newton_iterations_mean"))
+        .collect::<Vec<f64>>();
     let newton_mean = newton.iter().sum::<f64>() / newton.len().max(1) as f64;
-    let newton_max = values("newton_iterations_max")
-        .into_iter()
-        .fold(0.0, f64::max);
-    let cpu: f64 = values("wall_s").iter().sum();
     let mut h = String::new();
     h.push_str(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>motordyn study</title>\n<style>\n\
          body{font-family:sans-serif;max-width:1300px;margin:2em auto;padding:0 1em;color:#222}\n\
          table{border-collapse:collapse;margin:0.5em 0 1.5em;font-size:13px}\n\
          td,th{border:1px solid #bbb;padding:2px 8px;text-align:right}th{background:#eee}\n\
-         figure{margin:1em 0 2em}figcaption{font-weight:bold;margin-bottom:0.3em}\n\
+         td.text{text-align:left}td.holds{background:#d8f0d8}td.partly{background:#f6ecc8}\n\
+         td.no{background:#f4d4d0}td.na{background:#e4e4e4}\n\
+         details{margin:0.4em 0}summary{cursor:pointer}\n\
+         figure{margin:1em 0 2em}figcaption{margin-bottom:0.3em}\n\
          svg{max-width:100%;height:auto}.file{color:#777;font-size:12px;margin:0}\n\
          nav a{margin-right:1em}\n</style>\n</head>\n<body>\n",
     );
     h.push_str("<h1>motordyn study</h1>\n");
     let _ = writeln!(
         h,
-        "<p>{} points ({} failed): case 1, the eight speeds of the study's table at room temperature; case 2, \
-         30-50 °C at 1196, 1795 and 2394 rpm; each for the ump-only, nbb-only and coupled cases. \
-         Sweep wall time {:.2} s.</p>",
-        rows.len(),
-        sweep.failed,
-        sweep.wall_s
+        "<p>Case 1, the eight speeds of the study's table at room temperature; case 2, 30-50 °C at \
+         1196, 1795 and 2394 rpm; each for the linear, ump-only, nbb-only and coupled cases. Beside \
+         them, the core and the bearing heated alone at 1196 rpm, and a computed-thermal speed \
+         sweep. {}.</p>",
+        escape(&crate::study::solver_totals(sweep))
     );
-    h.push_str("<nav><a href=\"#motor\">motor</a><a href=\"#solver\">solver</a><a href=\"#figures\">figures</a><a href=\"#tables\">tables</a></nav>\n");
-    h.push_str("<h2 id=\"motor\">Motor and parameters</h2>\n");
-    h.push_str(&parameters_html(config));
-    h.push_str("<h2 id=\"solver\">Solver statistics</h2>\n");
-    let _ = writeln!(
-        h,
-        "<p>Integrator {}: {steps:.0} accepted steps and {rejected:.0} rejected in all, {evaluations:.0} force \
-         evaluations; Newton iterations per step (Newmark): mean {newton_mean:.3} (mean over points), largest \
-         {newton_max:.0}; {cpu:.2} s of single-thread compute.</p>",
-        config.solver.method
-    );
+    h.push_str("<nav><a href=\"#findings\">findings</a><a href=\"#figures\">figures</a><a href=\"#tables\">tables</a><a href=\"#motor\">motor</a><a href=\"#solver\">solver</a></nav>\n");
+    h.push_str("<h2 id=\"findings\">The source study's statements, checked</h2>\n");
+    h.push_str(&findings_html(findings));
     h.push_str("<h2 id=\"figures\">Figures</h2>\n");
     for f in figures {
+        // The title is drawn in the figure itself; the caption names the files only.
         let _ = writeln!(
             h,
-            "<figure id=\"{}\">\n<figcaption>{}</figcaption>\n<p class=\"file\">figures/{}.svg</p>\n{}\n</figure>",
+            "<figure id=\"{}\">\n<figcaption class=\"file\">figures/{}.svg, figures/{}.png</figcaption>\n{}\n</figure>",
             f.name,
-            escape(&f.title),
+            f.name,
             f.name,
             inline_svg(&f.svg)
         );
@@ -130,6 +177,17 @@ pub fn index_html(
     for t in tables {
         h.push_str(&table_html(t));
     }
+    h.push_str("<h2 id=\"motor\">Motor and parameters</h2>\n");
+    h.push_str("<details><summary>Every key of the resolved configuration</summary>\n");
+    h.push_str(&parameters_html(config));
+    h.push_str("</details>\n");
+    h.push_str("<h2 id=\"solver\">Solver</h2>\n");
+    let _ = writeln!(
+        h,
+        "<p>Integrator {}; Newton iterations per step (Newmark only): mean {newton_mean:.3}. \
+         Per-point statistics are in the table <a href=\"#solver_table\">solver</a>.</p>",
+        config.solver.method
+    );
     h.push_str("</body>\n</html>\n");
     h
 }

@@ -48,6 +48,9 @@ pub struct SweepPoint {
     pub supply_hz: Option<f64>,
     pub bearing_temperature_c: Option<f64>,
     pub core_temperature_c: Option<f64>,
+    /// `thermal.mode = "computed"` for this point (temperatures from the network of §2).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub computed_thermal: bool,
 }
 
 impl SweepPoint {
@@ -63,6 +66,9 @@ impl SweepPoint {
         }
         if self.bearing_temperature_c.is_some() || self.core_temperature_c.is_some() {
             b = b.with_prescribed(self.bearing_temperature_c, self.core_temperature_c);
+        }
+        if self.computed_thermal {
+            b = b.with_thermal_mode(crate::config::ThermalMode::Computed);
         }
         b.with_case(self.case)
     }
@@ -80,6 +86,9 @@ impl SweepPoint {
             (Some(b), _) => parts.push(format!("balls {b} °C")),
             (None, Some(c)) => parts.push(format!("core {c} °C")),
             _ => {}
+        }
+        if self.computed_thermal {
+            parts.push("computed thermal state".into());
         }
         parts.join(", ")
     }
@@ -99,6 +108,7 @@ pub fn speed_points(speeds: &SpeedList, cases: &[Case]) -> Vec<SweepPoint> {
                 supply_hz,
                 bearing_temperature_c: None,
                 core_temperature_c: None,
+                computed_thermal: false,
             });
         }
     }
@@ -159,6 +169,7 @@ pub fn temperature_points(
                     supply_hz,
                     bearing_temperature_c: (which != Heated::Core).then_some(t),
                     core_temperature_c: (which != Heated::Bearing).then_some(t),
+                    computed_thermal: false,
                 });
             }
         }
@@ -196,6 +207,37 @@ pub struct PlotData {
     pub spectrum_y_um: Vec<f64>,
     /// Fitted named lines (name, Hz) for markers.
     pub lines: Vec<(String, f64)>,
+    /// The identified lines beyond the named set (§7), with their fitted amplitudes.
+    #[serde(default)]
+    pub identified: Vec<LineAmplitude>,
+}
+
+/// One identified line of a point: its name, frequency and fitted amplitudes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LineAmplitude {
+    pub name: String,
+    /// The combination an identified line is (`None` for a named line).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub combination: Option<crate::lines::Combination>,
+    pub hz: f64,
+    pub x_um: f64,
+    pub y_um: f64,
+}
+
+/// A point's whole displacement record, kept in memory for the study's interaction signal.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Trace {
+    pub x_m: Vec<f64>,
+    pub y_m: Vec<f64>,
+}
+
+impl Trace {
+    pub fn of(record: &crate::run::Record) -> Self {
+        Trace {
+            x_m: record.x.clone(),
+            y_m: record.y.clone(),
+        }
+    }
 }
 
 impl PlotData {
@@ -219,6 +261,18 @@ impl PlotData {
                 .filter(|c| c.status == crate::analysis::FitStatus::Fitted)
                 .map(|c| (c.name.to_string(), c.hz))
                 .collect(),
+            identified: result
+                .summary
+                .lines
+                .iter()
+                .map(|l| LineAmplitude {
+                    name: l.name.clone(),
+                    combination: Some(l.combination),
+                    hz: l.hz,
+                    x_um: l.x_um,
+                    y_um: l.y_um,
+                })
+                .collect(),
         }
     }
 }
@@ -235,6 +289,9 @@ pub struct PointRecord {
     /// point only if it matches (`None` when the configuration did not build).
     #[serde(default)]
     pub config_hash: Option<String>,
+    /// The whole record, in memory only, when [`SweepOptions::keep_traces`] asks for it.
+    #[serde(skip)]
+    pub trace: Option<std::sync::Arc<Trace>>,
 }
 
 /// FNV-1a (64 bit) of the configuration's TOML text, in hex: a stable fingerprint (std's
@@ -330,6 +387,8 @@ pub struct SweepOptions {
     pub keep_records: bool,
     /// Keep [`PlotData`] per point (for the study's figures).
     pub plot_data: bool,
+    /// Keep each fresh point's [`Trace`] in memory (not written; a resumed point has none).
+    pub keep_traces: bool,
     pub progress: bool,
 }
 
@@ -341,6 +400,7 @@ impl Default for SweepOptions {
             shard: None,
             keep_records: false,
             plot_data: false,
+            keep_traces: false,
             progress: true,
         }
     }
@@ -639,6 +699,7 @@ fn run_point(
         error: Some(e.to_string()),
         plot: None,
         config_hash: hash.clone(),
+        trace: None,
     };
     let result = match config.map_err(Error::from).and_then(|c| crate::run(&c)) {
         Ok(result) => result,
@@ -657,6 +718,9 @@ fn run_point(
         error: None,
         plot: options.plot_data.then(|| PlotData::of(&result)),
         config_hash: hash.clone(),
+        trace: options
+            .keep_traces
+            .then(|| std::sync::Arc::new(Trace::of(&result.record))),
     })
 }
 

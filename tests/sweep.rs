@@ -400,7 +400,7 @@ fn shards_merge_into_the_whole_sweep() {
 }
 
 #[test]
-fn the_study_writes_every_figure_and_table() {
+fn the_study_writes_every_figure_table_and_finding() {
     use motordyn::study::run_study;
     use motordyn::sweep::SweepOptions;
     let dir = tempfile::tempdir().unwrap();
@@ -413,19 +413,41 @@ fn the_study_writes_every_figure_and_table() {
         ..SweepOptions::default()
     };
     let outcome = run_study(&base, dir.path(), &options).unwrap();
-    assert_eq!((outcome.points, outcome.failed), (123, 0));
+    // 8 speeds × 4 cases, 3 speeds × 11 temperatures × 4 cases, the core and the bearing heated
+    // alone (11 each, coupled), and 8 computed-thermal speeds.
+    assert_eq!((outcome.points, outcome.failed), (32 + 132 + 22 + 8, 0));
     let html = std::fs::read_to_string(dir.path().join("index.html")).unwrap();
-    assert_eq!(html.matches("<figure").count(), 18);
-    assert_eq!(html.matches("<svg").count(), 18, "every figure is inlined");
+    let figures: Vec<String> = std::fs::read_dir(dir.path().join("figures"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    let svgs = figures.iter().filter(|f| f.ends_with(".svg")).count();
+    // Figure 1 per speed, figures 2-5, two waterfalls per case, 7, 8a, 8b, 9, 10 and 11.
+    assert_eq!(svgs, 8 + 4 + 6 + 3 + 3, "{figures:?}");
+    for f in figures.iter().filter(|f| f.ends_with(".svg")) {
+        let png = dir.path().join("figures").join(f.replace(".svg", ".png"));
+        let bytes = std::fs::read(&png).unwrap();
+        assert_eq!(&bytes[1..4], b"PNG", "{f} has a PNG beside it");
+    }
+    assert_eq!(html.matches("<figure").count(), svgs);
+    assert_eq!(
+        html.matches("<svg").count(),
+        svgs,
+        "every figure is inlined"
+    );
     assert!(
         !html.contains("src=\"http") && !html.contains("<script"),
         "the page is self-contained"
     );
     for t in [
-        "amplitudes_vs_speed",
-        "amplitudes_vs_temperature",
+        "lines_vs_speed",
+        "lines_vs_temperature",
+        "line_frequencies",
         "ymax_vs_temperature",
-        "superposition_ratio",
+        "interaction",
+        "source_comparison",
+        "heating_mechanism",
+        "orbit_shapes",
         "solver",
     ] {
         let csv =
@@ -433,16 +455,62 @@ fn the_study_writes_every_figure_and_table() {
         assert!(csv.lines().count() > 8, "{t}");
         assert!(!csv.contains('—'), "{t} has missing cells");
     }
-    let figures = std::fs::read_dir(dir.path().join("figures"))
-        .unwrap()
-        .count();
-    assert_eq!(figures, 18);
-    // Each case appears in every per-case figure's legend.
-    let fig2 =
-        std::fs::read_to_string(dir.path().join("figures/fig2_amplitudes_vs_speed.svg")).unwrap();
-    for case in ["ump-only", "nbb-only", "coupled"] {
+    let thermal =
+        std::fs::read_to_string(dir.path().join("tables/computed_thermal_vs_speed.csv")).unwrap();
+    assert_eq!(thermal.lines().count(), 9);
+    assert!(!thermal.contains('—'), "{thermal}");
+    // The B column is 2fr and 2fs in quadrature, row by row (this record of 1 s cannot tell 2fs
+    // from 2fr below 1795 rpm, where the two share one fitted column and B is that column).
+    let lines = std::fs::read_to_string(dir.path().join("tables/lines_vs_speed.csv")).unwrap();
+    let mut rows = lines.lines().map(|l| l.split(',').collect::<Vec<_>>());
+    let header = rows.next().unwrap();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (a, b, band) = (col("2fr_y_um"), col("2fs_y_um"), col("B_y_um"));
+    for r in rows {
+        let v = |i: usize| r[i].parse::<f64>().unwrap();
+        let expected = if v(a) == v(b) { v(a) } else { v(a).hypot(v(b)) };
+        assert!((expected - v(band)).abs() <= 1e-4 * v(band) + 1e-5, "{r:?}");
+    }
+    // Every statement has a verdict; those the model can check have their numbers.
+    let findings: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("findings.json")).unwrap())
+            .unwrap();
+    let findings = findings.as_array().unwrap();
+    assert_eq!(findings.len(), 21);
+    for (i, f) in findings.iter().enumerate() {
+        assert_eq!(f["number"], i + 1);
+        let verdict = f["verdict"].as_str().unwrap();
+        let checks = f["checks"].as_array().unwrap();
+        if i == 20 {
+            assert_eq!(verdict, "cannot_be_checked");
+            continue;
+        }
+        assert!(!checks.is_empty(), "statement {}", i + 1);
+        let passed = checks.iter().filter(|c| c["passed"] == true).count();
+        let expected = match passed {
+            p if p == checks.len() => "holds",
+            0 => "does_not_hold",
+            _ => "partly",
+        };
+        assert_eq!(verdict, expected, "statement {}", i + 1);
+        assert!(checks.iter().all(|c| c["numbers"]
+            .as_str()
+            .unwrap()
+            .chars()
+            .any(|c| c.is_ascii_digit())));
+        for fig in f["figures"].as_array().unwrap() {
+            let name = format!("{}.svg", fig.as_str().unwrap());
+            assert!(figures.contains(&name), "statement {} names {name}", i + 1);
+        }
+    }
+    let md = std::fs::read_to_string(dir.path().join("findings.md")).unwrap();
+    assert_eq!(md.matches("\n## ").count(), 21);
+    // Each case appears in every per-case figure's legend, and points have hover readouts.
+    let fig2 = std::fs::read_to_string(dir.path().join("figures/fig2_lines_vs_speed.svg")).unwrap();
+    for case in ["linear", "ump-only", "nbb-only", "coupled"] {
         assert!(fig2.contains(case), "{case} is not in figure 2");
     }
+    assert!(fig2.contains("<title>coupled: speed (rpm) = 1196"));
 }
 
 fn speed_sweep(out: &Path, extra: &[&str]) -> std::process::Output {

@@ -40,28 +40,73 @@ pub struct Panel {
     pub markers: bool,
 }
 
-fn draw_case_line<DB: DrawingBackend>(
-    chart: &mut ChartContext<
-        DB,
-        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
-    >,
+/// A point's hover readout: its pixel position and its text (an SVG `<title>`).
+type Hover = (i32, i32, String);
+
+type Chart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+fn draw_case_line<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
     s: &Series,
-    markers: bool,
+    panel: &Panel,
 ) -> DrawResult
 where
     DB::ErrorType: 'static,
 {
     let color = case_color(s.case);
-    let style = color.stroke_width(2);
+    // Overlaid orbits stay visible: every curve a little transparent, coupled drawn last.
+    let (alpha, width) = match (panel.orbit, s.case) {
+        (true, Case::Coupled) => (0.6, 1),
+        (true, _) => (0.85, 2),
+        (false, _) => (1.0, 2),
+    };
+    let style = color.mix(alpha).stroke_width(width);
     let pts = s.points.clone();
     let anno = match s.case {
         Case::Coupled | Case::Linear => chart.draw_series(LineSeries::new(pts.clone(), style))?,
         Case::UmpOnly => chart.draw_series(DashedLineSeries::new(pts.clone(), 9, 5, style))?,
         Case::NbbOnly => chart.draw_series(DashedLineSeries::new(pts.clone(), 3, 4, style))?,
     };
-    anno.label(s.label.clone())
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(2)));
-    if markers {
+    let case = s.case;
+    let markers = panel.markers;
+    anno.label(s.label.clone()).legend(move |(x, y)| {
+        // The legend shows the curve's own dash pattern and marker.
+        let stroke = color.stroke_width(2);
+        let dashes: Vec<(i32, i32)> = match case {
+            Case::Coupled | Case::Linear => vec![(0, 24)],
+            Case::UmpOnly => vec![(0, 9), (14, 23)],
+            Case::NbbOnly => vec![(0, 3), (7, 10), (14, 17), (21, 24)],
+        };
+        let seg = |k: usize| {
+            let (a, b) = dashes.get(k).copied().unwrap_or((0, 0));
+            PathElement::new(vec![(a, 0), (b, 0)], stroke)
+        };
+        // One element type for every case: the markers a case does not use are transparent.
+        let shown = |used: bool| {
+            if used && markers {
+                color.mix(1.0)
+            } else {
+                color.mix(0.0)
+            }
+        };
+        EmptyElement::at((x, y))
+            + seg(0)
+            + seg(1)
+            + seg(2)
+            + seg(3)
+            + Circle::new(
+                (12, 0),
+                3,
+                shown(matches!(case, Case::Coupled | Case::Linear)).filled(),
+            )
+            + TriangleMarker::new((12, 0), 4, shown(case == Case::UmpOnly).filled())
+            + Cross::new((12, 0), 4, shown(case == Case::NbbOnly).stroke_width(2))
+    });
+    if panel.markers {
         match s.case {
             Case::Coupled | Case::Linear => {
                 chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
@@ -80,7 +125,11 @@ where
     Ok(())
 }
 
-fn draw_panel(area: &DrawingArea<SVGBackend, Shift>, panel: &Panel) -> DrawResult {
+fn draw_panel(
+    area: &DrawingArea<SVGBackend, Shift>,
+    panel: &Panel,
+    hovers: &mut Vec<Hover>,
+) -> DrawResult {
     let all = || panel.series.iter().flat_map(|s| s.points.iter());
     let (x0, x1) = min_max(all().map(|p| p.0));
     let (y0, y1) = min_max(all().map(|p| p.1));
@@ -96,6 +145,9 @@ fn draw_panel(area: &DrawingArea<SVGBackend, Shift>, panel: &Panel) -> DrawResul
         let half = 0.55 * (x1 - x0).max(y1 - y0).max(1e-6);
         let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
         ((cx - half, cx + half), (cy - half, cy + half))
+    } else if y0 > 0.0 && y0 > 0.5 * y1 {
+        // Far from zero (a temperature, an air gap): zoom on the data.
+        (padded(x0, x1), padded(y0, y1))
     } else {
         (padded(x0, x1), padded(y0.min(0.0), y1))
     };
@@ -114,16 +166,78 @@ fn draw_panel(area: &DrawingArea<SVGBackend, Shift>, panel: &Panel) -> DrawResul
         .light_line_style(WHITE.mix(0.0))
         .draw()?;
     for s in &panel.series {
-        draw_case_line(&mut chart, s, panel.markers)?;
+        draw_case_line(&mut chart, s, panel)?;
+        if panel.markers {
+            for &(x, y) in &s.points {
+                let (px, py) = chart.backend_coord(&(x, y));
+                hovers.push((
+                    px,
+                    py,
+                    format!(
+                        "{}: {} = {x:.6}, {} = {y:.6}",
+                        s.label, panel.x_desc, panel.y_desc
+                    ),
+                ));
+            }
+        }
+    }
+    if panel.series.len() < 2 {
+        return Ok(()); // the caption names a lone curve
     }
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
+        .position(emptiest_corner(panel, (x0, x1), (y0, y1)))
         .border_style(BLACK.mix(0.5))
         .background_style(WHITE.mix(0.85))
         .label_font(("sans-serif", 12))
         .draw()?;
     Ok(())
+}
+
+/// The corner of the panel that holds the fewest points, for the legend.
+fn emptiest_corner(panel: &Panel, x: (f64, f64), y: (f64, f64)) -> SeriesLabelPosition {
+    let corners = [
+        (SeriesLabelPosition::UpperLeft, false, true),
+        (SeriesLabelPosition::UpperRight, true, true),
+        (SeriesLabelPosition::LowerLeft, false, false),
+        (SeriesLabelPosition::LowerRight, true, false),
+    ];
+    let inside = |(px, py): (f64, f64), right: bool, upper: bool| {
+        let u = (px - x.0) / (x.1 - x.0);
+        let v = (py - y.0) / (y.1 - y.0);
+        (if right { u > 0.55 } else { u < 0.45 }) && (if upper { v > 0.6 } else { v < 0.4 })
+    };
+    corners
+        .into_iter()
+        .min_by_key(|&(_, right, upper)| {
+            panel
+                .series
+                .iter()
+                .flat_map(|s| s.points.iter())
+                .filter(|&&p| inside(p, right, upper))
+                .count()
+        })
+        .map_or(SeriesLabelPosition::UpperLeft, |c| c.0)
+}
+
+/// Add an invisible disc with a `<title>` at every hover point, so that a browser shows each
+/// plotted point's values under the pointer.
+fn with_hovers(svg: String, hovers: &[Hover]) -> String {
+    if hovers.is_empty() {
+        return svg;
+    }
+    let mut layer = String::from("<g fill=\"#000\" fill-opacity=\"0\">\n");
+    for (x, y, text) in hovers {
+        layer.push_str(&format!(
+            "<circle cx=\"{x}\" cy=\"{y}\" r=\"6\"><title>{}</title></circle>\n",
+            crate::report::escape(text)
+        ));
+    }
+    layer.push_str("</g>\n");
+    match svg.rfind("</svg>") {
+        Some(i) => format!("{}{layer}{}", &svg[..i], &svg[i..]),
+        None => svg,
+    }
 }
 
 /// Panels in a grid of `cols` columns.
@@ -136,14 +250,16 @@ pub fn panels_svg(
     let cols = cols.max(1);
     let rows = panels.len().div_ceil(cols).max(1);
     let size = (panel_size.0 * cols as u32, panel_size.1 * rows as u32 + 40);
-    render_sized(size, |root| {
+    let mut hovers = Vec::new();
+    let svg = render_sized(size, |root| {
         let (top, body) = root.split_vertically(40);
         top.draw(&Text::new(title.to_string(), (12, 10), ("sans-serif", 20)))?;
         for (area, panel) in body.split_evenly((rows, cols)).iter().zip(panels) {
-            draw_panel(area, panel)?;
+            draw_panel(area, panel, &mut hovers)?;
         }
         Ok(())
-    })
+    })?;
+    Ok(with_hovers(svg, &hovers))
 }
 
 /// Figure 1 for one point: y over the first second above its spectrum to 5 f_s, lines marked.
@@ -180,7 +296,7 @@ pub fn time_and_spectrum_svg(title: &str, plot: &PlotData) -> PlotResult {
             .margin(8)
             .x_label_area_size(36)
             .y_label_area_size(60)
-            .build_cartesian_2d(0.0..f_max, 0.0..1.2 * peak)?;
+            .build_cartesian_2d(0.0..f_max, 0.0..1.25 * peak)?;
         chart
             .configure_mesh()
             .x_desc("frequency f (Hz)")
@@ -194,24 +310,54 @@ pub fn time_and_spectrum_svg(title: &str, plot: &PlotData) -> PlotResult {
                 .zip(plot.spectrum_y_um.iter().copied()),
             &BLUE,
         ))?;
-        let mut lines: Vec<&(String, f64)> =
-            plot.lines.iter().filter(|(_, f)| *f < f_max).collect();
+        // Named lines in black, identified ones in grey; labels that would overlap step down
+        // a row (label widths are about 7 px per character at 12 px).
+        let mut lines: Vec<(&str, f64, bool)> = plot
+            .lines
+            .iter()
+            .map(|(n, f)| (n.as_str(), *f, true))
+            .chain(
+                plot.identified
+                    .iter()
+                    .map(|l| (l.name.as_str(), l.hz, false)),
+            )
+            .filter(|(_, f, _)| *f < f_max)
+            .collect();
         lines.sort_by(|a, b| a.1.total_cmp(&b.1));
-        let (mut row, mut last) = (0usize, f64::NEG_INFINITY);
-        for (name, f) in lines {
-            row = if f - last < 0.04 * f_max { row + 1 } else { 0 };
-            last = *f;
-            let at = (1.15 - 0.06 * row as f64) * peak;
+        let hz_per_px = f_max / 900.0;
+        let mut row_ends: Vec<f64> = Vec::new();
+        for (name, f, named) in lines {
+            let width = 7.0 * name.len() as f64 * hz_per_px;
+            let row = row_ends
+                .iter()
+                .position(|&end| f > end)
+                .unwrap_or(row_ends.len());
+            if row == row_ends.len() {
+                row_ends.push(f + width);
+            } else {
+                row_ends[row] = f + width;
+            }
+            let at = (1.15 - 0.055 * row as f64) * peak;
+            let color = if named {
+                BLACK.mix(0.45)
+            } else {
+                BLACK.mix(0.25)
+            };
             chart.draw_series(DashedLineSeries::new(
-                vec![(*f, 0.0), (*f, at - 0.02 * peak)],
+                vec![(f, 0.0), (f, at - 0.02 * peak)],
                 4,
                 4,
-                BLACK.mix(0.35).stroke_width(1),
+                color.stroke_width(1),
             ))?;
+            let text_color = if named {
+                BLACK
+            } else {
+                RGBColor(110, 110, 110)
+            };
             chart.draw_series(std::iter::once(Text::new(
-                name.clone(),
-                (*f, at),
-                ("sans-serif", 12),
+                name.to_string(),
+                (f, at),
+                ("sans-serif", 12).into_font().color(&text_color),
             )))?;
         }
         Ok(())
@@ -277,6 +423,171 @@ pub fn waterfall_svg(
                     .border_style(color.stroke_width(1)),
             )?;
         }
+        // The amplitude scale bar: a round amplitude near half the largest line.
+        let bar_um = nice_below(0.5 * peak);
+        let x_bar = 0.96 * f_max;
+        let y_bar = hi + 0.2 * spacing;
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![(x_bar, y_bar), (x_bar, y_bar + scale * bar_um)],
+            BLACK.stroke_width(3),
+        )))?;
+        chart.draw_series(std::iter::once(Text::new(
+            format!("{bar_um} µm"),
+            (0.885 * f_max, y_bar + 0.5 * scale * bar_um),
+            ("sans-serif", 13),
+        )))?;
+        Ok(())
+    })
+}
+
+/// The largest 1, 2 or 5 × 10ⁿ not above `v`.
+fn nice_below(v: f64) -> f64 {
+    let p = 10f64.powf(v.log10().floor());
+    let m = [5.0, 2.0, 1.0]
+        .into_iter()
+        .find(|m| m * p <= v)
+        .unwrap_or(1.0);
+    let n = m * p;
+    // Round away the binary noise of the power of ten.
+    format!("{n:.12e}").parse().unwrap_or(n)
+}
+
+/// A line of a Campbell diagram: frequency over speed.
+#[derive(Debug, Clone)]
+pub struct OrderLine {
+    pub label: String,
+    /// (speed rpm, frequency Hz).
+    pub points: Vec<(f64, f64)>,
+}
+
+impl OrderLine {
+    /// f = order × speed/60.
+    pub fn order(label: &str, order: f64) -> Self {
+        OrderLine {
+            label: label.into(),
+            points: vec![(0.0, 0.0), (1e5, order * 1e5 / 60.0)],
+        }
+    }
+}
+
+/// A Campbell-style waterfall: colour is log₁₀ of the y amplitude over frequency × speed, one band
+/// per speed, with the order lines drawn over it and a colour scale.
+pub fn campbell_svg(
+    title: &str,
+    spectra: &[(f64, &PlotData)],
+    orders: &[OrderLine],
+    f_max: f64,
+) -> PlotResult {
+    use plotters::style::colors::colormaps::ViridisRGB;
+    let speeds: Vec<f64> = spectra.iter().map(|(n, _)| *n).collect();
+    let (lo, hi) = min_max(speeds.iter().copied());
+    let half = |i: usize| -> (f64, f64) {
+        let n = speeds[i];
+        let below = if i > 0 {
+            0.5 * (n - speeds[i - 1])
+        } else {
+            150.0
+        };
+        let above = if i + 1 < speeds.len() {
+            0.5 * (speeds[i + 1] - n)
+        } else {
+            150.0
+        };
+        (n - below, n + above)
+    };
+    let peak = spectra
+        .iter()
+        .flat_map(|(_, p)| p.spectrum_y_um.iter().skip(1).copied())
+        .fold(1e-12_f64, f64::max);
+    const DECADES: f64 = 4.0;
+    let top = peak.log10().ceil();
+    let level = |a: f64| ((a.max(1e-300).log10() - (top - DECADES)) / DECADES).clamp(0.0, 1.0);
+    const CELLS: usize = 360;
+    render_sized((1000, 640), |root| {
+        let (plot_area, scale_area) = root.split_horizontally(900);
+        let mut chart = ChartBuilder::on(&plot_area)
+            .caption(title, ("sans-serif", 15))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..f_max, (lo - 150.0)..(hi + 150.0))?;
+        chart
+            .configure_mesh()
+            .x_desc("frequency f (Hz)")
+            .y_desc("speed (rpm)")
+            .light_line_style(WHITE.mix(0.0))
+            .draw()?;
+        for (i, (_, p)) in spectra.iter().enumerate() {
+            let (y0, y1) = half(i);
+            // NaN marks a cell beyond this record's spectrum (drawn grey, not as the floor).
+            let mut cells = vec![f64::NAN; CELLS];
+            for (f, a) in p.spectrum_hz.iter().zip(&p.spectrum_y_um) {
+                if *f > 0.0 && *f < f_max {
+                    let k = ((f / f_max) * CELLS as f64) as usize;
+                    let cell = &mut cells[k.min(CELLS - 1)];
+                    *cell = if cell.is_nan() { *a } else { cell.max(*a) };
+                }
+            }
+            chart.draw_series(cells.iter().enumerate().map(|(k, a)| {
+                let f0 = k as f64 * f_max / CELLS as f64;
+                let color = if a.is_nan() {
+                    RGBColor(225, 225, 225)
+                } else {
+                    ViridisRGB::get_color(level(*a))
+                };
+                Rectangle::new([(f0, y0), (f0 + f_max / CELLS as f64, y1)], color.filled())
+            }))?;
+        }
+        for o in orders {
+            let pts: Vec<(f64, f64)> = o
+                .points
+                .windows(2)
+                .flat_map(|w| {
+                    // Clip each segment to the plotted speeds and frequencies.
+                    let ((n0, f0), (n1, f1)) = (w[0], w[1]);
+                    let at = |n: f64| f0 + (f1 - f0) * (n - n0) / (n1 - n0);
+                    let (a, b) = ((lo - 150.0).max(n0), (hi + 150.0).min(n1));
+                    [(at(a), a), (at(b), b)]
+                })
+                .filter(|(f, _)| f.is_finite())
+                .collect();
+            chart.draw_series(std::iter::once(PathElement::new(
+                pts.clone(),
+                WHITE.stroke_width(2),
+            )))?;
+            if let Some(&(f, n)) = pts
+                .iter()
+                .rev()
+                .find(|(f, n)| *f < 0.93 * f_max && *n <= hi + 150.0)
+            {
+                chart.draw_series(std::iter::once(Text::new(
+                    o.label.clone(),
+                    (f + 0.005 * f_max, n - 60.0),
+                    ("sans-serif", 13).into_font().color(&WHITE),
+                )))?;
+            }
+        }
+        // The colour scale: log₁₀ amplitude, the top four decades.
+        let (_, h) = scale_area.dim_in_pixel();
+        let (bar_top, bar_bottom) = (60, h as i32 - 60);
+        for k in 0..100 {
+            let y = bar_bottom - (bar_bottom - bar_top) * (k + 1) / 100;
+            let y_next = bar_bottom - (bar_bottom - bar_top) * k / 100;
+            scale_area.draw(&Rectangle::new(
+                [(10, y), (34, y_next)],
+                ViridisRGB::get_color(k as f64 / 100.0).filled(),
+            ))?;
+        }
+        for d in 0..=DECADES as i32 {
+            let y = bar_bottom - (bar_bottom - bar_top) * d / DECADES as i32;
+            let value = 10f64.powf(top - DECADES + d as f64);
+            scale_area.draw(&Text::new(
+                format!("{value:e}"),
+                (38, y - 6),
+                ("sans-serif", 12),
+            ))?;
+        }
+        scale_area.draw(&Text::new("y (µm)", (4, bar_top - 30), ("sans-serif", 12)))?;
         Ok(())
     })
 }

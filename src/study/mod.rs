@@ -1,0 +1,409 @@
+//! The study the model comes from (docs/study.md): case 1, the eight speeds at room temperature;
+//! case 2, 30-50 °C at 1196, 1795 and 2394 rpm; both for the `linear`, `ump-only`, `nbb-only`
+//! and `coupled` cases. Beside them: the core and the bearing heated alone at 1196 rpm, and a
+//! computed-thermal speed sweep. One parallel sweep runs every point; then the interaction signal,
+//! the tracked lines, the checks of the source study's statements (`findings.json`), the figures,
+//! the tables and `index.html` are written.
+
+mod figures;
+pub mod findings;
+pub mod interaction;
+pub mod orbit;
+mod tables;
+
+use std::path::Path;
+use std::time::Instant;
+
+use crate::config::{Case, ConfigBuilder};
+use crate::error::Error;
+use crate::output::write_atomic;
+use crate::report;
+use crate::sweep::{
+    inclusive_range, run_sweep, speed_points, temperature_points, Heated, PointRecord, SpeedList,
+    SweepOptions, SweepOutcome, SweepPoint, SPEED_TABLE,
+};
+
+pub use figures::figures;
+pub use tables::{solver_table, tables};
+
+/// Speeds of the temperature part (case 2).
+pub const TEMPERATURE_SPEEDS_RPM: [f64; 3] = [1196.0, 1795.0, 2394.0];
+/// The speed at which the core and the bearing are also heated alone.
+pub const MECHANISM_SPEED_RPM: f64 = 1196.0;
+/// The source study's three cases.
+pub const CASES: [Case; 3] = [Case::UmpOnly, Case::NbbOnly, Case::Coupled];
+/// Every case the study runs: the source study's three and `linear`, which the interaction
+/// signal needs.
+pub const ALL_CASES: [Case; 4] = [Case::Linear, Case::UmpOnly, Case::NbbOnly, Case::Coupled];
+
+/// Temperatures of case 2, °C.
+pub fn temperatures_c() -> Vec<f64> {
+    inclusive_range(30.0, 50.0, 2.0).expect("a valid fixed range")
+}
+
+/// The study's eight speeds, rpm.
+pub fn speeds() -> Vec<f64> {
+    SPEED_TABLE.iter().map(|(_, n)| *n).collect()
+}
+
+/// The parts of the study, each a set of sweep points.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Part {
+    /// The eight speeds at room temperature (prescribed), every case.
+    Speed,
+    /// 30-50 °C, bearing and core together, at the three speeds, every case.
+    Temperature,
+    /// 30-50 °C on the core alone at 1196 rpm, coupled.
+    CoreHeated,
+    /// 30-50 °C on the bearing alone at 1196 rpm, coupled.
+    BearingHeated,
+    /// The eight speeds with the temperatures computed from the thermal network (§2), coupled.
+    ComputedThermal,
+}
+
+impl Part {
+    pub const ALL: [Part; 5] = [
+        Part::Speed,
+        Part::Temperature,
+        Part::CoreHeated,
+        Part::BearingHeated,
+        Part::ComputedThermal,
+    ];
+
+    /// The name in sweep.csv's `part` column.
+    pub fn name(self) -> &'static str {
+        match self {
+            Part::Speed => "speed",
+            Part::Temperature => "temperature",
+            Part::CoreHeated => "temperature-core",
+            Part::BearingHeated => "temperature-bearing",
+            Part::ComputedThermal => "speed-computed-thermal",
+        }
+    }
+
+    /// The prescribed temperature a point of this part varies (`None` for the speed parts).
+    fn temperature_of(self, p: &SweepPoint) -> Option<f64> {
+        match self {
+            Part::Speed | Part::ComputedThermal => None,
+            Part::Temperature | Part::BearingHeated => p.bearing_temperature_c,
+            Part::CoreHeated => p.core_temperature_c,
+        }
+    }
+
+    fn points(self) -> Vec<SweepPoint> {
+        let heated = |which, speeds: &[f64], cases: &[Case]| {
+            temperature_points(
+                &temperatures_c(),
+                which,
+                &SpeedList::from_rpm(speeds),
+                cases,
+            )
+        };
+        let mut points = match self {
+            Part::Speed => speed_points(&SpeedList::study_table(), &ALL_CASES),
+            Part::Temperature => heated(Heated::Both, &TEMPERATURE_SPEEDS_RPM, &ALL_CASES),
+            Part::CoreHeated => heated(Heated::Core, &[MECHANISM_SPEED_RPM], &[Case::Coupled]),
+            Part::BearingHeated => {
+                heated(Heated::Bearing, &[MECHANISM_SPEED_RPM], &[Case::Coupled])
+            }
+            Part::ComputedThermal => {
+                let mut points = speed_points(&SpeedList::study_table(), &[Case::Coupled]);
+                for p in &mut points {
+                    p.computed_thermal = true;
+                }
+                points
+            }
+        };
+        for p in &mut points {
+            p.part = self.name().into();
+        }
+        points
+    }
+}
+
+/// Every point of the study, part after part.
+pub fn study_points() -> Vec<SweepPoint> {
+    let mut all: Vec<SweepPoint> = Vec::new();
+    for part in Part::ALL {
+        for mut p in part.points() {
+            p.index = all.len();
+            all.push(p);
+        }
+    }
+    all
+}
+
+/// The study's points looked up by part, case, speed and temperature.
+#[derive(Debug, Clone, Copy)]
+pub struct StudyData<'a> {
+    pub records: &'a [PointRecord],
+}
+
+impl<'a> StudyData<'a> {
+    pub fn get(
+        &self,
+        part: Part,
+        case: Case,
+        speed_rpm: f64,
+        temperature_c: Option<f64>,
+    ) -> Option<&'a PointRecord> {
+        self.records.iter().find(|r| {
+            let p = &r.point;
+            p.part == part.name()
+                && p.case == case
+                && p.speed_rpm == Some(speed_rpm)
+                && part.temperature_of(p) == temperature_c
+                && r.row.is_some()
+        })
+    }
+
+    /// `quantity` over the speeds of a speed part.
+    pub fn over_speed(&self, part: Part, case: Case, quantity: &Quantity) -> Vec<(f64, f64)> {
+        speeds()
+            .into_iter()
+            .filter_map(|n| Some((n, quantity.of(self.get(part, case, n, None)?)?)))
+            .collect()
+    }
+
+    /// `quantity` over the temperatures of a temperature part at one speed.
+    pub fn over_temperature(
+        &self,
+        part: Part,
+        case: Case,
+        speed_rpm: f64,
+        quantity: &Quantity,
+    ) -> Vec<(f64, f64)> {
+        temperatures_c()
+            .into_iter()
+            .filter_map(|t| Some((t, quantity.of(self.get(part, case, speed_rpm, Some(t))?)?)))
+            .collect()
+    }
+}
+
+/// What a study figure, table or finding reads off one point.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Quantity {
+    /// A numeric column of sweep.csv.
+    Column(&'static str),
+    /// The y amplitude of a line by name: a named component, or an identified line (0 where the
+    /// point's spectrum holds no such line above the threshold).
+    LineY(String),
+    /// B, the study's second line: the ≈ 2 f_r band, 2fr and 2fs in quadrature (the study's
+    /// resolution does not separate them).
+    BandY,
+}
+
+impl Quantity {
+    pub fn of(&self, r: &PointRecord) -> Option<f64> {
+        match self {
+            Quantity::Column(c) => r.value(c),
+            Quantity::LineY(name) => line_y(r, name),
+            Quantity::BandY => band_y(r),
+        }
+    }
+
+    /// A label with its unit.
+    pub fn label(&self) -> String {
+        match self {
+            Quantity::Column(c) => (*c).to_string(),
+            Quantity::LineY(name) => format!("{name} amplitude in y (µm)"),
+            Quantity::BandY => "B = √(2fr² + 2fs²) in y (µm)".into(),
+        }
+    }
+}
+
+/// The y amplitude of the line `name` at a point, µm.
+pub fn line_y(r: &PointRecord, name: &str) -> Option<f64> {
+    r.row.as_ref()?;
+    if let Some(v) = r.value(&format!("{name}_y_um")) {
+        return Some(v);
+    }
+    let plot = r.plot.as_ref()?;
+    Some(
+        plot.identified
+            .iter()
+            .find(|l| l.name == name)
+            .map_or(0.0, |l| l.y_um),
+    )
+}
+
+/// B in y, µm. A 2fs that the record cannot tell from 2fr (merged into it, §7) shares 2fr's
+/// fitted column, so it counts once, through 2fr.
+pub fn band_y(r: &PointRecord) -> Option<f64> {
+    let a = r.value("2fr_y_um")?;
+    let merged = r
+        .plot
+        .as_ref()
+        .is_some_and(|p| !p.lines.iter().any(|(name, _)| name == "2fs"));
+    let b = if merged {
+        0.0
+    } else {
+        r.value("2fs_y_um").unwrap_or(0.0)
+    };
+    Some(a.hypot(b))
+}
+
+/// Every line of a point, named and identified, as (name, y amplitude µm), largest first.
+pub fn all_lines_y(r: &PointRecord) -> Vec<(String, f64)> {
+    let mut out: Vec<(String, f64)> = Vec::new();
+    if let Some(row) = &r.row {
+        for (k, v) in row {
+            if let (Some(name), Some(a)) = (k.strip_suffix("_y_um"), v.as_f64()) {
+                if crate::analysis::NAMED_COMPONENTS.contains(&name) {
+                    out.push((name.to_string(), a));
+                }
+            }
+        }
+    }
+    if let Some(plot) = &r.plot {
+        out.extend(plot.identified.iter().map(|l| (l.name.clone(), l.y_um)));
+    }
+    out.sort_by(|a, b| b.1.total_cmp(&a.1));
+    out
+}
+
+/// The lines a study tracks: fr, 2fr, 2fs, fvc, fvc±fr, and every other line, named or
+/// identified, that reaches 10 % of its point's largest line somewhere in the study.
+pub fn tracked_lines(records: &[PointRecord]) -> Vec<String> {
+    let mut names: Vec<String> = ["fr", "2fr", "2fs", "fvc", "fvc-fr", "fvc+fr"]
+        .map(String::from)
+        .to_vec();
+    let mut extra: Vec<(String, f64)> = Vec::new();
+    for r in records {
+        let lines = all_lines_y(r);
+        let Some(largest) = lines.first().map(|l| l.1).filter(|&a| a > 0.0) else {
+            continue;
+        };
+        for (name, a) in lines {
+            if a >= TRACKED_FRACTION * largest && !names.contains(&name) {
+                match extra.iter_mut().find(|(n, _)| *n == name) {
+                    Some(e) => e.1 = e.1.max(a / largest),
+                    None => extra.push((name, a / largest)),
+                }
+            }
+        }
+    }
+    extra.sort_by(|a, b| b.1.total_cmp(&a.1));
+    names.extend(extra.into_iter().map(|(n, _)| n));
+    names
+}
+
+/// An identified line is tracked once it reaches this fraction of its point's largest line.
+pub const TRACKED_FRACTION: f64 = 0.1;
+
+/// One figure of the report.
+#[derive(Debug, Clone)]
+pub struct Figure {
+    pub name: String,
+    pub title: String,
+    pub svg: String,
+}
+
+/// One table of the report.
+#[derive(Debug, Clone)]
+pub struct Table {
+    pub name: String,
+    pub title: String,
+    pub header: Vec<String>,
+    pub rows: Vec<Vec<String>>,
+}
+
+impl Table {
+    pub fn csv(&self) -> Result<Vec<u8>, csv::Error> {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.write_record(&self.header)?;
+        for r in &self.rows {
+            w.write_record(r)?;
+        }
+        w.into_inner().map_err(|e| e.into_error().into())
+    }
+}
+
+/// What a study run produced.
+#[derive(Debug, Clone)]
+pub struct StudyOutcome {
+    pub points: usize,
+    pub failed: usize,
+    /// The whole study, sweep and report, s.
+    pub wall_s: f64,
+    /// The sweep alone, s.
+    pub sweep_s: f64,
+}
+
+fn output_error(path: &Path, e: impl std::fmt::Display) -> Error {
+    Error::Output {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
+}
+
+/// Run the study into `out`: `sweep.csv`, `findings.json`, `findings.md`, `figures/*.svg` and
+/// `*.png`, `tables/*.csv` and `index.html`.
+pub fn run_study(
+    base: &ConfigBuilder,
+    out: &Path,
+    options: &SweepOptions,
+) -> Result<StudyOutcome, Error> {
+    let started = Instant::now();
+    let config = base.clone().build()?;
+    let options = SweepOptions {
+        plot_data: true,
+        keep_traces: true,
+        ..options.clone()
+    };
+    let sweep = run_sweep(base, &study_points(), out, &options)?;
+    let interactions = interaction::interactions(base, &config, &sweep.records)?;
+    let data = StudyData {
+        records: &sweep.records,
+    };
+    let findings = findings::check(&data, &interactions, &config);
+    let figures = figures(&data, &interactions).map_err(|e| output_error(out, e))?;
+    crate::output::create_dir(&out.join("figures"))?;
+    crate::output::create_dir(&out.join("tables"))?;
+    for f in &figures {
+        let path = out.join("figures").join(format!("{}.svg", f.name));
+        write_atomic(&path, f.svg.as_bytes())?;
+        let png = crate::plots::png(&f.svg).map_err(|e| output_error(&path, e))?;
+        write_atomic(&out.join("figures").join(format!("{}.png", f.name)), &png)?;
+    }
+    let mut tables = tables(&data, &interactions);
+    tables.push(solver_table(&sweep));
+    for t in &tables {
+        let path = out.join("tables").join(format!("{}.csv", t.name));
+        let bytes = t.csv().map_err(|e| output_error(&path, e))?;
+        write_atomic(&path, &bytes)?;
+    }
+    write_atomic(
+        &out.join("findings.json"),
+        &serde_json::to_vec_pretty(&findings).expect("findings serialise"),
+    )?;
+    write_atomic(
+        &out.join("findings.md"),
+        findings::markdown(&findings, &sweep, &config).as_bytes(),
+    )?;
+    let html = report::index_html(&config, &sweep, &findings, &figures, &tables);
+    write_atomic(&out.join("index.html"), html.as_bytes())?;
+    Ok(StudyOutcome {
+        points: sweep.records.len(),
+        failed: sweep.failed,
+        wall_s: started.elapsed().as_secs_f64(),
+        sweep_s: sweep.wall_s,
+    })
+}
+
+/// The sweep's statistics summed over its points (for the report and the findings' preamble).
+pub fn solver_totals(sweep: &SweepOutcome) -> String {
+    let rows = &sweep.records;
+    let sum = |c: &str| rows.iter().filter_map(|r| r.value(c)).sum::<f64>();
+    format!(
+        "{} points ({} failed), {:.0} accepted and {:.0} rejected steps, {:.0} force evaluations, \
+         {:.2} s of single-thread compute, sweep wall time {:.2} s",
+        rows.len(),
+        sweep.failed,
+        sum("steps"),
+        sum("rejected_steps"),
+        sum("force_evaluations"),
+        sum("wall_s"),
+        sweep.wall_s
+    )
+}

@@ -23,7 +23,7 @@ svgs=$(grep -o '<svg' <<<"$dom" | wc -l)
 polylines=$(grep -o '<polyline' <<<"$dom" | wc -l)
 size=$(stat -c %s "$dir/report-screenshot.png")
 echo "rendered: $figures figures, $svgs SVG elements, $polylines polylines; screenshot $dir/report-screenshot.png ($size bytes)"
-if [ "$figures" -lt 18 ] || [ "$svgs" -lt "$figures" ] || [ "$polylines" -lt 50 ] || [ "$size" -lt 50000 ]; then
+if [ "$figures" -lt 24 ] || [ "$svgs" -lt "$figures" ] || [ "$polylines" -lt 50 ] || [ "$size" -lt 50000 ]; then
   echo "the report did not render its figures" >&2
   exit 1
 fi

@@ -19,7 +19,7 @@ pub fn escape(s: &str) -> String {
 
 fn table_html(t: &Table) -> String {
     let mut h = format!(
-        "<h3 id=\"{}\">{}</h3>\n<p class=\"file\">tables/{}.csv</p>\n<table>\n<tr>",
+        "<h3 id=\"{}\">{}</h3>\n<p class=\"file\">tables/{}.csv</p>\n<div class=\"wide\"><table>\n<tr>",
         t.name,
         escape(&t.title),
         t.name
@@ -35,7 +35,7 @@ fn table_html(t: &Table) -> String {
         }
         h.push_str("</tr>\n");
     }
-    h.push_str("</table>\n");
+    h.push_str("</table></div>\n");
     h
 }
 
@@ -147,7 +147,7 @@ pub fn index_html(
          details{margin:0.4em 0}summary{cursor:pointer}\n\
          figure{margin:1em 0 2em}figcaption{margin-bottom:0.3em}\n\
          svg{max-width:100%;height:auto}.file{color:#777;font-size:12px;margin:0}\n\
-         nav a{margin-right:1em}\n</style>\n</head>\n<body>\n",
+         nav a{margin-right:1em}.wide{overflow-x:auto}\n</style>\n</head>\n<body>\n",
     );
     h.push_str("<h1>motordyn study</h1>\n");
     let _ = writeln!(
@@ -158,7 +158,7 @@ pub fn index_html(
          sweep. {}.</p>",
         escape(&crate::study::solver_totals(sweep))
     );
-    h.push_str("<nav><a href=\"#findings\">findings</a><a href=\"#figures\">figures</a><a href=\"#tables\">tables</a><a href=\"#motor\">motor</a><a href=\"#solver\">solver</a></nav>\n");
+    h.push_str("<nav><a href=\"#findings\">findings</a><a href=\"#figures\">figures</a><a href=\"#tables\">tables</a><a href=\"#motor\">motor</a><a href=\"#solver-summary\">solver</a></nav>\n");
     h.push_str("<h2 id=\"findings\">The source study's statements, checked</h2>\n");
     h.push_str(&findings_html(findings));
     h.push_str("<h2 id=\"figures\">Figures</h2>\n");
@@ -181,11 +181,11 @@ pub fn index_html(
     h.push_str("<details><summary>Every key of the resolved configuration</summary>\n");
     h.push_str(&parameters_html(config));
     h.push_str("</details>\n");
-    h.push_str("<h2 id=\"solver\">Solver</h2>\n");
+    h.push_str("<h2 id=\"solver-summary\">Solver</h2>\n");
     let _ = writeln!(
         h,
         "<p>Integrator {}; Newton iterations per step (Newmark only): mean {newton_mean:.3}. \
-         Per-point statistics are in the table <a href=\"#solver_table\">solver</a>.</p>",
+         Per-point statistics are in the table <a href=\"#solver\">solver</a>.</p>",
         config.solver.method
     );
     h.push_str("</body>\n</html>\n");

@@ -264,7 +264,8 @@ pub fn panels_svg(
 
 /// Figure 1 for one point: y over the first second above its spectrum to 5 f_s, lines marked.
 pub fn time_and_spectrum_svg(title: &str, plot: &PlotData) -> PlotResult {
-    render_sized((1000, 760), |root| {
+    let mut hovers: Vec<Hover> = Vec::new();
+    let svg = render_sized((1000, 760), |root| {
         let (top, rest) = root.split_vertically(40);
         top.draw(&Text::new(title.to_string(), (12, 10), ("sans-serif", 20)))?;
         let (upper, lower) = rest.split_vertically(350);
@@ -359,9 +360,22 @@ pub fn time_and_spectrum_svg(title: &str, plot: &PlotData) -> PlotResult {
                 (f, at),
                 ("sans-serif", 12).into_font().color(&text_color),
             )))?;
+            let bin = plot.spectrum_hz.get(1).copied().unwrap_or(1.0);
+            let amplitude = plot
+                .spectrum_y_um
+                .get((f / bin).round() as usize)
+                .copied()
+                .unwrap_or(f64::NAN);
+            let (px, py) = chart.backend_coord(&(f, at));
+            hovers.push((
+                px + 8,
+                py + 6,
+                format!("{name}: {f:.4} Hz, spectrum {amplitude:.5} µm"),
+            ));
         }
         Ok(())
-    })
+    })?;
+    Ok(with_hovers(svg, &hovers))
 }
 
 /// A waterfall: the spectra of a speed sweep stacked by speed, each offset to its speed.
@@ -422,6 +436,30 @@ pub fn waterfall_svg(
                 AreaSeries::new(trace.clone(), *speed, WHITE.mix(0.9))
                     .border_style(color.stroke_width(1)),
             )?;
+            // Name the trace's lines that reach 15 % of its largest.
+            let trace_peak = p
+                .spectrum_y_um
+                .iter()
+                .skip(1)
+                .copied()
+                .fold(0.0_f64, f64::max);
+            let bin = p.spectrum_hz.get(1).copied().unwrap_or(1.0);
+            let labels = p
+                .lines
+                .iter()
+                .map(|(n, f)| (n.as_str(), *f))
+                .chain(p.identified.iter().map(|l| (l.name.as_str(), l.hz)));
+            for (name, f) in labels {
+                let k = (f / bin).round() as usize;
+                let a = p.spectrum_y_um.get(k).copied().unwrap_or(0.0);
+                if f <= f_max && a >= 0.15 * trace_peak {
+                    chart.draw_series(std::iter::once(Text::new(
+                        name.to_string(),
+                        (f, speed + scale * a + 0.04 * spacing),
+                        ("sans-serif", 10).into_font().color(&color),
+                    )))?;
+                }
+            }
         }
         // The amplitude scale bar: a round amplitude near half the largest line.
         let bar_um = nice_below(0.5 * peak);

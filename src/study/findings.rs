@@ -913,17 +913,8 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
     let mut ump_slight = Vec::new();
     let mut nbb_other = Vec::new();
     for n in TEMPERATURE_SPEEDS_RPM {
-        let (c, u, b) = (
-            temp(Part::Temperature, Case::Coupled, n, &YMAX),
-            temp(Part::Temperature, Case::UmpOnly, n, &YMAX),
-            temp(Part::Temperature, Case::NbbOnly, n, &YMAX),
-        );
-        for ((c, u), b) in c.iter().zip(&u).zip(&b) {
-            highest.1 += 1;
-            if c.1 > u.1.max(b.1) {
-                highest.0 += 1;
-            }
-        }
+        let [c, u, b] = source_cases(data, n, &YMAX);
+        add(&mut highest, coupled_highest(&c, &u, &b));
         let (du, dn) = (relative_change(&u), relative_change(&b));
         ump_slight.push((n, du, du > 0.0 && du < SLIGHT_FRACTION));
         nbb_other.push((
@@ -1047,17 +1038,8 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
     let mut b_high = (0, 0);
     let (mut c_falls, mut n_falls) = (Vec::new(), Vec::new());
     for n in TEMPERATURE_SPEEDS_RPM {
-        let (c, u, b) = (
-            temp(Part::Temperature, Case::Coupled, n, &band),
-            temp(Part::Temperature, Case::UmpOnly, n, &band),
-            temp(Part::Temperature, Case::NbbOnly, n, &band),
-        );
-        for ((c, u), b) in c.iter().zip(&u).zip(&b) {
-            b_high.1 += 1;
-            if c.1 > u.1.max(b.1) {
-                b_high.0 += 1;
-            }
-        }
+        let [c, u, b] = source_cases(data, n, &band);
+        add(&mut b_high, coupled_highest(&c, &u, &b));
         let (dc, dn) = (relative_change(&c), relative_change(&b));
         c_falls.push((n, dc, dc < 0.0));
         n_falls.push((n, dn, dn < 0.0));
@@ -1196,6 +1178,28 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
         tables: Vec::new(),
     });
     out
+}
+
+/// The coupled, ump-only and nbb-only curves of `q` over the temperature part at one speed.
+fn source_cases(data: &StudyData, speed_rpm: f64, q: &Quantity) -> [Vec<(f64, f64)>; 3] {
+    [Case::Coupled, Case::UmpOnly, Case::NbbOnly]
+        .map(|case| data.over_temperature(Part::Temperature, case, speed_rpm, q))
+}
+
+/// (points where the coupled curve lies above both single cases, points compared).
+fn coupled_highest(c: &[(f64, f64)], u: &[(f64, f64)], b: &[(f64, f64)]) -> (usize, usize) {
+    let above = c
+        .iter()
+        .zip(u)
+        .zip(b)
+        .filter(|((c, u), b)| c.1 > u.1.max(b.1))
+        .count();
+    (above, c.len().min(u.len()).min(b.len()))
+}
+
+fn add(total: &mut (usize, usize), part: (usize, usize)) {
+    total.0 += part.0;
+    total.1 += part.1;
 }
 
 /// The numbers the explanations quote.

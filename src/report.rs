@@ -152,10 +152,12 @@ pub fn index_html(
     h.push_str("<h1>motordyn study</h1>\n");
     let _ = writeln!(
         h,
-        "<p>Case 1, the eight speeds of the study's table at room temperature; case 2, 30-50 °C at \
+        "<p>Case 1, the eight speeds of the study's table at the prescribed temperatures (bearing {} °C, core {} °C); case 2, 30-50 °C at \
          1196, 1795 and 2394 rpm; each for the linear, ump-only, nbb-only and coupled cases. Beside \
          them, the core and the bearing heated alone at 1196 rpm, and a computed-thermal speed \
          sweep. {}.</p>",
+        config.thermal.bearing_temperature_c,
+        config.thermal.core_temperature_c,
         escape(&crate::study::solver_totals(sweep))
     );
     h.push_str("<nav><a href=\"#findings\">findings</a><a href=\"#figures\">figures</a><a href=\"#tables\">tables</a><a href=\"#motor\">motor</a><a href=\"#solver-summary\">solver</a></nav>\n");

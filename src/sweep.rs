@@ -48,9 +48,10 @@ pub struct SweepPoint {
     pub supply_hz: Option<f64>,
     pub bearing_temperature_c: Option<f64>,
     pub core_temperature_c: Option<f64>,
-    /// `thermal.mode = "computed"` for this point (temperatures from the network of §2).
-    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
-    pub computed_thermal: bool,
+    /// `thermal.mode` for this point, over the base configuration's (a prescribed temperature
+    /// above implies `prescribed`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thermal_mode: Option<crate::config::ThermalMode>,
 }
 
 impl SweepPoint {
@@ -67,8 +68,8 @@ impl SweepPoint {
         if self.bearing_temperature_c.is_some() || self.core_temperature_c.is_some() {
             b = b.with_prescribed(self.bearing_temperature_c, self.core_temperature_c);
         }
-        if self.computed_thermal {
-            b = b.with_thermal_mode(crate::config::ThermalMode::Computed);
+        if let Some(mode) = self.thermal_mode {
+            b = b.with_thermal_mode(mode);
         }
         b.with_case(self.case)
     }
@@ -87,7 +88,7 @@ impl SweepPoint {
             (None, Some(c)) => parts.push(format!("core {c} °C")),
             _ => {}
         }
-        if self.computed_thermal {
+        if self.thermal_mode == Some(crate::config::ThermalMode::Computed) {
             parts.push("computed thermal state".into());
         }
         parts.join(", ")
@@ -108,7 +109,7 @@ pub fn speed_points(speeds: &SpeedList, cases: &[Case]) -> Vec<SweepPoint> {
                 supply_hz,
                 bearing_temperature_c: None,
                 core_temperature_c: None,
-                computed_thermal: false,
+                thermal_mode: None,
             });
         }
     }
@@ -169,7 +170,7 @@ pub fn temperature_points(
                     supply_hz,
                     bearing_temperature_c: (which != Heated::Core).then_some(t),
                     core_temperature_c: (which != Heated::Bearing).then_some(t),
-                    computed_thermal: false,
+                    thermal_mode: None,
                 });
             }
         }

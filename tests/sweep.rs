@@ -486,11 +486,22 @@ fn the_study_writes_every_figure_table_and_finding() {
             continue;
         }
         assert!(!checks.is_empty(), "statement {}", i + 1);
-        let passed = checks.iter().filter(|c| c["passed"] == true).count();
-        let expected = match passed {
-            p if p == checks.len() => "holds",
-            0 => "does_not_hold",
-            _ => "partly",
+        // The documented rule: every check everywhere → holds; every check at less than half
+        // its points → does not hold; partly otherwise; amplitudes below the noise floor → not
+        // checked.
+        let score = |c: &serde_json::Value| c["score"].as_f64().unwrap();
+        for c in checks {
+            assert!((0.0..=1.0).contains(&score(c)));
+            assert_eq!(c["passed"] == true, score(c) == 1.0);
+        }
+        let expected = if checks.iter().any(|c| c["below_noise"] == true) {
+            "cannot_be_checked"
+        } else if checks.iter().all(|c| c["passed"] == true) {
+            "holds"
+        } else if checks.iter().all(|c| score(c) < 0.5) {
+            "does_not_hold"
+        } else {
+            "partly"
         };
         assert_eq!(verdict, expected, "statement {}", i + 1);
         assert!(checks.iter().all(|c| c["numbers"]
@@ -623,4 +634,34 @@ fn an_io_failure_stops_the_sweep_and_is_not_stored_as_the_point_result() {
     let o = speed_sweep(&out, &["--keep-records", "--resume"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(rows(&out).iter().all(|r| r["error"] == ""));
+}
+
+#[test]
+fn a_study_whose_points_fail_checks_nothing_and_names_no_missing_figure() {
+    use motordyn::study::run_study;
+    use motordyn::sweep::SweepOptions;
+    let dir = tempfile::tempdir().unwrap();
+    // Every point stops at its first step.
+    let base = motordyn::ConfigBuilder::new()
+        .with_set("solver.max_steps=1")
+        .unwrap();
+    let options = SweepOptions {
+        threads: 2,
+        progress: false,
+        ..SweepOptions::default()
+    };
+    let outcome = run_study(&base, dir.path(), &options).unwrap();
+    assert_eq!(outcome.failed, outcome.points);
+    let findings: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("findings.json")).unwrap())
+            .unwrap();
+    for f in findings.as_array().unwrap() {
+        assert_eq!(f["verdict"], "cannot_be_checked", "{f}");
+        for fig in f["figures"].as_array().unwrap() {
+            let path = dir
+                .path()
+                .join(format!("figures/{}.svg", fig.as_str().unwrap()));
+            assert!(path.is_file(), "{path:?}");
+        }
+    }
 }

@@ -75,7 +75,7 @@ where
     let markers = panel.markers;
     anno.label(s.label.clone()).legend(move |(x, y)| {
         // The legend shows the curve's own dash pattern and marker.
-        let stroke = color.stroke_width(2);
+        let stroke = color.mix(alpha).stroke_width(width);
         let dashes: Vec<(i32, i32)> = match case {
             Case::Coupled | Case::Linear => vec![(0, 24)],
             Case::UmpOnly => vec![(0, 9), (14, 23)],
@@ -128,6 +128,7 @@ where
 fn draw_panel(
     area: &DrawingArea<SVGBackend, Shift>,
     panel: &Panel,
+    legend: bool,
     hovers: &mut Vec<Hover>,
 ) -> DrawResult {
     let all = || panel.series.iter().flat_map(|s| s.points.iter());
@@ -181,8 +182,8 @@ fn draw_panel(
             }
         }
     }
-    if panel.series.len() < 2 {
-        return Ok(()); // the caption names a lone curve
+    if panel.series.len() < 2 || !legend {
+        return Ok(()); // the caption names a lone curve; overlaid orbits share one legend
     }
     chart
         .configure_series_labels()
@@ -254,8 +255,14 @@ pub fn panels_svg(
     let svg = render_sized(size, |root| {
         let (top, body) = root.split_vertically(40);
         top.draw(&Text::new(title.to_string(), (12, 10), ("sans-serif", 20)))?;
-        for (area, panel) in body.split_evenly((rows, cols)).iter().zip(panels) {
-            draw_panel(area, panel, &mut hovers)?;
+        for (i, (area, panel)) in body
+            .split_evenly((rows, cols))
+            .iter()
+            .zip(panels)
+            .enumerate()
+        {
+            // Orbit grids are dense: only the first panel carries the legend.
+            draw_panel(area, panel, i == 0 || !panel.orbit, &mut hovers)?;
         }
         Ok(())
     })?;
@@ -329,14 +336,16 @@ pub fn time_and_spectrum_svg(title: &str, plot: &PlotData) -> PlotResult {
         let mut row_ends: Vec<f64> = Vec::new();
         for (name, f, named) in lines {
             let width = 7.0 * name.len() as f64 * hz_per_px;
+            // Near the right edge a label ends at its line instead of starting there.
+            let start = if f + width > f_max { f - width } else { f };
             let row = row_ends
                 .iter()
-                .position(|&end| f > end)
+                .position(|&end| start > end)
                 .unwrap_or(row_ends.len());
             if row == row_ends.len() {
-                row_ends.push(f + width);
+                row_ends.push(start + width);
             } else {
-                row_ends[row] = f + width;
+                row_ends[row] = start + width;
             }
             let at = (1.15 - 0.055 * row as f64) * peak;
             let color = if named {
@@ -357,7 +366,7 @@ pub fn time_and_spectrum_svg(title: &str, plot: &PlotData) -> PlotResult {
             };
             chart.draw_series(std::iter::once(Text::new(
                 name.to_string(),
-                (f, at),
+                (start, at),
                 ("sans-serif", 12).into_font().color(&text_color),
             )))?;
             let bin = plot.spectrum_hz.get(1).copied().unwrap_or(1.0);
@@ -385,6 +394,9 @@ pub fn waterfall_svg(
     spectra: &[(f64, &PlotData)],
     f_max: f64,
 ) -> PlotResult {
+    if spectra.is_empty() {
+        return no_data(title);
+    }
     let peak = spectra
         .iter()
         .flat_map(|(_, p)| {
@@ -490,6 +502,19 @@ fn nice_below(v: f64) -> f64 {
     format!("{n:.12e}").parse().unwrap_or(n)
 }
 
+/// A figure with its title and "no data" (every point it would show failed).
+fn no_data(title: &str) -> PlotResult {
+    render_sized((1000, 200), |root| {
+        root.draw(&Text::new(title.to_string(), (12, 10), ("sans-serif", 18)))?;
+        root.draw(&Text::new(
+            "no data: every point of this figure failed (see sweep.csv)".to_string(),
+            (12, 80),
+            ("sans-serif", 16),
+        ))?;
+        Ok(())
+    })
+}
+
 /// A line of a Campbell diagram: frequency over speed.
 #[derive(Debug, Clone)]
 pub struct OrderLine {
@@ -517,6 +542,9 @@ pub fn campbell_svg(
     f_max: f64,
 ) -> PlotResult {
     use plotters::style::colors::colormaps::ViridisRGB;
+    if spectra.is_empty() {
+        return no_data(title);
+    }
     let speeds: Vec<f64> = spectra.iter().map(|(n, _)| *n).collect();
     let (lo, hi) = min_max(speeds.iter().copied());
     let half = |i: usize| -> (f64, f64) {

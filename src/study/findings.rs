@@ -1,11 +1,13 @@
 //! The source study's 21 statements, each checked against this run of the study
 //! (docs/study.md). A statement is split into checks, each a number compared with a stated
-//! criterion; the verdict is `holds` when every check passes, `does_not_hold` when none does,
-//! and `partly` otherwise. The criteria:
+//! criterion and scored by the share of its points where it holds. The verdict is `holds` when
+//! every check holds everywhere, `does_not_hold` when every check holds at less than half its
+//! points, and `partly` otherwise; it is `cannot_be_checked` when a point of the study failed or
+//! a check's amplitudes lie below the noise floor of 1e-3 µm. The criteria:
 //!
-//! - a *main line* is a line (named or identified, with 2fr and 2fs merged into B) of at least
-//!   10 % of the point's largest line in y;
-//! - a curve *rises* (*falls*) when every step of it does;
+//! - a *main line* is a resolved line (named or identified, with 2fr and 2fs merged into B) of at
+//!   least 10 % of the point's largest line in y;
+//! - a curve *rises* (*falls*) when every step of it does and the whole changes by more than 1 %;
 //! - a curve is *nonlinear* when its largest distance from the chord through its ends exceeds
 //!   10 % of its range;
 //! - *slightly* or *slowly* means a change of less than 10 % over 30-50 °C;
@@ -52,9 +54,41 @@ impl Verdict {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Check {
     pub criterion: String,
+    /// How far it holds: 1 when it does, 0 when it does not, or the share of the speeds,
+    /// temperatures or points where it does.
+    pub score: f64,
     pub passed: bool,
+    /// Its amplitudes lie below [`NOISE_FLOOR_UM`]: the check says nothing about the physics.
+    pub below_noise: bool,
     /// The numbers behind it.
     pub numbers: String,
+}
+
+impl Check {
+    fn noise(mut self, below: bool) -> Self {
+        self.below_noise |= below;
+        self
+    }
+}
+
+/// A check's result: a yes or no, or (where it holds, out of how many).
+pub struct Score(f64);
+
+impl From<bool> for Score {
+    fn from(b: bool) -> Self {
+        Score(if b { 1.0 } else { 0.0 })
+    }
+}
+
+impl From<(usize, usize)> for Score {
+    fn from((k, n): (usize, usize)) -> Self {
+        Score(if n == 0 { 0.0 } else { k as f64 / n as f64 })
+    }
+}
+
+/// (items that pass, items).
+fn share<T>(items: &[T], passes: impl Fn(&T) -> bool) -> (usize, usize) {
+    (items.iter().filter(|i| passes(i)).count(), items.len())
 }
 
 /// A statement of the source study with its verdict.
@@ -106,21 +140,45 @@ pub const SLIGHT_FRACTION: f64 = 0.1;
 /// superposition.
 pub const INTERACTION_FRACTION: f64 = 0.05;
 
-fn criterion(criterion: impl Into<String>, passed: bool, numbers: impl Into<String>) -> Check {
+fn criterion(
+    criterion: impl Into<String>,
+    score: impl Into<Score>,
+    numbers: impl Into<String>,
+) -> Check {
+    let score = score.into().0;
     Check {
         criterion: criterion.into(),
-        passed,
+        score,
+        passed: score == 1.0,
+        below_noise: false,
         numbers: numbers.into(),
     }
 }
 
-/// Every step of the curve rises (`up`) or falls.
+/// Amplitudes below this are numerical noise (ten times the convergence floor of docs/model.md
+/// §6), so a check on them is not made.
+pub const NOISE_FLOOR_UM: f64 = 1e-3;
+
+/// The curve's values all lie below the noise floor.
+fn noisy(points: &[(f64, f64)]) -> bool {
+    points.iter().all(|p| p.1.abs() < NOISE_FLOOR_UM)
+}
+
+/// A check counts as partly met from this share of its points.
+pub const PARTLY_SHARE: f64 = 0.5;
+
+/// Every step of the curve rises (`up`) or falls, and the whole by more than
+/// [`MONOTONE_FRACTION`] of its first value.
 pub fn monotone(points: &[(f64, f64)], up: bool) -> bool {
     points.len() >= 2
         && points
             .windows(2)
             .all(|w| if up { w[1].1 > w[0].1 } else { w[1].1 < w[0].1 })
+        && relative_change(points).abs() > MONOTONE_FRACTION
 }
+
+/// A curve that rises or falls changes by more than this over the sweep.
+pub const MONOTONE_FRACTION: f64 = 0.01;
 
 /// Largest distance of the curve from the chord through its ends, over its range (0 for fewer
 /// than three points or a flat curve).
@@ -174,17 +232,8 @@ fn g(v: f64) -> String {
     format!("{v:.digits$}")
 }
 
-/// A list, or "none".
-fn none_or(items: Vec<String>) -> String {
-    if items.is_empty() {
-        "none".into()
-    } else {
-        items.join(", ")
-    }
-}
-
 fn pct(v: f64) -> String {
-    format!("{:+.1} %", 100.0 * v)
+    format!("{:+.2} %", 100.0 * v)
 }
 
 /// The lines of a point with 2fr and 2fs merged into B, largest first.
@@ -240,15 +289,34 @@ fn count(passed: usize, of: usize) -> String {
 /// Check every statement against the study's points and interaction signals.
 pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) -> Vec<Finding> {
     let mut out = Vec::new();
+    let failed = data.records.iter().filter(|r| r.error.is_some()).count();
     let mut push = |checks: Vec<Check>,
                     explanation: String,
                     figures: Vec<&'static str>,
                     tables: Vec<&'static str>| {
-        let passed = checks.iter().filter(|c| c.passed).count();
-        let verdict = match passed {
-            p if p == checks.len() => Verdict::Holds,
-            0 => Verdict::DoesNotHold,
-            _ => Verdict::Partly,
+        let verdict = if failed > 0 || checks.iter().any(|c| c.below_noise) {
+            Verdict::CannotBeChecked
+        } else if checks.iter().all(|c| c.passed) {
+            Verdict::Holds
+        } else if checks.iter().all(|c| c.score < PARTLY_SHARE) {
+            Verdict::DoesNotHold
+        } else {
+            Verdict::Partly
+        };
+        let explanation = if failed > 0 {
+            format!(
+                "{failed} of the study's {} points failed (their errors are in sweep.csv), so the \
+                 statements are not checked: the checks below use what ran and are shown for \
+                 information only.",
+                data.records.len()
+            )
+        } else if checks.iter().any(|c| c.below_noise) {
+            format!(
+                "The amplitudes this statement turns on lie below the noise floor of {NOISE_FLOOR_UM} \
+                 µm, so the checks say nothing about the physics. {explanation}"
+            )
+        } else {
+            explanation
         };
         out.push(Finding {
             number: out.len() + 1,
@@ -303,38 +371,44 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
         vec![
             criterion(
                 "fr is the largest line at every speed",
-                fr_largest == n_speeds,
+                (fr_largest, n_speeds),
                 format!("{} speeds", count(fr_largest, n_speeds)),
             ),
             criterion(
                 "fr and B are the two largest lines at every speed",
-                fr_b_top == n_speeds,
+                (fr_b_top, n_speeds),
                 format!("{} speeds", count(fr_b_top, n_speeds)),
             ),
             criterion(
                 "five main lines (≥ 10 % of the largest, µm) at half the speeds or more",
                 2 * five >= n_speeds,
                 format!("{} speeds have five; {describe}", count(five, n_speeds)),
-            ),
+            )
+            .noise(per_speed.iter().all(|(_, m)| m.first().is_none_or(|l| l.1 < NOISE_FLOOR_UM))),
         ],
         format!(
             "With e_u = {} µm the unbalance force m e_u ω_r² is {} N at 1196 rpm against m g = {} N. \
-             fr is not the largest line at {}, where the unbalance force is smallest. B is mostly the pull's 2 f_s pulsation (a 2-pole machine's pull pulsates at \
-             twice the supply frequency, MODEL.md §4) with 2fr from the bearing's nonlinearity. The \
+             {} B is mostly the pull's 2 f_s pulsation (a 2-pole machine's pull pulsates at \
+             twice the supply frequency, docs/model.md §4) with 2fr from the bearing's nonlinearity. The \
              other lines are the sidebands 2fs-fr and 3fr-2fs of the pulsating pull acting on the \
              whirling rotor, and the varying-compliance set fvc, fvc±fr, which the tables list.",
             g(physics.unbalance_um),
             g(physics.unbalance_force_1196_n),
             g(physics.weight_n),
-            none_or(
-                per_speed
+            {
+                let others: Vec<String> = per_speed
                     .iter()
                     .filter(|(_, m)| m.first().is_none_or(|l| l.0 != "fr"))
                     .map(|(n, m)| {
                         format!("{n} rpm ({} leads)", m.first().map_or("none", |l| l.0.as_str()))
                     })
-                    .collect()
-            )
+                    .collect();
+                if others.is_empty() {
+                    "fr is the largest line at every speed.".to_string()
+                } else {
+                    format!("The largest line is not fr at {}.", others.join(", "))
+                }
+            }
         ),
         vec!["fig1_time_spectrum_1196rpm", "fig6b_campbell_coupled"],
         vec!["lines_vs_speed"],
@@ -361,12 +435,15 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
                 s_b < s_fr,
                 format!("B {}, fr {}; B: {}", g(s_b), g(s_fr), list(&b_c, "µm")),
             ),
-        ],
+        ]
+        .into_iter()
+        .map(|c| c.noise(noisy(&fr_c)))
+        .collect(),
         format!(
-            "Below its bearing modes (f_n ≈ {} Hz in y at 1196 rpm, far above fr = {} Hz) the rotor's \
-             unbalance response grows like ω_r²/(ω_n² − ω_r²): nonlinear in speed. B's 2 f_s part is \
-             forced by the pull, whose amplitude depends on the eccentricity, not the speed, so B \
-             varies less.",
+            "The rotor runs below its bearing modes (f_n ≈ {} Hz in y at 1196 rpm, fr = {} Hz), \
+             where the unbalance response grows like ω_r²/(ω_n² − ω_r²), and the Hertz stiffness \
+             grows with the load, so fr does not follow ω_r² alone. B's 2 f_s part is forced by the \
+             pull, whose amplitude follows the eccentricity rather than the speed.",
             g(physics.mode_hz),
             g(physics.rotor_hz_1196)
         ),
@@ -385,9 +462,11 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
         s.iter()
             .map(|(n, m)| {
                 format!(
-                    "{n}: {} (axis ratio {:.2}, rms radius {} µm)",
+                    "{n}: {} (axis ratio {:.2}, coverage {:.2}, hole {:.2}, rms radius {} µm)",
                     shape_name(m.shape),
                     m.axis_ratio,
+                    m.coverage,
+                    m.hole,
                     g(m.rms_radius_um)
                 )
             })
@@ -404,7 +483,7 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
         vec![
             criterion(
                 "the ump-only orbit is a circle at every speed",
-                circles == n_speeds,
+                (circles, n_speeds),
                 format!(
                     "{} speeds; {}",
                     count(circles, n_speeds),
@@ -415,7 +494,8 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
                 "its rms radius grows at every step of speed",
                 monotone(&radii, true),
                 list(&radii, "µm"),
-            ),
+            )
+            .noise(noisy(&radii)),
         ],
         "The ump-only case has linear, isotropic bearing springs, so the unbalance drives a \
          synchronous circular whirl whose radius grows with m e_u ω_r²; the pull's 2 f_s term adds \
@@ -456,9 +536,9 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
         format!(
             "On Hertz bearings with clearance the journal rests in the bottom of the clearance \
              while m e_u ω_r² < m g, and rocks there along an arc: a crescent. Once the unbalance \
-             force exceeds the weight (m e_u ω_r² = m g at {} rpm for e_u = {} µm), it lifts the \
-             journal round the whole clearance: a ring.",
-            g(physics.lift_off_rpm),
+             force exceeds the weight (m e_u ω_r² = m g {} for e_u = {} µm), it lifts the journal \
+             round the whole clearance: a ring.",
+            physics.lift_off(),
             g(physics.unbalance_um)
         ),
         vec!["fig3_orbits_vs_speed", "fig4_ymax_vs_speed"],
@@ -488,7 +568,7 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
         vec![
             criterion(
                 "the coupled orbit is a ring at every speed",
-                rings == n_speeds,
+                (rings, n_speeds),
                 format!("{} speeds; {}", count(rings, n_speeds), describe_shapes(&cpl)),
             ),
             criterion(
@@ -503,13 +583,11 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
             ),
         ],
         format!(
-            "Below the lift-off speed ({} rpm, where m e_u ω_r² = m g) the coupled journal, like \
-             the nbb-only one, stays in the bottom of its clearance and its orbit is a crescent or \
-             a filled band; above it the unbalance carries it round: a ring. The weight shifts the \
-             orbit down by the sag m g/k; relative to the orbit, whose radius grows with speed, \
-             that shift shrinks, so in this model gravity stands out least at the top speed and \
-             the shape settles there rather than changes.",
-            g(physics.lift_off_rpm)
+            "Below the lift-off speed (m e_u ω_r² = m g {}) a journal on Hertz bearings stays in \
+             the bottom of its clearance and its orbit is a crescent or a filled band; above it the \
+             unbalance carries it round: a ring. The weight shifts the orbit down by the sag m g/k, \
+             a shift that shrinks relative to an orbit growing with speed.",
+            physics.lift_off()
         ),
         vec!["fig3_orbits_vs_speed"],
         vec!["orbit_shapes"],
@@ -538,7 +616,7 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
         vec![
             criterion(
                 "coupled max |y| exceeds both single cases at every speed",
-                above == n_speeds,
+                (above, n_speeds),
                 format!(
                     "{} speeds; coupled {}; ump-only {}; nbb-only {}",
                     count(above, n_speeds),
@@ -554,7 +632,7 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
             ),
             criterion(
                 "it differs from ump-only + nbb-only by more than 5 % at every speed",
-                differs == n_speeds,
+                (differs, n_speeds),
                 format!(
                     "{} speeds; (coupled − sum)/sum: {}",
                     count(differs, n_speeds),
@@ -582,7 +660,7 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
             monotone(&pull, true),
             list(&pull, "N"),
         )],
-        "The pull grows with the eccentricity (MODEL.md §4: F ≈ k_u e for small e), and the \
+        "The pull grows with the eccentricity (docs/model.md §4: F ≈ k_u e for small e), and the \
          eccentricity grows with the unbalance response."
             .into(),
         vec!["fig5_forces_vs_speed"],
@@ -643,14 +721,15 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
         vec![
             criterion(
                 "ump-only: fr is the largest line, with at most one other main line, at every speed",
-                only_fr == n_speeds,
+                (only_fr, n_speeds),
                 format!("{} speeds; main lines {}", count(only_fr, n_speeds), counts(&mu)),
             ),
             criterion(
                 "ump-only fr rises at every step, nonlinearly",
                 monotone(&fr_u, true) && chord_deviation(&fr_u) > NONLINEAR_FRACTION,
                 format!("chord deviation {}; {}", pct(chord_deviation(&fr_u)), list(&fr_u, "µm")),
-            ),
+            )
+            .noise(noisy(&fr_u)),
             criterion(
                 "nbb-only shows four or more main lines at half the speeds or more",
                 2 * many >= n_speeds,
@@ -691,7 +770,7 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
     push(
         vec![criterion(
             "the varying-compliance lines (fvc, fvc±fr, 2fvc in quadrature) are lower coupled than nbb-only at every speed",
-            suppressed == n_speeds,
+            (suppressed, n_speeds),
             format!(
                 "{} speeds; coupled / nbb-only: {}",
                 count(suppressed, n_speeds),
@@ -701,20 +780,26 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
                     .collect::<Vec<_>>()
                     .join(", ")
             ),
-        )],
-        format!(
-            "The pull adds a static load that spreads the bearing load over more balls, and a load \
-             shared by more balls varies less as they pass, which weakens the ball-pass excitation. \
-             Where the coupled lines are higher instead ({}), the pull's 2 f_s pulsation beats \
-             with the ball passage and feeds the varying-compliance lines.",
-            none_or(
-                vc_pairs
-                    .iter()
-                    .filter(|(_, c, b)| c >= b)
-                    .map(|(n, _, _)| format!("{n} rpm"))
-                    .collect()
+        )
+        .noise(vc_pairs.iter().all(|(_, _, b)| *b < NOISE_FLOOR_UM))],
+        {
+            let higher: Vec<String> = vc_pairs
+                .iter()
+                .filter(|(_, c, b)| c >= b)
+                .map(|(n, _, _)| format!("{n} rpm"))
+                .collect();
+            format!(
+                "The pull adds a static load that spreads the bearing load over more balls, and a \
+                 load shared by more balls varies less as they pass, which weakens the ball-pass \
+                 excitation; the pull's 2 f_s pulsation can also beat with the ball passage and \
+                 feed the same lines.{}",
+                if higher.is_empty() {
+                    String::new()
+                } else {
+                    format!(" The coupled lines are the higher at {}.", higher.join(", "))
+                }
             )
-        ),
+        },
         vec!["fig2_lines_vs_speed"],
         vec!["lines_vs_speed"],
     );
@@ -740,18 +825,21 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
         vec![
             criterion(
                 "coupled B exceeds nbb-only B at every speed of 500-1300 rpm",
-                low.iter().all(|(_, c, b)| c > b),
+                share(&low, |(_, c, b)| c > b),
                 format!("coupled / nbb-only: {describe_b}"),
             ),
             criterion(
                 "coupled B exceeds nbb-only B at every speed",
-                b_pairs.iter().all(|(_, c, b)| c > b),
+                share(&b_pairs, |(_, c, b)| c > b),
                 count(
                     b_pairs.iter().filter(|(_, c, b)| c > b).count(),
                     b_pairs.len(),
                 ) + " speeds",
             ),
-        ],
+        ]
+        .into_iter()
+        .map(|c| c.noise(b_pairs.iter().all(|(_, c, _)| *c < NOISE_FLOOR_UM)))
+        .collect(),
         "B's 2 f_s part is the pull's pulsation, which the nbb-only case does not have: adding the \
          pull adds it."
             .into(),
@@ -789,15 +877,18 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
         vec![
             criterion(
                 "the interaction's fr exceeds 5 % of coupled fr at every speed",
-                beyond(false) == at_speed.len() && !at_speed.is_empty(),
+                (beyond(false), at_speed.len()),
                 format!("interaction fr / coupled fr: {}", describe_ratio(false)),
             ),
             criterion(
                 "the interaction's B exceeds 5 % of coupled B at every speed",
-                beyond(true) == at_speed.len() && !at_speed.is_empty(),
+                (beyond(true), at_speed.len()),
                 format!("interaction B / coupled B: {}", describe_ratio(true)),
             ),
-        ],
+        ]
+        .into_iter()
+        .map(|c| c.noise(noisy(&fr_c) || noisy(&b_c)))
+        .collect(),
         "The interaction signal is coupled − (ump-only + nbb-only − linear), on the time \
          histories: zero if the pull and the Hertz bearing added linearly. What remains is the \
          pull acting through the load-dependent Hertz stiffness, and the bearing's response to the \
@@ -821,8 +912,8 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
     push(
         vec![
             criterion(
-                "coupled fr at 1196 rpm is lower at 50 °C than at 30 °C",
-                relative_change(&fr_1196) < 0.0,
+                "coupled fr at 1196 rpm falls at every step from 30 to 50 °C",
+                monotone(&fr_1196, false),
                 format!(
                     "change {}; {}",
                     pct(relative_change(&fr_1196)),
@@ -839,17 +930,20 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
                 dc.abs() > db.abs(),
                 format!("core alone {}, bearing alone {}", pct(dc), pct(db)),
             ),
-        ],
+        ]
+        .into_iter()
+        .map(|c| c.noise(noisy(&fr_1196)))
+        .collect(),
         format!(
             "Heating the core grows the rotor and shrinks the air gap (by {} µm over 30-50 °C), \
-             which stiffens the pull's negative spring. At 1196 rpm the rotor runs far below its \
-             bearing modes (f_n ≈ {} Hz), where a negative stiffness can only amplify the \
-             unbalance response: a stronger pull raises fr, it cannot oppose it. Heating the \
-             bearing grows the balls and closes the clearance (by {} µm per side), which stiffens \
-             the bearing and lowers fr.",
+             which strengthens the pull's negative stiffness. Below the bearing modes (f_n ≈ {} Hz \
+             at 1196 rpm) a negative stiffness amplifies the unbalance response, so a stronger pull \
+             raises fr rather than opposing it. Heating the bearing grows the balls and takes the \
+             clearance per side from {} to {} µm, which stiffens the bearing and lowers fr.",
             g(physics.air_gap_change_um),
             g(physics.mode_hz),
-            g(physics.clearance_change_um)
+            g(physics.clearance_30_um),
+            g(physics.clearance_50_um)
         ),
         vec!["fig11_heating_mechanism", "fig7_lines_vs_temperature"],
         vec!["heating_mechanism", "lines_vs_temperature"],
@@ -883,7 +977,7 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
     push(
         vec![criterion(
             "each orbit keeps its shape class, its axis ratio within 0.05 and its rms radius within 10 % from 30 to 50 °C",
-            kept == steady.len() && !steady.is_empty(),
+            (kept, steady.len()),
             format!(
                 "{} case-speed pairs; {}",
                 count(kept, steady.len()),
@@ -895,11 +989,10 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
             ),
         )],
         format!(
-            "From 30 to 50 °C the balls grow and the clearance per side closes from {} to {} µm, \
-             nearly half of it. The Hertz bearing stiffens and every orbit on it shrinks, and the \
-             ump-only orbit shrinks with it, since its linear springs are the bearing's \
-             equivalent stiffness at the current clearance (docs/model.md §5: k_b {} over 30-50 °C). \
-             A point near the lift-off speed can also change class.",
+            "From 30 to 50 °C the balls grow and the clearance per side goes from {} to {} µm; \
+             the Hertz stiffness follows it, and so do the ump-only case's linear springs, which \
+             are the bearing's equivalent stiffness at the current clearance (docs/model.md §5: \
+             k_b {} over 30-50 °C). A point near the lift-off speed can also change class.",
             g(physics.clearance_30_um),
             g(physics.clearance_50_um),
             pct(physics.linear_stiffness_change)
@@ -916,7 +1009,7 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
         let [c, u, b] = source_cases(data, n, &YMAX);
         add(&mut highest, coupled_highest(&c, &u, &b));
         let (du, dn) = (relative_change(&u), relative_change(&b));
-        ump_slight.push((n, du, du > 0.0 && du < SLIGHT_FRACTION));
+        ump_slight.push((n, du, monotone(&u, true) && du < SLIGHT_FRACTION));
         nbb_other.push((
             n,
             dn,
@@ -933,26 +1026,25 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
         vec![
             criterion(
                 "coupled max |y| is the highest of the three cases at every temperature and speed",
-                highest.0 == highest.1,
+                highest,
                 format!("{} points", count(highest.0, highest.1)),
             ),
             criterion(
-                "ump-only max |y| rises by less than 10 % from 30 to 50 °C at each speed",
-                ump_slight.iter().all(|s| s.2),
+                "ump-only max |y| rises at every step, by less than 10 % over 30-50 °C, at each speed",
+                share(&ump_slight, |s| s.2),
                 changes(&ump_slight),
             ),
             criterion(
                 "nbb-only max |y| changes the other way, or not monotonically, at each speed",
-                nbb_other.iter().all(|s| s.2),
+                share(&nbb_other, |s| s.2),
                 changes(&nbb_other),
             ),
         ],
         format!(
-            "In the ump-only case temperature acts twice: the air gap closes and the pull's negative \
-             stiffness k_u grows ({}), and the linear springs, the bearing's equivalent stiffness at \
-             the current clearance (docs/model.md §5), stiffen ({}). The springs win, so the whirl \
-             shrinks. In the nbb-only case the clearance alone acts, closing and stiffening the \
-             Hertz contacts.",
+            "In the ump-only case temperature acts twice: the air gap closes, so the pull's \
+             negative stiffness k_u changes by {}, and its linear springs, the bearing's equivalent \
+             stiffness at the current clearance (docs/model.md §5), change by {}. In the nbb-only \
+             case the clearance alone acts, on the Hertz contacts.",
             pct(physics.ump_stiffness_change),
             pct(physics.linear_stiffness_change)
         ),
@@ -982,7 +1074,7 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
     push(
         vec![criterion(
             "coupled max |y| exceeds ump-only + nbb-only max |y| at every temperature and speed",
-            sums.0 == sums.1 && sums.1 > 0,
+            (sums.0, sums.1),
             format!("{} points; {}", count(sums.0, sums.1), sums.2.join(", ")),
         )],
         "Both single cases carry the whole unbalance whirl, so their sum counts it twice: the \
@@ -998,9 +1090,9 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
         TEMPERATURE_SPEEDS_RPM
             .iter()
             .map(|&n| {
-                let d = relative_change(&temp(Part::Temperature, case, n, &fr()));
-                let ok = if up { d > 0.0 } else { d < 0.0 } && d.abs() < SLIGHT_FRACTION;
-                (n, d, ok)
+                let curve = temp(Part::Temperature, case, n, &fr());
+                let d = relative_change(&curve);
+                (n, d, monotone(&curve, up) && d.abs() < SLIGHT_FRACTION)
             })
             .collect()
     };
@@ -1008,24 +1100,31 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
     push(
         vec![
             criterion(
-                "ump-only fr rises by less than 10 % from 30 to 50 °C at each speed",
-                tu.iter().all(|s| s.2),
+                "ump-only fr rises at every step, by less than 10 % over 30-50 °C, at each speed",
+                share(&tu, |s| s.2),
                 changes(&tu),
             ),
             criterion(
-                "nbb-only fr falls by less than 10 % from 30 to 50 °C at each speed",
-                tn.iter().all(|s| s.2),
+                "nbb-only fr falls at every step, by less than 10 % over 30-50 °C, at each speed",
+                share(&tn, |s| s.2),
                 changes(&tn),
             ),
-        ],
+        ]
+        .into_iter()
+        .map(|c| {
+            c.noise(TEMPERATURE_SPEEDS_RPM.iter().any(|&n| {
+                noisy(&temp(Part::Temperature, Case::UmpOnly, n, &fr()))
+                    || noisy(&temp(Part::Temperature, Case::NbbOnly, n, &fr()))
+            }))
+        })
+        .collect(),
         format!(
-            "A smaller air gap strengthens the pull's negative stiffness k_u ({} over 30-50 °C) and \
-             would raise fr a little. But the ump-only case's linear springs are the bearing's \
-             equivalent stiffness at the current clearance (docs/model.md §5), and they stiffen \
-             more ({}), so ump-only fr falls. The closing clearance stiffens the Hertz bearing \
-             itself much more, so nbb-only fr falls by far more than slightly. A model whose \
-             ump-only springs kept their cold stiffness (set bearing.linear_stiffness_n_per_m) \
-             would show the study's slow rise.",
+            "A smaller air gap strengthens the pull's negative stiffness k_u ({} over 30-50 °C), \
+             which raises fr. The ump-only case's linear springs are the bearing's equivalent \
+             stiffness at the current clearance (docs/model.md §5) and change by {} over the same \
+             range, which lowers fr as they stiffen. The nbb-only case's Hertz bearing follows the \
+             clearance directly. With bearing.linear_stiffness_n_per_m set, the ump-only springs \
+             keep one stiffness and the pull alone acts on ump-only fr.",
             pct(physics.ump_stiffness_change),
             pct(physics.linear_stiffness_change)
         ),
@@ -1041,27 +1140,36 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
         let [c, u, b] = source_cases(data, n, &band);
         add(&mut b_high, coupled_highest(&c, &u, &b));
         let (dc, dn) = (relative_change(&c), relative_change(&b));
-        c_falls.push((n, dc, dc < 0.0));
+        c_falls.push((n, dc, monotone(&c, false)));
         n_falls.push((n, dn, dn < 0.0));
     }
     push(
         vec![
             criterion(
                 "coupled B is the highest of the three cases at every temperature and speed",
-                b_high.0 == b_high.1,
+                b_high,
                 format!("{} points", count(b_high.0, b_high.1)),
             ),
             criterion(
-                "coupled B is lower at 50 °C than at 30 °C at each speed",
-                c_falls.iter().all(|s| s.2),
+                "coupled B falls at every step from 30 to 50 °C at each speed",
+                share(&c_falls, |s| s.2),
                 changes(&c_falls),
             ),
             criterion(
                 "nbb-only B is lower at 50 °C than at 30 °C at each speed",
-                n_falls.iter().all(|s| s.2),
+                share(&n_falls, |s| s.2),
                 changes(&n_falls),
             ),
-        ],
+        ]
+        .into_iter()
+        .map(|c| {
+            c.noise(
+                TEMPERATURE_SPEEDS_RPM
+                    .iter()
+                    .any(|&n| noisy(&temp(Part::Temperature, Case::NbbOnly, n, &band))),
+            )
+        })
+        .collect(),
         "B holds the pull's 2 f_s pulsation, which a smaller air gap strengthens, and the \
          bearing's 2fr, which a closing clearance weakens; which one wins sets B's trend."
             .into(),
@@ -1077,7 +1185,7 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
             (n, s(Case::Coupled), s(Case::UmpOnly).max(s(Case::NbbOnly)))
         })
         .collect();
-    let far_more = spans.iter().all(|(_, c, s)| *c >= 2.0 * s);
+    let far_more = share(&spans, |(_, c, s)| *c >= 2.0 * s);
     push(
         vec![criterion(
             "coupled fr's sensitivity to temperature is at least twice the larger single case's at each speed",
@@ -1087,18 +1195,21 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
                 .map(|(n, c, s)| format!("{n} rpm: coupled {}, single {}", g(*c), g(*s)))
                 .collect::<Vec<_>>()
                 .join(", "),
-        )],
-        if far_more {
+        )
+        .noise(TEMPERATURE_SPEEDS_RPM.iter().any(|&n| {
+            noisy(&temp(Part::Temperature, Case::Coupled, n, &fr()))
+        }))],
+        if far_more.0 == far_more.1 {
             "Under coupling both mechanisms act at once, and each changes the other's operating \
              point: the clearance sets where the journal sits in the air gap, and the pull sets the \
              bearing's load."
                 .into()
         } else {
             format!(
-                "In this model the closing clearance drives the trend in every case that has the \
-                 Hertz bearing, coupled or not, while the pull's growth with the shrinking air gap \
-                 adds little (at {MECHANISM_SPEED_RPM} rpm the core alone moves coupled fr by {}, \
-                 the bearing alone by {}). So coupled and nbb-only fr change alike.",
+                "In this model the clearance acts on every case with the Hertz bearing, coupled or \
+                 not, and at {MECHANISM_SPEED_RPM} rpm the core alone moves coupled fr by {}, the \
+                 bearing alone by {}: the pull's growth with the shrinking air gap is the smaller \
+                 effect wherever the core's share is the smaller one.",
                 pct(dc),
                 pct(db)
             )
@@ -1125,8 +1236,8 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
     push(
         vec![
             criterion(
-                "coupled fr is lower at 50 °C than at 30 °C at 1795 and 2394 rpm",
-                upper.iter().all(|(_, c)| relative_change(c) < 0.0),
+                "coupled fr falls at every step from 30 to 50 °C at 1795 and 2394 rpm",
+                share(&upper, |(_, c)| monotone(c, false)),
                 upper
                     .iter()
                     .map(|(n, c)| format!("{n} rpm: {}", pct(relative_change(c))))
@@ -1135,7 +1246,7 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
             ),
             criterion(
                 "nonlinearly at both (chord deviation > 10 %)",
-                upper.iter().all(|(_, c)| chord_deviation(c) > NONLINEAR_FRACTION),
+                share(&upper, |(_, c)| chord_deviation(c) > NONLINEAR_FRACTION),
                 upper
                     .iter()
                     .map(|(n, c)| format!("{n} rpm: {}", pct(chord_deviation(c))))
@@ -1151,12 +1262,17 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
                     .collect::<Vec<_>>()
                     .join(", "),
             ),
-        ],
-        "fr falls nearly linearly with temperature in this model: the clearance closes linearly \
-         with the ball's expansion, and above the lift-off speed the stiffness follows the \
-         clearance smoothly. B falls at every speed, by amounts that depend on how much of it is \
-         the bearing's 2fr and how much the pull's 2 f_s."
-            .into(),
+        ]
+        .into_iter()
+        .map(|c| c.noise(upper.iter().any(|(_, c)| noisy(c))))
+        .collect(),
+        format!(
+            "The clearance changes linearly with the balls' expansion; how fr follows it depends on \
+             where the journal runs in its clearance (lift-off {}). B mixes the bearing's 2fr and \
+             the pull's 2 f_s, whose trends with temperature differ, so its change depends on their \
+             shares at each speed.",
+            physics.lift_off()
+        ),
         vec!["fig7_lines_vs_temperature"],
         vec!["lines_vs_temperature"],
     );
@@ -1211,7 +1327,6 @@ struct Physics {
     mode_hz: f64,
     rotor_hz_1196: f64,
     air_gap_change_um: f64,
-    clearance_change_um: f64,
     clearance_30_um: f64,
     clearance_50_um: f64,
     /// Relative change over 30-50 °C at 1196 rpm (ump-only points).
@@ -1220,6 +1335,15 @@ struct Physics {
 }
 
 impl Physics {
+    /// Where m e_u ω_r² = m g, in words.
+    fn lift_off(&self) -> String {
+        if self.lift_off_rpm.is_finite() {
+            format!("at {} rpm", g(self.lift_off_rpm))
+        } else {
+            "at no speed, since the rotor has no unbalance".into()
+        }
+    }
+
     fn of(data: &StudyData, config: &Config) -> Self {
         let r = &config.rotor;
         let m = r.mass_kg;
@@ -1256,8 +1380,6 @@ impl Physics {
             air_gap_change_um: 1e3
                 * (at(Part::CoreHeated, 30.0, "air_gap_mm")
                     - at(Part::CoreHeated, 50.0, "air_gap_mm")),
-            clearance_change_um: at(Part::BearingHeated, 30.0, "clearance_per_side_um")
-                - at(Part::BearingHeated, 50.0, "clearance_per_side_um"),
             clearance_30_um: at(Part::BearingHeated, 30.0, "clearance_per_side_um"),
             clearance_50_um: at(Part::BearingHeated, 50.0, "clearance_per_side_um"),
             linear_stiffness_change: ump_change("linear_stiffness_n_per_m"),
@@ -1279,13 +1401,17 @@ pub fn markdown(findings: &[Finding], sweep: &SweepOutcome, config: &Config) -> 
          {MECHANISM_SPEED_RPM} rpm, runs a computed-thermal speed sweep, and checks each of the \
          source study's statements. This page is generated from that output (`findings.json`) \
          by `scripts/study-doc.sh`; every number on it comes from the run.\n\n\
-         - Motor: the embedded default of docs/model.md §8, e_u = {} µm, rotor mass {} kg, \
-         G_r = {} µm, integrator {}.\n\
+         - Motor: {}, e_u = {} µm, rotor mass {} kg, G_r = {} µm, integrator {}.\n\
          - Run: {}.\n\
          - Amplitudes are of y (vertical), µm, from the joint fit of docs/model.md §7. B is \
          the ≈ 2 f_r band, 2fr and 2fs in quadrature.\n\
          - Criteria (main line, rises, nonlinear, slightly, sensitivity, not superposition, \
          orbit shapes) are listed in the `study::findings` module documentation and below.\n",
+        if *config == Config::default() {
+            "the embedded default of docs/model.md §8"
+        } else {
+            "the embedded default of docs/model.md §8 with the run's changes (see index.html)"
+        },
         g(config.rotor.unbalance_eccentricity_um),
         g(config.rotor.mass_kg),
         g(config.bearing.radial_clearance_um),
@@ -1303,8 +1429,12 @@ pub fn markdown(findings: &[Finding], sweep: &SweepOutcome, config: &Config) -> 
         );
     }
     h.push_str(
-        "\nCriteria: a *main line* is at least 10 % of its point's largest line (2fr and 2fs \
-         merged into B); a curve *rises* or *falls* when every step does; it is *nonlinear* when \
+        "\nVerdicts: *holds* when every check holds at every point it covers, *does not hold* \
+         when every check holds at less than half of them, *partly* otherwise, and *cannot be \
+         checked* when a point failed or the amplitudes lie below the noise floor of 1e-3 µm. \
+         Criteria: a *main line* is a resolved line of at least 10 % of its point's largest line \
+         (2fr and 2fs merged into B); a curve *rises* or *falls* when every step does and the \
+         whole changes by more than 1 %; it is *nonlinear* when \
          it leaves the chord through its ends by more than 10 % of its range; *slightly* is a \
          change below 10 % over 30-50 °C; *sensitivity* is (max − min)/mean; coupling *is not \
          superposition* for a line when the interaction signal coupled − (ump-only + nbb-only − \

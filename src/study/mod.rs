@@ -14,7 +14,7 @@ mod tables;
 use std::path::Path;
 use std::time::Instant;
 
-use crate::config::{Case, ConfigBuilder};
+use crate::config::{Case, ConfigBuilder, ThermalMode};
 use crate::error::Error;
 use crate::output::write_atomic;
 use crate::report;
@@ -100,7 +100,15 @@ impl Part {
             )
         };
         let mut points = match self {
-            Part::Speed => speed_points(&SpeedList::study_table(), &ALL_CASES),
+            // The source study's case 1 runs at the prescribed (room) temperatures, whatever
+            // thermal mode the base configuration sets.
+            Part::Speed => {
+                let mut points = speed_points(&SpeedList::study_table(), &ALL_CASES);
+                for p in &mut points {
+                    p.thermal_mode = Some(ThermalMode::Prescribed);
+                }
+                points
+            }
             Part::Temperature => heated(Heated::Both, &TEMPERATURE_SPEEDS_RPM, &ALL_CASES),
             Part::CoreHeated => heated(Heated::Core, &[MECHANISM_SPEED_RPM], &[Case::Coupled]),
             Part::BearingHeated => {
@@ -109,7 +117,7 @@ impl Part {
             Part::ComputedThermal => {
                 let mut points = speed_points(&SpeedList::study_table(), &[Case::Coupled]);
                 for p in &mut points {
-                    p.computed_thermal = true;
+                    p.thermal_mode = Some(ThermalMode::Computed);
                 }
                 points
             }
@@ -185,8 +193,8 @@ impl<'a> StudyData<'a> {
 pub enum Quantity {
     /// A numeric column of sweep.csv.
     Column(&'static str),
-    /// The y amplitude of a line by name: a named component, or an identified line (0 where the
-    /// point's spectrum holds no such line above the threshold).
+    /// The y amplitude of a line by name: a named component, or an identified line (`None` where
+    /// the point's spectrum holds no such line above the threshold).
     LineY(String),
     /// B, the study's second line: the ≈ 2 f_r band, 2fr and 2fs in quadrature (the study's
     /// resolution does not separate them).
@@ -218,13 +226,12 @@ pub fn line_y(r: &PointRecord, name: &str) -> Option<f64> {
     if let Some(v) = r.value(&format!("{name}_y_um")) {
         return Some(v);
     }
-    let plot = r.plot.as_ref()?;
-    Some(
-        plot.identified
-            .iter()
-            .find(|l| l.name == name)
-            .map_or(0.0, |l| l.y_um),
-    )
+    r.plot
+        .as_ref()?
+        .identified
+        .iter()
+        .find(|l| l.name == name)
+        .map(|l| l.y_um)
 }
 
 /// B in y, µm. A 2fs that the record cannot tell from 2fr (merged into it, §7) shares 2fr's
@@ -246,10 +253,17 @@ pub fn band_y(r: &PointRecord) -> Option<f64> {
 /// Every line of a point, named and identified, as (name, y amplitude µm), largest first.
 pub fn all_lines_y(r: &PointRecord) -> Vec<(String, f64)> {
     let mut out: Vec<(String, f64)> = Vec::new();
+    // A named line merged into another (the record cannot resolve them, §7) shares its column:
+    // only the fitted ones count.
+    let fitted = |name: &str| {
+        r.plot
+            .as_ref()
+            .is_none_or(|p| p.lines.iter().any(|(n, _)| n == name))
+    };
     if let Some(row) = &r.row {
         for (k, v) in row {
             if let (Some(name), Some(a)) = (k.strip_suffix("_y_um"), v.as_f64()) {
-                if crate::analysis::NAMED_COMPONENTS.contains(&name) {
+                if crate::analysis::NAMED_COMPONENTS.contains(&name) && fitted(name) {
                     out.push((name.to_string(), a));
                 }
             }
@@ -356,10 +370,21 @@ pub fn run_study(
     let data = StudyData {
         records: &sweep.records,
     };
-    let findings = findings::check(&data, &interactions, &config);
+    let mut findings = findings::check(&data, &interactions, &config);
     let figures = figures(&data, &interactions).map_err(|e| output_error(out, e))?;
-    crate::output::create_dir(&out.join("figures"))?;
-    crate::output::create_dir(&out.join("tables"))?;
+    for f in &mut findings {
+        f.figures
+            .retain(|name| figures.iter().any(|g| g.name == *name));
+    }
+    // The folders are the study's own (the sweep refused a foreign folder): clear them, so that
+    // no figure or table of an earlier run is left beside this run's.
+    for dir in ["figures", "tables"] {
+        let path = out.join(dir);
+        if path.is_dir() {
+            std::fs::remove_dir_all(&path).map_err(|e| output_error(&path, e))?;
+        }
+        crate::output::create_dir(&path)?;
+    }
     for f in &figures {
         let path = out.join("figures").join(format!("{}.svg", f.name));
         write_atomic(&path, f.svg.as_bytes())?;
@@ -396,10 +421,15 @@ pub fn solver_totals(sweep: &SweepOutcome) -> String {
     let rows = &sweep.records;
     let sum = |c: &str| rows.iter().filter_map(|r| r.value(c)).sum::<f64>();
     format!(
-        "{} points ({} failed), {:.0} accepted and {:.0} rejected steps, {:.0} force evaluations, \
-         {:.2} s of single-thread compute, sweep wall time {:.2} s",
+        "{} points ({} failed{}), {:.0} accepted and {:.0} rejected steps, {:.0} force \
+         evaluations, {:.2} s of single-thread compute, sweep wall time {:.2} s",
         rows.len(),
         sweep.failed,
+        if sweep.resumed > 0 {
+            format!(", {} resumed from disk", sweep.resumed)
+        } else {
+            String::new()
+        },
         sum("steps"),
         sum("rejected_steps"),
         sum("force_evaluations"),

@@ -38,10 +38,14 @@ fn owned(v: &[&str]) -> Vec<String> {
 pub fn tables(data: &StudyData, interactions: &[Interaction]) -> Vec<Table> {
     let tracked = tracked_lines(data.records);
     let quantities = line_quantities(&tracked);
+    // "—" for a point that failed; empty for a line the point's spectrum does not hold.
     let values = |r: Option<&PointRecord>| -> Vec<String> {
         quantities
             .iter()
-            .map(|(_, q)| fmt(r.and_then(|r| q.of(r))))
+            .map(|(_, q)| match r {
+                None => fmt(None),
+                Some(r) => q.of(r).map_or_else(String::new, |v| fmt(Some(v))),
+            })
             .collect()
     };
     let mut header = owned(&["case", "speed_rpm"]);
@@ -56,9 +60,9 @@ pub fn tables(data: &StudyData, interactions: &[Interaction]) -> Vec<Table> {
     }
     let lines_vs_speed = Table {
         name: "lines_vs_speed".into(),
-        title: "Tracked lines in y versus speed (room temperature): fr, 2fr, 2fs, B, the \
-                varying-compliance lines and every identified line that reaches 10 % of its \
-                point's largest line"
+        title: "Tracked lines in y versus speed (prescribed temperatures): fr, 2fr, 2fs, B, the \
+                varying-compliance lines and every line that reaches 10 % of its point's largest \
+                (empty: no such line above the line search's threshold at that point)"
             .into(),
         header,
         rows,

@@ -399,20 +399,22 @@ fn shards_merge_into_the_whole_sweep() {
     assert_eq!(t, [30.0, 35.0, 40.0, 30.0, 35.0, 40.0]);
 }
 
-#[test]
-fn the_study_writes_every_figure_table_and_finding() {
-    use motordyn::study::run_study;
-    use motordyn::sweep::SweepOptions;
+/// Run the study on 2 threads with one `--set` into a temporary folder.
+fn study_with(set: &str) -> (tempfile::TempDir, motordyn::study::StudyOutcome) {
     let dir = tempfile::tempdir().unwrap();
-    let base = motordyn::ConfigBuilder::new()
-        .with_set("solver.samples=2049")
-        .unwrap();
-    let options = SweepOptions {
+    let base = motordyn::ConfigBuilder::new().with_set(set).unwrap();
+    let options = motordyn::sweep::SweepOptions {
         threads: 2,
         progress: false,
-        ..SweepOptions::default()
+        ..motordyn::sweep::SweepOptions::default()
     };
-    let outcome = run_study(&base, dir.path(), &options).unwrap();
+    let outcome = motordyn::study::run_study(&base, dir.path(), &options).unwrap();
+    (dir, outcome)
+}
+
+#[test]
+fn the_study_writes_every_figure_table_and_finding() {
+    let (dir, outcome) = study_with("solver.samples=2049");
     // 8 speeds × 4 cases, 3 speeds × 11 temperatures × 4 cases, the core and the bearing heated
     // alone (11 each, coupled), and 8 computed-thermal speeds.
     assert_eq!((outcome.points, outcome.failed), (32 + 132 + 22 + 8, 0));
@@ -638,19 +640,8 @@ fn an_io_failure_stops_the_sweep_and_is_not_stored_as_the_point_result() {
 
 #[test]
 fn a_study_whose_points_fail_checks_nothing_and_names_no_missing_figure() {
-    use motordyn::study::run_study;
-    use motordyn::sweep::SweepOptions;
-    let dir = tempfile::tempdir().unwrap();
     // Every point stops at its first step.
-    let base = motordyn::ConfigBuilder::new()
-        .with_set("solver.max_steps=1")
-        .unwrap();
-    let options = SweepOptions {
-        threads: 2,
-        progress: false,
-        ..SweepOptions::default()
-    };
-    let outcome = run_study(&base, dir.path(), &options).unwrap();
+    let (dir, outcome) = study_with("solver.max_steps=1");
     assert_eq!(outcome.failed, outcome.points);
     let findings: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("findings.json")).unwrap())

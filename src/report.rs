@@ -103,7 +103,7 @@ fn findings_html(findings: &[Finding]) -> String {
             let _ = writeln!(
                 h,
                 "<li>{} {}: {}</li>",
-                if c.passed { "✓" } else { "✗" },
+                crate::study::findings::mark(f.verdict, c),
                 escape(&c.criterion),
                 escape(&c.numbers)
             );
@@ -158,7 +158,7 @@ pub fn index_html(
          sweep. {}.</p>",
         config.thermal.bearing_temperature_c,
         config.thermal.core_temperature_c,
-        escape(&crate::study::solver_totals(sweep))
+        escape(&crate::study::solver_totals(sweep, true))
     );
     h.push_str("<nav><a href=\"#findings\">findings</a><a href=\"#figures\">figures</a><a href=\"#tables\">tables</a><a href=\"#motor\">motor</a><a href=\"#solver-summary\">solver</a></nav>\n");
     h.push_str("<h2 id=\"findings\">The source study's statements, checked</h2>\n");

@@ -462,7 +462,7 @@ fn the_study_writes_every_figure_table_and_finding() {
     assert_eq!(thermal.lines().count(), 9);
     assert!(!thermal.contains('—'), "{thermal}");
     // The B column is 2fr and 2fs in quadrature, row by row (this record of 1 s cannot tell 2fs
-    // from 2fr below 1795 rpm, where the two share one fitted column and B is that column).
+    // from 2fr below 1795 rpm, where 2fs is merged into 2fr and B is 2fr).
     let lines = std::fs::read_to_string(dir.path().join("tables/lines_vs_speed.csv")).unwrap();
     let mut rows = lines.lines().map(|l| l.split(',').collect::<Vec<_>>());
     let header = rows.next().unwrap();
@@ -470,7 +470,12 @@ fn the_study_writes_every_figure_table_and_finding() {
     let (a, b, band) = (col("2fr_y_um"), col("2fs_y_um"), col("B_y_um"));
     for r in rows {
         let v = |i: usize| r[i].parse::<f64>().unwrap();
-        let expected = if v(a) == v(b) { v(a) } else { v(a).hypot(v(b)) };
+        // A merged 2fs has no cell of its own.
+        let expected = if r[b].is_empty() {
+            v(a)
+        } else {
+            v(a).hypot(v(b))
+        };
         assert!((expected - v(band)).abs() <= 1e-4 * v(band) + 1e-5, "{r:?}");
     }
     // Every statement has a verdict; those the model can check have their numbers.

@@ -232,8 +232,17 @@ fn g(v: f64) -> String {
     format!("{v:.digits$}")
 }
 
+/// ✓ or ✗, or – where the statement is not checked.
+pub fn mark(verdict: Verdict, c: &Check) -> &'static str {
+    match (verdict, c.passed) {
+        (Verdict::CannotBeChecked, _) => "–",
+        (_, true) => "✓",
+        (_, false) => "✗",
+    }
+}
+
 fn pct(v: f64) -> String {
-    format!("{:+.2} %", 100.0 * v)
+    format!("{:+.2} %", 100.0 * v + 0.0)
 }
 
 /// The lines of a point with 2fr and 2fs merged into B, largest first.
@@ -306,8 +315,7 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
         let explanation = if failed > 0 {
             format!(
                 "{failed} of the study's {} points failed (their errors are in sweep.csv), so the \
-                 statements are not checked: the checks below use what ran and are shown for \
-                 information only.",
+                 statements are not checked: the checks shown use what ran, for information only.",
                 data.records.len()
             )
         } else if checks.iter().any(|c| c.below_noise) {
@@ -334,6 +342,7 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
     let physics = Physics::of(data, config);
 
     // 1. Five main lines, fr the largest, fr and B the two largest.
+    let b_speed = speed(Case::Coupled, &Quantity::BandY);
     let coupled: Vec<&PointRecord> = speeds()
         .into_iter()
         .filter_map(|n| at(Part::Speed, Case::Coupled, n, None))
@@ -378,7 +387,8 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
                 "fr and B are the two largest lines at every speed",
                 (fr_b_top, n_speeds),
                 format!("{} speeds", count(fr_b_top, n_speeds)),
-            ),
+            )
+            .noise(noisy(&b_speed)),
             criterion(
                 "five main lines (≥ 10 % of the largest, µm) at half the speeds or more",
                 2 * five >= n_speeds,
@@ -389,9 +399,10 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
         format!(
             "With e_u = {} µm the unbalance force m e_u ω_r² is {} N at 1196 rpm against m g = {} N. \
              {} B is mostly the pull's 2 f_s pulsation (a 2-pole machine's pull pulsates at \
-             twice the supply frequency, docs/model.md §4) with 2fr from the bearing's nonlinearity. The \
-             other lines are the sidebands 2fs-fr and 3fr-2fs of the pulsating pull acting on the \
-             whirling rotor, and the varying-compliance set fvc, fvc±fr, which the tables list.",
+             twice the supply frequency, docs/model.md §4) with 2fr from the bearing's \
+             nonlinearity. Lines a·fr ± 2b·f_s come from the pulsating pull acting on the whirling \
+             rotor, and lines with fvc from the varying compliance; the main lines at each speed \
+             are listed above.",
             g(physics.unbalance_um),
             g(physics.unbalance_force_1196_n),
             g(physics.weight_n),
@@ -437,7 +448,7 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
             ),
         ]
         .into_iter()
-        .map(|c| c.noise(noisy(&fr_c)))
+        .map(|c| c.noise(noisy(&fr_c) || noisy(&b_c)))
         .collect(),
         format!(
             "The rotor runs below its bearing modes (f_n ≈ {} Hz in y at 1196 rpm, fr = {} Hz), \
@@ -497,9 +508,10 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
             )
             .noise(noisy(&radii)),
         ],
-        "The ump-only case has linear, isotropic bearing springs, so the unbalance drives a \
-         synchronous circular whirl whose radius grows with m e_u ω_r²; the pull's 2 f_s term adds \
-         a small ellipticity."
+        "The ump-only case has linear, isotropic bearing springs, so a rotating force drives a \
+         circular whirl: the unbalance m e_u ω_r² at fr, and the pull's 2 f_s term, which rotates \
+         about the static offset. Where both act, their sum traces a near-circle whose radius \
+         follows the larger."
             .into(),
         vec!["fig3_orbits_vs_speed"],
         vec!["orbit_shapes"],
@@ -534,12 +546,12 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
             ),
         ],
         format!(
-            "On Hertz bearings with clearance the journal rests in the bottom of the clearance \
-             while m e_u ω_r² < m g, and rocks there along an arc: a crescent. Once the unbalance \
-             force exceeds the weight (m e_u ω_r² = m g {} for e_u = {} µm), it lifts the journal \
-             round the whole clearance: a ring.",
+            "A journal that its weight holds in the bottom of a clearance rocks along an arc: a \
+             crescent. A rotating force larger than the weight carries it round the clearance: a \
+             ring. Here m e_u ω_r² = m g {} for e_u = {} µm.{}",
             physics.lift_off(),
-            g(physics.unbalance_um)
+            g(physics.unbalance_um),
+            physics.preload_note()
         ),
         vec!["fig3_orbits_vs_speed", "fig4_ymax_vs_speed"],
         vec!["orbit_shapes"],
@@ -583,11 +595,13 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
             ),
         ],
         format!(
-            "Below the lift-off speed (m e_u ω_r² = m g {}) a journal on Hertz bearings stays in \
-             the bottom of its clearance and its orbit is a crescent or a filled band; above it the \
-             unbalance carries it round: a ring. The weight shifts the orbit down by the sag m g/k, \
-             a shift that shrinks relative to an orbit growing with speed.",
-            physics.lift_off()
+            "A journal that its weight holds in the bottom of a clearance rocks along an arc (a \
+             crescent, or a filled band when the motion is irregular); a rotating force larger than \
+             the weight carries it round: a ring. Here m e_u ω_r² = m g {}.{} The weight shifts \
+             the orbit down by the sag m g/k, a shift that shrinks relative to an orbit growing \
+             with speed.",
+            physics.lift_off(),
+            physics.preload_note()
         ),
         vec!["fig3_orbits_vs_speed"],
         vec!["orbit_shapes"],
@@ -688,11 +702,13 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
                 list(&fu, "N"),
             ),
         ],
-        "Below the bearing modes both forces follow the orbit's radius, which grows with speed in \
-         this model (m e_u ω_r² rises and nothing in the rigid rotor opposes it up to 2695 rpm). \
-         A fall would need the rotor past a resonance, or a mode the rigid Jeffcott rotor does not \
-         have."
-            .into(),
+        format!(
+            "Both forces follow the orbit's radius. A fall with speed needs the response to drop, \
+             as it does past a resonance; the rigid rotor runs far below its bearing modes \
+             (f_n ≈ {} Hz at 1196 rpm), and a flexible rotor's bending mode, which could lie in \
+             this range, is not in the Jeffcott model.",
+            g(physics.mode_hz)
+        ),
         vec!["fig5_forces_vs_speed"],
         vec![],
     );
@@ -816,7 +832,7 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
         })
         .collect();
     let low: Vec<_> = b_pairs.iter().filter(|(n, _, _)| *n <= 1300.0).collect();
-    let describe_b = b_pairs
+    let describe_b = low
         .iter()
         .map(|(n, c, b)| format!("{n}: {} / {} µm", g(*c), g(*b)))
         .collect::<Vec<_>>()
@@ -1153,7 +1169,16 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
             criterion(
                 "coupled B falls at every step from 30 to 50 °C at each speed",
                 share(&c_falls, |s| s.2),
-                changes(&c_falls),
+                TEMPERATURE_SPEEDS_RPM
+                    .iter()
+                    .map(|&n| {
+                        format!(
+                            "{n} rpm: {}",
+                            list(&temp(Part::Temperature, Case::Coupled, n, &band), "µm")
+                        )
+                    })
+                    .collect::<Vec<_>>()
+                    .join("; "),
             ),
             criterion(
                 "nbb-only B is lower at 50 °C than at 30 °C at each speed",
@@ -1328,6 +1353,8 @@ struct Physics {
     rotor_hz_1196: f64,
     air_gap_change_um: f64,
     clearance_30_um: f64,
+    /// At the speed part's prescribed temperature, 1196 rpm.
+    clearance_per_side_um: f64,
     clearance_50_um: f64,
     /// Relative change over 30-50 °C at 1196 rpm (ump-only points).
     linear_stiffness_change: f64,
@@ -1335,12 +1362,25 @@ struct Physics {
 }
 
 impl Physics {
+    /// A sentence for a preloaded bearing (no clearance), else nothing.
+    fn preload_note(&self) -> String {
+        if self.clearance_30_um <= 0.0 || self.clearance_per_side_um <= 0.0 {
+            format!(
+                " With preload (clearance per side {} µm) every ball stays in contact and the \
+                 bearing acts as a stiff spring, so neither a crescent nor lift-off arises.",
+                g(self.clearance_per_side_um)
+            )
+        } else {
+            String::new()
+        }
+    }
+
     /// Where m e_u ω_r² = m g, in words.
     fn lift_off(&self) -> String {
         if self.lift_off_rpm.is_finite() {
             format!("at {} rpm", g(self.lift_off_rpm))
         } else {
-            "at no speed, since the rotor has no unbalance".into()
+            "at no speed (the rotor has no unbalance)".into()
         }
     }
 
@@ -1381,6 +1421,7 @@ impl Physics {
                 * (at(Part::CoreHeated, 30.0, "air_gap_mm")
                     - at(Part::CoreHeated, 50.0, "air_gap_mm")),
             clearance_30_um: at(Part::BearingHeated, 30.0, "clearance_per_side_um"),
+            clearance_per_side_um: v("clearance_per_side_um"),
             clearance_50_um: at(Part::BearingHeated, 50.0, "clearance_per_side_um"),
             linear_stiffness_change: ump_change("linear_stiffness_n_per_m"),
             ump_stiffness_change: ump_change("ump_stiffness_n_per_m"),
@@ -1416,7 +1457,7 @@ pub fn markdown(findings: &[Finding], sweep: &SweepOutcome, config: &Config) -> 
         g(config.rotor.mass_kg),
         g(config.bearing.radial_clearance_um),
         config.solver.method,
-        super::solver_totals(sweep),
+        super::solver_totals(sweep, false),
     );
     h.push_str("| # | statement | verdict |\n|---|---|---|\n");
     for f in findings {
@@ -1453,13 +1494,7 @@ pub fn markdown(findings: &[Finding], sweep: &SweepOutcome, config: &Config) -> 
             f.verdict.text()
         );
         for c in &f.checks {
-            let _ = writeln!(
-                h,
-                "- {} {}: {}",
-                if c.passed { "✓" } else { "✗" },
-                c.criterion,
-                c.numbers
-            );
+            let _ = writeln!(h, "- {} {}: {}", mark(f.verdict, c), c.criterion, c.numbers);
         }
         if !f.checks.is_empty() {
             h.push('\n');

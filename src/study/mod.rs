@@ -224,7 +224,12 @@ impl Quantity {
 pub fn line_y(r: &PointRecord, name: &str) -> Option<f64> {
     r.row.as_ref()?;
     if let Some(v) = r.value(&format!("{name}_y_um")) {
-        return Some(v);
+        // A named line merged into another (§7) has no amplitude of its own.
+        let merged = r
+            .plot
+            .as_ref()
+            .is_some_and(|p| !p.lines.iter().any(|(n, _)| n == name));
+        return (!merged).then_some(v);
     }
     r.plot
         .as_ref()?
@@ -416,13 +421,15 @@ pub fn run_study(
     })
 }
 
-/// The sweep's statistics summed over its points (for the report and the findings' preamble).
-pub fn solver_totals(sweep: &SweepOutcome) -> String {
+/// The sweep's statistics summed over its points, with its wall times when `times` (the report
+/// has them; findings.md, the source of docs/study.md, leaves them out so that it is the same
+/// from run to run).
+pub fn solver_totals(sweep: &SweepOutcome, times: bool) -> String {
     let rows = &sweep.records;
-    let sum = |c: &str| rows.iter().filter_map(|r| r.value(c)).sum::<f64>();
-    format!(
-        "{} points ({} failed{}), {:.0} accepted and {:.0} rejected steps, {:.0} force \
-         evaluations, {:.2} s of single-thread compute, sweep wall time {:.2} s",
+    // (+ 0.0: the empty sum is −0.)
+    let sum = |c: &str| rows.iter().filter_map(|r| r.value(c)).sum::<f64>() + 0.0;
+    let mut text = format!(
+        "{} points ({} failed{}), {:.0} accepted and {:.0} rejected steps, {:.0} force evaluations",
         rows.len(),
         sweep.failed,
         if sweep.resumed > 0 {
@@ -433,7 +440,13 @@ pub fn solver_totals(sweep: &SweepOutcome) -> String {
         sum("steps"),
         sum("rejected_steps"),
         sum("force_evaluations"),
-        sum("wall_s"),
-        sweep.wall_s
-    )
+    );
+    if times {
+        text += &format!(
+            ", {:.2} s of single-thread compute, sweep wall time {:.2} s",
+            sum("wall_s"),
+            sweep.wall_s
+        );
+    }
+    text
 }

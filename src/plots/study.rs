@@ -168,8 +168,10 @@ fn draw_panel(
         .draw()?;
     for s in &panel.series {
         draw_case_line(&mut chart, s, panel)?;
-        if panel.markers {
-            for &(x, y) in &s.points {
+        // Every marked point has a readout; a dense orbit one every 16 samples.
+        let every = if panel.markers { 1 } else { 16 };
+        if panel.markers || panel.orbit {
+            for &(x, y) in s.points.iter().step_by(every) {
                 let (px, py) = chart.backend_coord(&(x, y));
                 hovers.push((
                     px,

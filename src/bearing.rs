@@ -182,12 +182,16 @@ impl NbbBearing {
         self.evaluate::<false>(q, cage).0
     }
 
+    /// Summed in the cage's frame: the shaft position is turned into it once, each ball's
+    /// direction there is fixed, and the sums are turned back, which saves a rotation per ball.
     #[inline(always)]
     fn evaluate<const STIFFNESS: bool>(&self, q: [f64; 2], cage: [f64; 2]) -> ForceAndStiffness {
+        let [c0, s0] = cage;
+        let (qx, qy) = (c0 * q[0] + s0 * q[1], c0 * q[1] - s0 * q[0]);
         let (mut fx, mut fy) = (0.0, 0.0);
         let (mut kxx, mut kxy, mut kyy) = (0.0, 0.0, 0.0);
-        for [c, s] in self.ball_unit_vectors(cage) {
-            let delta = q[0] * c + q[1] * s - self.clearance;
+        for &[c, s] in &self.ball_directions {
+            let delta = qx * c + qy * s - self.clearance;
             if delta > 0.0 {
                 let root = delta.sqrt();
                 let load = delta * root;
@@ -201,8 +205,17 @@ impl NbbBearing {
             }
         }
         let f = self.count * self.contact_stiffness;
+        let force = [f * (c0 * fx - s0 * fy), f * (s0 * fx + c0 * fy)];
+        if !STIFFNESS {
+            return (force, [[0.0; 2]; 2]);
+        }
+        // K = R K' Rᵀ.
         let k = 1.5 * f;
-        ([f * fx, f * fy], [[k * kxx, k * kxy], [k * kxy, k * kyy]])
+        let (cc, ss, cs) = (c0 * c0, s0 * s0, c0 * s0);
+        let xx = cc * kxx - 2.0 * cs * kxy + ss * kyy;
+        let xy = cs * (kxx - kyy) + (cc - ss) * kxy;
+        let yy = ss * kxx + 2.0 * cs * kxy + cc * kyy;
+        (force, [[k * xx, k * xy], [k * xy, k * yy]])
     }
 
     /// Largest ball load of one bearing, N.

@@ -31,6 +31,9 @@ pub struct MagneticPull {
     pub air_gap: f64,
     /// ω, rad/s.
     pub supply_angular_speed: f64,
+    /// 1/δ0, 1/m: the force evaluation multiplies rather than divides.
+    #[serde(skip)]
+    inv_air_gap: f64,
 }
 
 /// h_k(w) and dh_k/dw.
@@ -60,6 +63,7 @@ impl MagneticPull {
             force_scale,
             air_gap,
             supply_angular_speed,
+            inv_air_gap: 1.0 / air_gap,
         }
     }
 
@@ -116,7 +120,9 @@ impl MagneticPull {
             },
             // b_k = 2ρᵏ(1 + k s)/s³  ->  h_k = 2 (1 + k s) rᵏ / s³.
             UmpModelKind::Exact => {
-                let rk = r.powi(k as i32);
+                // r^k by multiplication: `powi` with an exponent known only at run time is a
+                // libgcc call, a tenth of the whole force evaluation.
+                let rk = (1..k).fold(r, |p, _| p * r);
                 let s3 = s * s * s;
                 let h = 2.0 * (1.0 + kf * s) * rk / s3;
                 let dh_ds =
@@ -162,7 +168,7 @@ impl MagneticPull {
         q: [f64; 2],
         pulsation: Option<Complex64>,
     ) -> ForceAndStiffness {
-        let mut u = Complex64::new(q[0], q[1]) / self.air_gap;
+        let mut u = Complex64::new(q[0], q[1]) * self.inv_air_gap;
         let mut w = u.norm_sqr();
         if w > TRIAL_CLAMP_W {
             u *= (TRIAL_CLAMP_W / w).sqrt();

@@ -89,12 +89,23 @@ fn rotation(theta: f64) -> Complex64 {
         -1.0 / 1_307_674_368_000.0,
         1.0 / 355_687_428_096_000.0,
     ];
-    let terms = if t2 < 0.09 { 6 } else { 8 };
-    let (mut c, mut s) = (COS[terms], SIN[terms]);
-    for n in (0..terms).rev() {
-        c = c * t2 + COS[n];
-        s = s * t2 + SIN[n];
+    // A fixed number of terms per branch, so that each Horner loop unrolls.
+    #[inline(always)]
+    fn horner<const TERMS: usize>(t2: f64, k: &[f64; 9]) -> f64 {
+        let mut v = k[TERMS];
+        for n in (0..TERMS).rev() {
+            v = v * t2 + k[n];
+        }
+        v
     }
+    // Below 0.1 rad five terms leave a remainder under 0.1¹²/12! < 3e-21.
+    let (c, s) = if t2 < 0.01 {
+        (horner::<5>(t2, &COS), horner::<5>(t2, &SIN))
+    } else if t2 < 0.09 {
+        (horner::<6>(t2, &COS), horner::<6>(t2, &SIN))
+    } else {
+        (horner::<8>(t2, &COS), horner::<8>(t2, &SIN))
+    };
     Complex64::new(c, theta * s)
 }
 

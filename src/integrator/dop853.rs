@@ -466,14 +466,22 @@ fn snapshot(y: &Vector) -> StateSnapshot {
 /// y + h Σ_j a_j k_j over the first `n` stages.
 #[inline(always)]
 fn combine(y: &Vector, h: f64, a: &[f64; 16], k: &[Vector; 16], n: usize) -> Vector {
-    let mut out = *y;
-    for (j, kj) in k.iter().enumerate().take(n) {
-        let w = h * a[j];
+    // Two partial sums per component halve the chain of dependent multiply-adds.
+    let (mut even, mut odd) = ([0.0; 4], [0.0; 4]);
+    let mut j = 0;
+    while j + 1 < n {
         for i in 0..4 {
-            out[i] += w * kj[i];
+            even[i] += a[j] * k[j][i];
+            odd[i] += a[j + 1] * k[j + 1][i];
+        }
+        j += 2;
+    }
+    if j < n {
+        for i in 0..4 {
+            even[i] += a[j] * k[j][i];
         }
     }
-    out
+    std::array::from_fn(|i| y[i] + h * (even[i] + odd[i]))
 }
 
 /// Integrate from (q0, v0) at `t0` to the last sample time, handing each sample

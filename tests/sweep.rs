@@ -529,6 +529,19 @@ fn the_study_writes_every_figure_table_and_finding() {
         assert!(fig2.contains(case), "{case} is not in figure 2");
     }
     assert!(fig2.contains("<title>coupled: speed (rpm) = 1196"));
+    for f in [
+        "fig1_time_spectrum_1196rpm",
+        "fig3_orbits_vs_speed",
+        "fig6a_waterfall_coupled",
+        "fig6b_campbell_coupled",
+        "fig9_interaction",
+    ] {
+        let svg = std::fs::read_to_string(dir.path().join(format!("figures/{f}.svg"))).unwrap();
+        assert!(
+            svg.matches("<title>").count() > 20,
+            "{f} has hover readouts"
+        );
+    }
 }
 
 fn speed_sweep(out: &Path, extra: &[&str]) -> std::process::Output {

@@ -296,6 +296,11 @@ pub fn time_and_spectrum_svg(title: &str, plot: &PlotData) -> PlotResult {
             plot.time_s.iter().copied().zip(plot.y_um.iter().copied()),
             &BLUE,
         ))?;
+        // Readouts along the dense traces: every 16th sample, every 8th spectral bin.
+        for (t, y) in plot.time_s.iter().zip(&plot.y_um).step_by(16) {
+            let (px, py) = chart.backend_coord(&(*t, *y));
+            hovers.push((px, py, format!("t = {t:.4} s, y = {y:.4} µm")));
+        }
         let f_max = plot.spectrum_hz.last().copied().unwrap_or(1.0).max(1e-3);
         let peak = plot
             .spectrum_y_um
@@ -320,6 +325,10 @@ pub fn time_and_spectrum_svg(title: &str, plot: &PlotData) -> PlotResult {
                 .zip(plot.spectrum_y_um.iter().copied()),
             &BLUE,
         ))?;
+        for (f, a) in plot.spectrum_hz.iter().zip(&plot.spectrum_y_um).step_by(8) {
+            let (px, py) = chart.backend_coord(&(*f, *a));
+            hovers.push((px, py, format!("{f:.3} Hz: {a:.5} µm")));
+        }
         // Named lines in black, identified ones in grey; labels that would overlap step down
         // a row (label widths are about 7 px per character at 12 px).
         let mut lines: Vec<(&str, f64, bool)> = plot
@@ -421,7 +430,8 @@ pub fn waterfall_svg(
     };
     let scale = 1.6 * spacing / peak;
     let (lo, hi) = min_max(speeds.iter().copied());
-    render_sized((1000, 700), |root| {
+    let mut hovers: Vec<Hover> = Vec::new();
+    let svg = render_sized((1000, 700), |root| {
         let mut chart = ChartBuilder::on(root)
             .caption(title, ("sans-serif", 18))
             .margin(12)
@@ -466,6 +476,10 @@ pub fn waterfall_svg(
             for (name, f) in labels {
                 let k = (f / bin).round() as usize;
                 let a = p.spectrum_y_um.get(k).copied().unwrap_or(0.0);
+                if f <= f_max {
+                    let (px, py) = chart.backend_coord(&(f, speed + scale * a));
+                    hovers.push((px, py, format!("{speed} rpm, {name}: {f:.3} Hz, {a:.5} µm")));
+                }
                 if f <= f_max && a >= 0.15 * trace_peak {
                     chart.draw_series(std::iter::once(Text::new(
                         name.to_string(),
@@ -489,7 +503,8 @@ pub fn waterfall_svg(
             ("sans-serif", 13),
         )))?;
         Ok(())
-    })
+    })?;
+    Ok(with_hovers(svg, &hovers))
 }
 
 /// The largest 1, 2 or 5 × 10ⁿ not above `v`.
@@ -571,7 +586,8 @@ pub fn campbell_svg(
     let top = peak.log10().ceil();
     let level = |a: f64| ((a.max(1e-300).log10() - (top - DECADES)) / DECADES).clamp(0.0, 1.0);
     const CELLS: usize = 360;
-    render_sized((1000, 640), |root| {
+    let mut hovers: Vec<Hover> = Vec::new();
+    let svg = render_sized((1000, 640), |root| {
         let (plot_area, scale_area) = root.split_horizontally(900);
         let mut chart = ChartBuilder::on(&plot_area)
             .caption(title, ("sans-serif", 15))
@@ -595,6 +611,20 @@ pub fn campbell_svg(
                     let cell = &mut cells[k.min(CELLS - 1)];
                     *cell = if cell.is_nan() { *a } else { cell.max(*a) };
                 }
+            }
+            let width = f_max / CELLS as f64;
+            for (k, a) in cells.iter().enumerate().filter(|(_, a)| !a.is_nan()) {
+                let f0 = k as f64 * width;
+                let (px, py) = chart.backend_coord(&(f0 + 0.5 * width, speeds[i]));
+                hovers.push((
+                    px,
+                    py,
+                    format!(
+                        "{} rpm, {f0:.2}-{:.2} Hz: {a:.3e} µm",
+                        speeds[i],
+                        f0 + width
+                    ),
+                ));
             }
             chart.draw_series(cells.iter().enumerate().map(|(k, a)| {
                 let f0 = k as f64 * f_max / CELLS as f64;
@@ -657,5 +687,6 @@ pub fn campbell_svg(
         }
         scale_area.draw(&Text::new("y (µm)", (4, bar_top - 30), ("sans-serif", 12)))?;
         Ok(())
-    })
+    })?;
+    Ok(with_hovers(svg, &hovers))
 }

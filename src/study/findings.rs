@@ -524,6 +524,13 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
     let turns = shape_at(&nbb, 1196.0) == Some(OrbitShape::Crescent)
         && shape_at(&nbb, 1795.0).is_some_and(is_ring);
     let ymax_nbb = speed(Case::NbbOnly, &YMAX);
+    let window_rise = {
+        let at_speed = |n: f64| ymax_nbb.iter().find(|p| p.0 == n).map(|p| p.1);
+        match (at_speed(1196.0), at_speed(1795.0)) {
+            (Some(a), Some(b)) => b / a - 1.0,
+            _ => f64::NAN,
+        }
+    };
     let steepest = ymax_nbb
         .windows(2)
         .max_by(|a, b| (a[1].1 - a[0].1).total_cmp(&(b[1].1 - b[0].1)))
@@ -536,11 +543,14 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
                 describe_shapes(&nbb),
             ),
             criterion(
-                "its max |y| rises most steeply within 1196-1795 rpm",
-                steepest.is_some_and(|(a, b)| a >= 1196.0 && b <= 1795.0),
+                "its max |y| rises most steeply within 1196-1795 rpm, and by more than 10 % over \
+                 that range",
+                steepest.is_some_and(|(a, b)| a >= 1196.0 && b <= 1795.0)
+                    && window_rise > NONLINEAR_FRACTION,
                 format!(
-                    "steepest step {}; max |y|: {}",
+                    "steepest step {}; 1196 → 1795 rpm {}; max |y|: {}",
                     steepest.map_or("none".into(), |(a, b)| format!("{a} → {b} rpm")),
+                    pct(window_rise),
                     list(&ymax_nbb, "µm")
                 ),
             ),

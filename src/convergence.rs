@@ -296,10 +296,7 @@ pub fn check_grid(
     relative_bound: f64,
     threads: usize,
 ) -> Result<Vec<Result<PointCheck, String>>, Error> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| Error::Failed(format!("cannot start {threads} worker threads: {e}")))?;
+    let pool = crate::sweep::thread_pool(threads)?;
     Ok(pool.install(|| {
         points
             .par_iter()

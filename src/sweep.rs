@@ -242,6 +242,19 @@ impl Trace {
 }
 
 impl PlotData {
+    /// Every line of the point as (name, Hz, named): the fitted named set, then the identified
+    /// lines.
+    pub fn all_lines(&self) -> impl Iterator<Item = (&str, f64, bool)> {
+        self.lines
+            .iter()
+            .map(|(n, f)| (n.as_str(), *f, true))
+            .chain(
+                self.identified
+                    .iter()
+                    .map(|l| (l.name.as_str(), l.hz, false)),
+            )
+    }
+
     pub fn of(result: &RunResult) -> Self {
         let r = &result.record;
         let t0 = r.t[0];
@@ -609,10 +622,7 @@ pub fn run_sweep(
     } else {
         ProgressBar::hidden()
     };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.threads)
-        .build()
-        .map_err(|e| Error::Failed(format!("cannot start {} threads: {e}", options.threads)))?;
+    let pool = thread_pool(options.threads)?;
     let first_io_error: Mutex<Option<Error>> = Mutex::new(None);
     // Longest first, handed out one at a time (greedy LPT), so no thread idles on a long tail.
     // The order of execution does not touch the results: each point is independent.
@@ -670,6 +680,14 @@ pub fn run_sweep(
         failed,
         wall_s: started.elapsed().as_secs_f64(),
     })
+}
+
+/// A pool of `threads` workers (0: one per core).
+pub(crate) fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, Error> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| Error::Failed(format!("cannot start {threads} threads: {e}")))
 }
 
 /// A rough relative cost of a point for scheduling: the discrete-ball law costs more than linear

@@ -331,17 +331,8 @@ pub fn time_and_spectrum_svg(title: &str, plot: &PlotData) -> PlotResult {
         }
         // Named lines in black, identified ones in grey; labels that would overlap step down
         // a row (label widths are about 7 px per character at 12 px).
-        let mut lines: Vec<(&str, f64, bool)> = plot
-            .lines
-            .iter()
-            .map(|(n, f)| (n.as_str(), *f, true))
-            .chain(
-                plot.identified
-                    .iter()
-                    .map(|l| (l.name.as_str(), l.hz, false)),
-            )
-            .filter(|(_, f, _)| *f < f_max)
-            .collect();
+        let mut lines: Vec<(&str, f64, bool)> =
+            plot.all_lines().filter(|(_, f, _)| *f < f_max).collect();
         lines.sort_by(|a, b| a.1.total_cmp(&b.1));
         let hz_per_px = f_max / 900.0;
         let mut row_ends: Vec<f64> = Vec::new();
@@ -468,12 +459,7 @@ pub fn waterfall_svg(
                 .copied()
                 .fold(0.0_f64, f64::max);
             let bin = p.spectrum_hz.get(1).copied().unwrap_or(1.0);
-            let labels = p
-                .lines
-                .iter()
-                .map(|(n, f)| (n.as_str(), *f))
-                .chain(p.identified.iter().map(|l| (l.name.as_str(), l.hz)));
-            for (name, f) in labels {
+            for (name, f, _) in p.all_lines() {
                 let k = (f / bin).round() as usize;
                 let a = p.spectrum_y_um.get(k).copied().unwrap_or(0.0);
                 if f <= f_max {

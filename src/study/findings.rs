@@ -71,6 +71,25 @@ impl Check {
     }
 }
 
+/// The verdict of a statement from its checks, with `failed` of the study's points failed (the
+/// rule of the module documentation).
+pub fn verdict(checks: &[Check], failed: usize) -> Verdict {
+    if failed > 0 || checks.iter().any(|c| c.below_noise) {
+        Verdict::CannotBeChecked
+    } else if checks.iter().all(|c| c.passed) {
+        Verdict::Holds
+    } else if checks.iter().all(|c| c.score < PARTLY_SHARE) {
+        Verdict::DoesNotHold
+    } else {
+        Verdict::Partly
+    }
+}
+
+/// The checks of a statement whose amplitudes all lie below the noise floor when `below`.
+fn all_noise(checks: Vec<Check>, below: bool) -> Vec<Check> {
+    checks.into_iter().map(|c| c.noise(below)).collect()
+}
+
 /// A check's result: a yes or no, or (where it holds, out of how many).
 pub struct Score(f64);
 
@@ -303,15 +322,7 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
                     explanation: String,
                     figures: Vec<&'static str>,
                     tables: Vec<&'static str>| {
-        let verdict = if failed > 0 || checks.iter().any(|c| c.below_noise) {
-            Verdict::CannotBeChecked
-        } else if checks.iter().all(|c| c.passed) {
-            Verdict::Holds
-        } else if checks.iter().all(|c| c.score < PARTLY_SHARE) {
-            Verdict::DoesNotHold
-        } else {
-            Verdict::Partly
-        };
+        let verdict = verdict(&checks, failed);
         let explanation = if failed > 0 {
             format!(
                 "{failed} of the study's {} points failed (their errors are in sweep.csv), so the \
@@ -430,7 +441,7 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
     let b_c = speed(Case::Coupled, &Quantity::BandY);
     let (s_fr, s_b) = (sensitivity(&fr_c), sensitivity(&b_c));
     push(
-        vec![
+        all_noise(vec![
             criterion(
                 "coupled fr rises at every step of speed",
                 monotone(&fr_c, true),
@@ -446,10 +457,7 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
                 s_b < s_fr,
                 format!("B {}, fr {}; B: {}", g(s_b), g(s_fr), list(&b_c, "µm")),
             ),
-        ]
-        .into_iter()
-        .map(|c| c.noise(noisy(&fr_c) || noisy(&b_c)))
-        .collect(),
+        ], noisy(&fr_c) || noisy(&b_c)),
         format!(
             "The rotor runs below its bearing modes (f_n ≈ {} Hz in y at 1196 rpm, fr = {} Hz), \
              where the unbalance response grows like ω_r²/(ω_n² − ω_r²), and the Hertz stiffness \
@@ -848,7 +856,7 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
         .collect::<Vec<_>>()
         .join(", ");
     push(
-        vec![
+        all_noise(vec![
             criterion(
                 "coupled B exceeds nbb-only B at every speed of 500-1300 rpm",
                 share(&low, |(_, c, b)| c > b),
@@ -862,10 +870,7 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
                     b_pairs.len(),
                 ) + " speeds",
             ),
-        ]
-        .into_iter()
-        .map(|c| c.noise(b_pairs.iter().all(|(_, c, _)| *c < NOISE_FLOOR_UM)))
-        .collect(),
+        ], b_pairs.iter().all(|(_, c, _)| *c < NOISE_FLOOR_UM)),
         "B's 2 f_s part is the pull's pulsation, which the nbb-only case does not have: adding the \
          pull adds it."
             .into(),
@@ -900,21 +905,21 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
             .count()
     };
     push(
-        vec![
-            criterion(
-                "the interaction's fr exceeds 5 % of coupled fr at every speed",
-                (beyond(false), at_speed.len()),
-                format!("interaction fr / coupled fr: {}", describe_ratio(false)),
-            ),
-            criterion(
-                "the interaction's B exceeds 5 % of coupled B at every speed",
-                (beyond(true), at_speed.len()),
-                format!("interaction B / coupled B: {}", describe_ratio(true)),
-            ),
-        ]
-        .into_iter()
-        .map(|c| c.noise(noisy(&fr_c) || noisy(&b_c)))
-        .collect(),
+        all_noise(
+            vec![
+                criterion(
+                    "the interaction's fr exceeds 5 % of coupled fr at every speed",
+                    (beyond(false), at_speed.len()),
+                    format!("interaction fr / coupled fr: {}", describe_ratio(false)),
+                ),
+                criterion(
+                    "the interaction's B exceeds 5 % of coupled B at every speed",
+                    (beyond(true), at_speed.len()),
+                    format!("interaction B / coupled B: {}", describe_ratio(true)),
+                ),
+            ],
+            noisy(&fr_c) || noisy(&b_c),
+        ),
         "The interaction signal is coupled − (ump-only + nbb-only − linear), on the time \
          histories: zero if the pull and the Hertz bearing added linearly. What remains is the \
          pull acting through the load-dependent Hertz stiffness, and the bearing's response to the \
@@ -936,7 +941,7 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
     );
     let (dc, db) = (relative_change(&fr_core), relative_change(&fr_bearing));
     push(
-        vec![
+        all_noise(vec![
             criterion(
                 "coupled fr at 1196 rpm falls at every step from 30 to 50 °C",
                 monotone(&fr_1196, false),
@@ -956,10 +961,7 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
                 dc.abs() > db.abs(),
                 format!("core alone {}, bearing alone {}", pct(dc), pct(db)),
             ),
-        ]
-        .into_iter()
-        .map(|c| c.noise(noisy(&fr_1196)))
-        .collect(),
+        ], noisy(&fr_1196)),
         format!(
             "Heating the core grows the rotor and shrinks the air gap (by {} µm over 30-50 °C), \
              which strengthens the pull's negative stiffness. Below the bearing modes (f_n ≈ {} Hz \
@@ -1124,7 +1126,8 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
     };
     let (tu, tn) = (trend(Case::UmpOnly, true), trend(Case::NbbOnly, false));
     push(
-        vec![
+        all_noise(
+            vec![
             criterion(
                 "ump-only fr rises at every step, by less than 10 % over 30-50 °C, at each speed",
                 share(&tu, |s| s.2),
@@ -1135,15 +1138,12 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
                 share(&tn, |s| s.2),
                 changes(&tn),
             ),
-        ]
-        .into_iter()
-        .map(|c| {
-            c.noise(TEMPERATURE_SPEEDS_RPM.iter().any(|&n| {
+        ],
+            TEMPERATURE_SPEEDS_RPM.iter().any(|&n| {
                 noisy(&temp(Part::Temperature, Case::UmpOnly, n, &fr()))
                     || noisy(&temp(Part::Temperature, Case::NbbOnly, n, &fr()))
-            }))
-        })
-        .collect(),
+            }),
+        ),
         format!(
             "A smaller air gap strengthens the pull's negative stiffness k_u ({} over 30-50 °C), \
              which raises fr. The ump-only case's linear springs are the bearing's equivalent \
@@ -1170,41 +1170,37 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
         n_falls.push((n, dn, dn < 0.0));
     }
     push(
-        vec![
-            criterion(
-                "coupled B is the highest of the three cases at every temperature and speed",
-                b_high,
-                format!("{} points", count(b_high.0, b_high.1)),
-            ),
-            criterion(
-                "coupled B falls at every step from 30 to 50 °C at each speed",
-                share(&c_falls, |s| s.2),
-                TEMPERATURE_SPEEDS_RPM
-                    .iter()
-                    .map(|&n| {
-                        format!(
-                            "{n} rpm: {}",
-                            list(&temp(Part::Temperature, Case::Coupled, n, &band), "µm")
-                        )
-                    })
-                    .collect::<Vec<_>>()
-                    .join("; "),
-            ),
-            criterion(
-                "nbb-only B is lower at 50 °C than at 30 °C at each speed",
-                share(&n_falls, |s| s.2),
-                changes(&n_falls),
-            ),
-        ]
-        .into_iter()
-        .map(|c| {
-            c.noise(
-                TEMPERATURE_SPEEDS_RPM
-                    .iter()
-                    .any(|&n| noisy(&temp(Part::Temperature, Case::NbbOnly, n, &band))),
-            )
-        })
-        .collect(),
+        all_noise(
+            vec![
+                criterion(
+                    "coupled B is the highest of the three cases at every temperature and speed",
+                    b_high,
+                    format!("{} points", count(b_high.0, b_high.1)),
+                ),
+                criterion(
+                    "coupled B falls at every step from 30 to 50 °C at each speed",
+                    share(&c_falls, |s| s.2),
+                    TEMPERATURE_SPEEDS_RPM
+                        .iter()
+                        .map(|&n| {
+                            format!(
+                                "{n} rpm: {}",
+                                list(&temp(Part::Temperature, Case::Coupled, n, &band), "µm")
+                            )
+                        })
+                        .collect::<Vec<_>>()
+                        .join("; "),
+                ),
+                criterion(
+                    "nbb-only B is lower at 50 °C than at 30 °C at each speed",
+                    share(&n_falls, |s| s.2),
+                    changes(&n_falls),
+                ),
+            ],
+            TEMPERATURE_SPEEDS_RPM
+                .iter()
+                .any(|&n| noisy(&temp(Part::Temperature, Case::NbbOnly, n, &band))),
+        ),
         "B holds the pull's 2 f_s pulsation, which a smaller air gap strengthens, and the \
          bearing's 2fr, which a closing clearance weakens; which one wins sets B's trend."
             .into(),
@@ -1269,7 +1265,7 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
         .collect();
     let (lo, hi) = crate::plots::min_max(b_changes.iter().map(|c| c.1));
     push(
-        vec![
+        all_noise(vec![
             criterion(
                 "coupled fr falls at every step from 30 to 50 °C at 1795 and 2394 rpm",
                 share(&upper, |(_, c)| monotone(c, false)),
@@ -1297,10 +1293,7 @@ pub fn check(data: &StudyData, interactions: &[Interaction], config: &Config) ->
                     .collect::<Vec<_>>()
                     .join(", "),
             ),
-        ]
-        .into_iter()
-        .map(|c| c.noise(upper.iter().any(|(_, c)| noisy(c))))
-        .collect(),
+        ], upper.iter().any(|(_, c)| noisy(c))),
         format!(
             "The clearance changes linearly with the balls' expansion; how fr follows it depends on \
              where the journal runs in its clearance (lift-off {}). B mixes the bearing's 2fr and \
@@ -1531,6 +1524,26 @@ pub fn markdown(findings: &[Finding], sweep: &SweepOutcome, config: &Config) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn verdicts_of_hand_made_checks() {
+        let c = |k: usize, n: usize| criterion("c", (k, n), "1");
+        // Every check everywhere.
+        assert_eq!(
+            verdict(&[c(8, 8), criterion("b", true, "1")], 0),
+            Verdict::Holds
+        );
+        // One check at half its points: partly, even alone.
+        assert_eq!(verdict(&[c(4, 8)], 0), Verdict::Partly);
+        assert_eq!(verdict(&[c(8, 8), c(0, 8)], 0), Verdict::Partly);
+        // Every check at less than half its points.
+        assert_eq!(verdict(&[c(3, 8), c(0, 3)], 0), Verdict::DoesNotHold);
+        // A failed point, or amplitudes in the noise, whatever the checks say.
+        assert_eq!(verdict(&[c(8, 8)], 1), Verdict::CannotBeChecked);
+        assert_eq!(verdict(&[c(8, 8).noise(true)], 0), Verdict::CannotBeChecked);
+        // No points to check counts as not holding, never as holding.
+        assert_eq!(verdict(&[c(0, 0)], 0), Verdict::DoesNotHold);
+    }
 
     #[test]
     fn curve_measures_of_known_curves() {

@@ -11,6 +11,7 @@ pub mod interaction;
 pub mod orbit;
 mod tables;
 
+use rayon::prelude::*;
 use std::path::Path;
 use std::time::Instant;
 
@@ -213,7 +214,17 @@ impl Quantity {
     /// A label with its unit.
     pub fn label(&self) -> String {
         match self {
-            Quantity::Column(c) => (*c).to_string(),
+            // sweep.csv's columns carry their unit as a suffix: y_max_abs_um → "y_max_abs (µm)".
+            Quantity::Column(c) => [
+                ("_um", "µm"),
+                ("_mm", "mm"),
+                ("_n", "N"),
+                ("_c", "°C"),
+                ("_w", "W"),
+            ]
+            .iter()
+            .find_map(|(suffix, unit)| Some(format!("{} ({unit})", c.strip_suffix(suffix)?)))
+            .unwrap_or_else(|| (*c).to_string()),
             Quantity::LineY(name) => format!("{name} amplitude in y (µm)"),
             Quantity::BandY => "B = √(2fr² + 2fs²) in y (µm)".into(),
         }
@@ -224,12 +235,7 @@ impl Quantity {
 pub fn line_y(r: &PointRecord, name: &str) -> Option<f64> {
     r.row.as_ref()?;
     if let Some(v) = r.value(&format!("{name}_y_um")) {
-        // A named line merged into another (§7) has no amplitude of its own.
-        let merged = r
-            .plot
-            .as_ref()
-            .is_some_and(|p| !p.lines.iter().any(|(n, _)| n == name));
-        return (!merged).then_some(v);
+        return fitted(r, name).then_some(v);
     }
     r.plot
         .as_ref()?
@@ -239,36 +245,28 @@ pub fn line_y(r: &PointRecord, name: &str) -> Option<f64> {
         .map(|l| l.y_um)
 }
 
-/// B in y, µm. A 2fs that the record cannot tell from 2fr (merged into it, §7) shares 2fr's
-/// fitted column, so it counts once, through 2fr.
-pub fn band_y(r: &PointRecord) -> Option<f64> {
-    let a = r.value("2fr_y_um")?;
-    let merged = r
-        .plot
+/// A named line has its own fitted column at this point: it is not merged into an earlier name
+/// (the record cannot resolve them, §7), whose column it would share. Without plot data the
+/// point's statuses are unknown, and every line counts.
+fn fitted(r: &PointRecord, name: &str) -> bool {
+    r.plot
         .as_ref()
-        .is_some_and(|p| !p.lines.iter().any(|(name, _)| name == "2fs"));
-    let b = if merged {
-        0.0
-    } else {
-        r.value("2fs_y_um").unwrap_or(0.0)
-    };
-    Some(a.hypot(b))
+        .is_none_or(|p| p.lines.iter().any(|(n, _)| n == name))
+}
+
+/// B in y, µm. A 2fs that the record cannot tell from 2fr (merged into it) counts once, through
+/// 2fr.
+pub fn band_y(r: &PointRecord) -> Option<f64> {
+    Some(line_y(r, "2fr")?.hypot(line_y(r, "2fs").unwrap_or(0.0)))
 }
 
 /// Every line of a point, named and identified, as (name, y amplitude µm), largest first.
 pub fn all_lines_y(r: &PointRecord) -> Vec<(String, f64)> {
     let mut out: Vec<(String, f64)> = Vec::new();
-    // A named line merged into another (the record cannot resolve them, §7) shares its column:
-    // only the fitted ones count.
-    let fitted = |name: &str| {
-        r.plot
-            .as_ref()
-            .is_none_or(|p| p.lines.iter().any(|(n, _)| n == name))
-    };
     if let Some(row) = &r.row {
         for (k, v) in row {
             if let (Some(name), Some(a)) = (k.strip_suffix("_y_um"), v.as_f64()) {
-                if crate::analysis::NAMED_COMPONENTS.contains(&name) && fitted(name) {
+                if crate::analysis::NAMED_COMPONENTS.contains(&name) && fitted(r, name) {
                     out.push((name.to_string(), a));
                 }
             }
@@ -390,12 +388,15 @@ pub fn run_study(
         }
         crate::output::create_dir(&path)?;
     }
-    for f in &figures {
-        let path = out.join("figures").join(format!("{}.svg", f.name));
-        write_atomic(&path, f.svg.as_bytes())?;
-        let png = crate::plots::png(&f.svg).map_err(|e| output_error(&path, e))?;
-        write_atomic(&out.join("figures").join(format!("{}.png", f.name)), &png)?;
-    }
+    // Rendering the PNGs is the report's slowest part: one figure a thread.
+    crate::sweep::thread_pool(options.threads)?.install(|| {
+        figures.par_iter().try_for_each(|f| {
+            let path = out.join("figures").join(format!("{}.svg", f.name));
+            write_atomic(&path, f.svg.as_bytes())?;
+            let png = crate::plots::png(&f.svg).map_err(|e| output_error(&path, e))?;
+            write_atomic(&out.join("figures").join(format!("{}.png", f.name)), &png)
+        })
+    })?;
     let mut tables = tables(&data, &interactions);
     tables.push(solver_table(&sweep));
     for t in &tables {

@@ -218,6 +218,53 @@ impl NbbBearing {
         (force, [[k * xx, k * xy], [k * xy, k * yy]])
     }
 
+    /// The earliest time τ in (0, h) at which a ball is predicted to enter or leave contact,
+    /// from the shaft's position, velocity and acceleration at the step's start: each ball's
+    /// approach δ_j(τ) ≈ δ_j + δ̇_j τ + δ̈_j τ²/2 in the cage frame, whose rotation adds the
+    /// Coriolis and centripetal terms. A grazing ball whose δ_j returns to its sign within the
+    /// step is not counted.
+    pub fn next_contact_change(
+        &self,
+        q: [f64; 2],
+        v: [f64; 2],
+        a: [f64; 2],
+        cage: [f64; 2],
+        h: f64,
+    ) -> Option<f64> {
+        let [c0, s0] = cage;
+        let to_cage = |u: [f64; 2]| [c0 * u[0] + s0 * u[1], c0 * u[1] - s0 * u[0]];
+        let (qc, vc, ac) = (to_cage(q), to_cage(v), to_cage(a));
+        let w = self.cage_angular_speed;
+        let velocity = [vc[0] + w * qc[1], vc[1] - w * qc[0]];
+        let acceleration = [
+            ac[0] + 2.0 * w * vc[1] - w * w * qc[0],
+            ac[1] - 2.0 * w * vc[0] - w * w * qc[1],
+        ];
+        let mut first = h;
+        for &[c, s] in &self.ball_directions {
+            let d0 = qc[0] * c + qc[1] * s - self.clearance;
+            let d1 = velocity[0] * c + velocity[1] * s;
+            let d2 = 0.5 * (acceleration[0] * c + acceleration[1] * s);
+            let at_end = d0 + first * (d1 + first * d2);
+            if (d0 > 0.0) == (at_end > 0.0) {
+                continue;
+            }
+            // The root of d0 + d1 τ + d2 τ² with the sign change, in the stable form.
+            let disc = (d1 * d1 - 4.0 * d2 * d0).max(0.0).sqrt();
+            let r = -0.5 * (d1 + d1.signum() * disc);
+            let roots = [
+                if r != 0.0 { d0 / r } else { f64::INFINITY },
+                if d2 != 0.0 { r / d2 } else { f64::INFINITY },
+            ];
+            for tau in roots {
+                if tau > 0.0 && tau < first {
+                    first = tau;
+                }
+            }
+        }
+        (first < h).then_some(first)
+    }
+
     /// Largest ball load of one bearing, N.
     pub fn max_ball_load(&self, q: [f64; 2], cage: [f64; 2]) -> f64 {
         self.ball_unit_vectors(cage)
@@ -369,5 +416,84 @@ mod tests {
         let (f, k) = b.averaged_radial_force(e);
         assert!((f / expect - 1.0).abs() < 1e-10, "{f} vs {expect}");
         assert!((k / (1.5 * expect / e) - 1.0).abs() < 1e-10);
+    }
+
+    /// The predicted first contact change against the exact one: the shaft moves on the
+    /// parabola q0 + v t + a t²/2 while the cage turns fast (ω_c h = 0.06 rad, so the Coriolis and
+    /// centripetal terms matter), and the exact time is where some ball's approach
+    /// q(t)·e_j(t) - γ0 first changes sign, found by scanning and bisection.
+    #[test]
+    fn predicted_contact_change_matches_the_exact_crossing() {
+        let b = NbbBearing::new(2, 9, 9.3e9, 5e-6, 300.0, 0.1);
+        let h = 2e-4;
+        let approach = |q: [f64; 2], t: f64| -> Vec<f64> {
+            b.ball_unit_vectors(b.cage_direction(t))
+                .map(|[c, s]| q[0] * c + q[1] * s - b.clearance)
+                .collect()
+        };
+        // Ball 1 sits at 0.1 rad: start just out of (or just in) its contact, off its line, so
+        // that the cage's turn shifts the crossing by some 10 % of its time.
+        let (e, n) = (
+            [0.1_f64.cos(), 0.1_f64.sin()],
+            [-0.1_f64.sin(), 0.1_f64.cos()],
+        );
+        let along = |r: f64, t: f64| [r * e[0] + t * n[0], r * e[1] + t * n[1]];
+        let g = b.clearance;
+        let motions = [
+            (along(g - 2e-7, 1e-6), along(2e-3, 3e-3), along(50.0, 30.0)),
+            (
+                along(g + 1.5e-7, -1e-6),
+                along(-1.2e-3, 1e-3),
+                along(-20.0, 0.0),
+            ),
+            (along(g - 1e-7, 1e-6), along(1.5e-3, -2e-3), [0.0; 2]),
+        ];
+        let mut crossings = 0;
+        for (q0, v, a) in motions {
+            let at = |t: f64| {
+                [
+                    q0[0] + t * (v[0] + 0.5 * a[0] * t),
+                    q0[1] + t * (v[1] + 0.5 * a[1] * t),
+                ]
+            };
+            let d0 = approach(q0, 0.0);
+            let changed = |t: f64| {
+                approach(at(t), t)
+                    .iter()
+                    .zip(&d0)
+                    .any(|(d, s)| (*d > 0.0) != (*s > 0.0))
+            };
+            let n = 2000;
+            let exact = (1..=n)
+                .map(|i| h * i as f64 / n as f64)
+                .find(|&t| changed(t))
+                .map(|hi| {
+                    let (mut lo, mut hi) = (hi - h / n as f64, hi);
+                    for _ in 0..60 {
+                        let mid = 0.5 * (lo + hi);
+                        if changed(mid) {
+                            hi = mid
+                        } else {
+                            lo = mid
+                        }
+                    }
+                    hi
+                });
+            let predicted = b.next_contact_change(q0, v, a, b.cage_direction(0.0), h);
+            match (exact, predicted) {
+                (Some(e), Some(p)) => {
+                    crossings += 1;
+                    assert!((e - p).abs() < 1e-3 * h, "exact {e:e} s, predicted {p:e} s");
+                }
+                (None, None) => {}
+                other => panic!("exact and predicted disagree on a crossing: {other:?}"),
+            }
+        }
+        assert_eq!(crossings, 3, "each motion crosses within the step");
+        // At rest away from the clearance nothing changes.
+        assert_eq!(
+            b.next_contact_change([0.0, -1e-6], [0.0; 2], [0.0; 2], [1.0, 0.0], h),
+            None
+        );
     }
 }

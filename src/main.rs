@@ -732,8 +732,8 @@ fn print_summary(result: &RunResult, wall_s: f64) {
             v.time_step_s, v.steps, v.newton_iterations_mean, v.newton_iterations_max, v.worst_residual_n
         ),
         SolverMethod::Dop853 => out!(
-            "  solver           {}: {} steps ({} rejected), {} force evaluations, step min/mean/max {:.3e} / {:.3e} / {:.3e} s",
-            v.method, v.steps, v.rejected_steps, v.force_evaluations, v.min_step_s, v.mean_step_s, v.max_step_s
+            "  solver           {}: {} steps ({} rejected, {} cut at a contact change), {} force evaluations, step min/mean/max {:.3e} / {:.3e} / {:.3e} s",
+            v.method, v.steps, v.rejected_steps, v.contact_cuts, v.force_evaluations, v.min_step_s, v.mean_step_s, v.max_step_s
         ),
     }
     out!("  wall time        {wall_s:.3} s");

@@ -392,6 +392,20 @@ impl DynamicSystem for RotorSystem {
         )
     }
 
+    fn next_kink(
+        &self,
+        q: [f64; 2],
+        v: [f64; 2],
+        a: [f64; 2],
+        ctx: &StepContext,
+        h: f64,
+    ) -> Option<f64> {
+        match &self.support {
+            Support::Nbb(b) => b.next_contact_change(q, v, a, ctx.cage, h),
+            Support::Linear { .. } => None,
+        }
+    }
+
     fn check_accepted(&self, t: f64, state: &State) -> Result<(), SolverError> {
         let limit = self.max_eccentricity_ratio * self.air_gap;
         let e_sq = state.q[0] * state.q[0] + state.q[1] * state.q[1];

@@ -168,6 +168,8 @@ pub struct SolverSummary {
     /// Accepted steps.
     pub steps: u64,
     pub rejected_steps: u64,
+    /// Steps ended just past a ball's predicted contact change (dop853).
+    pub contact_cuts: u64,
     pub force_evaluations: u64,
     pub min_step_s: f64,
     pub mean_step_s: f64,
@@ -314,6 +316,7 @@ impl Summary {
                 time_step_s: stats.mean_step_s(),
                 steps: stats.steps,
                 rejected_steps: stats.rejected_steps,
+                contact_cuts: stats.contact_cuts,
                 force_evaluations: stats.force_evaluations,
                 min_step_s: stats.min_step_s,
                 mean_step_s: stats.mean_step_s(),

@@ -284,3 +284,117 @@ fn a_step_size_underflow_is_an_error_with_time_and_state() {
     );
     assert!(state.vx_mm_s.is_finite());
 }
+
+/// A mass in free flight meets a Hertzian contact F = K (x - g)^(3/2), rebounds and flies back.
+/// The contact lasts T = 2 (δ_max / v0) ∫₀¹ (1 - s^(5/2))^(-1/2) ds = (4/5) B(2/5, 1/2) δ_max / v0,
+/// with δ_max = (5 m v0² / 4K)^(2/5) (Hertz impact: Johnson, Contact Mechanics, §11.4), so
+/// after the rebound x(t) = g - v0 (t - g/v0 - T) exactly.
+struct HertzImpact {
+    predict_kinks: bool,
+}
+
+const IMPACT_MASS: f64 = 1.0;
+const IMPACT_STIFFNESS: f64 = 1e10;
+const IMPACT_GAP: f64 = 1e-6;
+const IMPACT_SPEED: f64 = 0.01;
+
+impl DynamicSystem for HertzImpact {
+    type Context = ();
+    fn mass(&self) -> f64 {
+        IMPACT_MASS
+    }
+    fn damping(&self) -> f64 {
+        0.0
+    }
+    fn context(&self, _t: f64) {}
+    fn internal_force(&self, q: [f64; 2], _: &()) -> ForceAndStiffness {
+        let d = (q[0] - IMPACT_GAP).max(0.0);
+        let k = IMPACT_STIFFNESS;
+        (
+            [k * d * d.sqrt(), 0.0],
+            [[1.5 * k * d.sqrt(), 0.0], [0.0, 0.0]],
+        )
+    }
+    /// The first root in (0, h) of the approach d + v τ + a τ²/2 that changes its sign.
+    fn next_kink(&self, q: [f64; 2], v: [f64; 2], a: [f64; 2], _: &(), h: f64) -> Option<f64> {
+        if !self.predict_kinks {
+            return None;
+        }
+        let (d, v, a) = (q[0] - IMPACT_GAP, v[0], 0.5 * a[0]);
+        let at = |tau: f64| d + tau * (v + tau * a);
+        if (d > 0.0) == (at(h) > 0.0) {
+            return None;
+        }
+        let (mut lo, mut hi) = (0.0, h);
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if (at(mid) > 0.0) == (d > 0.0) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Some(hi)
+    }
+}
+
+#[test]
+fn a_hertz_impact_rebounds_at_the_closed_form_time_with_and_without_contact_cuts() {
+    let delta_max = (5.0 * IMPACT_MASS * IMPACT_SPEED.powi(2) / (4.0 * IMPACT_STIFFNESS)).powf(0.4);
+    // B(2/5, 1/2) = Γ(2/5) Γ(1/2) / Γ(9/10) (Abramowitz & Stegun, Table 6.1).
+    let beta = 2.218_159_543_757_688 * std::f64::consts::PI.sqrt() / 1.068_628_702_119_319;
+    let contact_s = 0.8 * beta * delta_max / IMPACT_SPEED;
+    let exit_s = IMPACT_GAP / IMPACT_SPEED + contact_s;
+    let samples = SampleTimes {
+        start: exit_s + 1e-4,
+        rate: 1e4,
+        count: 20,
+    };
+    let settings = Dop853Settings {
+        rtol: 1e-10,
+        atol_displacement: 1e-16,
+        atol_velocity: 1e-12,
+        max_step: 1e-4,
+        max_steps: 1_000_000,
+    };
+    let mut runs = Vec::new();
+    for predict_kinks in [false, true] {
+        let mut stats = SolverStats::new(SolverMethod::Dop853);
+        let mut worst: f64 = 0.0;
+        integrate_sampled(
+            &HertzImpact { predict_kinks },
+            [0.0, 0.0],
+            [IMPACT_SPEED, 0.0],
+            0.0,
+            &samples,
+            &settings,
+            &mut stats,
+            |_, t, q, v, _| {
+                let x = IMPACT_GAP - IMPACT_SPEED * (t - exit_s);
+                worst = worst
+                    .max((q[0] - x).abs())
+                    .max((v[0] + IMPACT_SPEED).abs() * 1e-4);
+            },
+        )
+        .unwrap();
+        // 1e-8 of the contact time, in rebound position.
+        let bound = 1e-8 * contact_s * IMPACT_SPEED;
+        assert!(
+            worst < bound,
+            "predict {predict_kinks}: error {worst:e} m > {bound:e} m"
+        );
+        runs.push(stats);
+    }
+    let (blind, cut) = (runs[0], runs[1]);
+    assert_eq!(blind.contact_cuts, 0);
+    assert!(
+        cut.contact_cuts >= 1,
+        "the entry and the exit are predicted"
+    );
+    assert!(
+        cut.rejected_steps < blind.rejected_steps,
+        "cuts {} rejections against {} without",
+        cut.rejected_steps,
+        blind.rejected_steps
+    );
+}

@@ -448,6 +448,12 @@ const D: [[f64; 16]; 4] = [
 const SAFETY: f64 = 0.9;
 const MAX_SHRINK: f64 = 1.0 / 0.333;
 const MAX_GROWTH: f64 = 6.0;
+/// A predicted kink at θ = τ/h in this window cuts the step to KINK_OVERSHOOT · τ, and the next
+/// step to at most KINK_NEXT_STEP · h; a kink nearer the step's start or end costs the error
+/// estimate little. The three values minimise the force evaluations of the default record.
+const KINK_WINDOW: (f64, f64) = (0.01, 0.95);
+const KINK_OVERSHOOT: f64 = 1.02;
+const KINK_NEXT_STEP: f64 = 0.3;
 
 type Vector = [f64; 4];
 
@@ -563,6 +569,25 @@ where
                 state: snapshot(&y),
             });
         }
+        // A ball that enters or leaves contact inside a step puts a (t - t_e)^(3/2) kink in the
+        // force, where the 8th-order error estimate fails and rejections pile up. When the
+        // system predicts one in the middle of the step, end the step just past it, so that the
+        // kink sits at the step's end (stepping onto a discontinuity, Hairer, Nørsett & Wanner
+        // I §II.6). The step after the kink starts next to it, where the error is still large,
+        // so it is capped at a fraction of the step proposed before the cut.
+        let mut cap = f64::INFINITY;
+        let mut cut = false;
+        if !last {
+            if let Some(tau) =
+                system.next_kink([y[0], y[1]], [y[2], y[3]], [k[0][2], k[0][3]], &base, h)
+            {
+                if tau > KINK_WINDOW.0 * h && tau < KINK_WINDOW.1 * h {
+                    cap = KINK_NEXT_STEP * h;
+                    h = KINK_OVERSHOOT * tau;
+                    cut = true;
+                }
+            }
+        }
         for s in 1..12 {
             let ys = combine(&y, h, &A[s], &k, s);
             k[s] = rhs(&system.advance_context(&base, t, C[s] * h), &ys);
@@ -643,6 +668,7 @@ where
                     .unwrap_or(at_end));
             }
             stats.accept(h);
+            stats.contact_cuts += u64::from(cut);
             while holds_sample && next < samples.count && samples.time(next) <= t_new {
                 let ts = samples.time(next);
                 let out = interpolate(&coefficients, &y, (ts - t) / h);
@@ -665,6 +691,7 @@ where
             if previous_rejected {
                 h_new = h_new.min(h);
             }
+            h_new = h_new.min(cap);
             h = h_new.min(settings.max_step);
             previous_rejected = false;
         } else {

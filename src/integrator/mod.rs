@@ -33,6 +33,19 @@ pub trait DynamicSystem {
     fn internal_force_only(&self, q: [f64; 2], ctx: &Self::Context) -> [f64; 2] {
         self.internal_force(q, ctx).0
     }
+    /// The earliest time in (0, h) after `t` at which the force law is predicted to lose
+    /// smoothness (a ball entering or leaving contact), from the state and its acceleration at
+    /// `t`; `None` if there is none or the system is smooth.
+    fn next_kink(
+        &self,
+        _q: [f64; 2],
+        _v: [f64; 2],
+        _a: [f64; 2],
+        _ctx: &Self::Context,
+        _h: f64,
+    ) -> Option<f64> {
+        None
+    }
     /// Called on every accepted step (e.g. the rub check); never inside a Newton trial or a stage.
     fn check_accepted(&self, _t: f64, _state: &State) -> Result<(), SolverError> {
         Ok(())
@@ -54,6 +67,8 @@ pub struct SolverStats {
     pub steps: u64,
     /// Steps the error control rejected (always 0 for Newmark).
     pub rejected_steps: u64,
+    /// Steps ended just past a ball's predicted contact change (DOP853).
+    pub contact_cuts: u64,
     /// Evaluations of the force model: with its Jacobian for Newmark, without for DOP853.
     pub force_evaluations: u64,
     pub min_step_s: f64,
@@ -74,6 +89,7 @@ impl SolverStats {
             method,
             steps: 0,
             rejected_steps: 0,
+            contact_cuts: 0,
             force_evaluations: 0,
             min_step_s: 0.0,
             max_step_s: 0.0,

@@ -218,11 +218,11 @@ impl NbbBearing {
         (force, [[k * xx, k * xy], [k * xy, k * yy]])
     }
 
-    /// The earliest time τ in (0, h) at which a ball is predicted to enter or leave contact,
-    /// from the shaft's position, velocity and acceleration at the step's start: each ball's
-    /// approach δ_j(τ) ≈ δ_j + δ̇_j τ + δ̈_j τ²/2 in the cage frame, whose rotation adds the
-    /// Coriolis and centripetal terms. A grazing ball whose δ_j returns to its sign within the
-    /// step is not counted.
+    /// The earliest time τ in (0, h) at which a ball is predicted to enter or leave contact, and
+    /// the rate of its approach then, m/s: from the shaft's position, velocity and acceleration
+    /// at the step's start, each ball's approach δ_j(τ) ≈ δ_j + δ̇_j τ + δ̈_j τ²/2 in the cage
+    /// frame, whose rotation adds the Coriolis and centripetal terms. A ball that enters and
+    /// leaves contact within the step counts at its entry.
     pub fn next_contact_change(
         &self,
         q: [f64; 2],
@@ -230,7 +230,7 @@ impl NbbBearing {
         a: [f64; 2],
         cage: [f64; 2],
         h: f64,
-    ) -> Option<f64> {
+    ) -> Option<(f64, f64)> {
         let [c0, s0] = cage;
         let to_cage = |u: [f64; 2]| [c0 * u[0] + s0 * u[1], c0 * u[1] - s0 * u[0]];
         let (qc, vc, ac) = (to_cage(q), to_cage(v), to_cage(a));
@@ -240,29 +240,29 @@ impl NbbBearing {
             ac[0] + 2.0 * w * vc[1] - w * w * qc[0],
             ac[1] - 2.0 * w * vc[0] - w * w * qc[1],
         ];
-        let mut first = h;
+        let mut first: Option<(f64, f64)> = None;
         for &[c, s] in &self.ball_directions {
             let d0 = qc[0] * c + qc[1] * s - self.clearance;
             let d1 = velocity[0] * c + velocity[1] * s;
             let d2 = 0.5 * (acceleration[0] * c + acceleration[1] * s);
-            let at_end = d0 + first * (d1 + first * d2);
-            if (d0 > 0.0) == (at_end > 0.0) {
+            // Most balls stay too far from their clearance to reach it within the step.
+            if d0.abs() > h * (d1.abs() + h * d2.abs()) {
                 continue;
             }
-            // The root of d0 + d1 τ + d2 τ² with the sign change, in the stable form.
-            let disc = (d1 * d1 - 4.0 * d2 * d0).max(0.0).sqrt();
-            let r = -0.5 * (d1 + d1.signum() * disc);
-            let roots = [
-                if r != 0.0 { d0 / r } else { f64::INFINITY },
-                if d2 != 0.0 { r / d2 } else { f64::INFINITY },
-            ];
-            for tau in roots {
-                if tau > 0.0 && tau < first {
-                    first = tau;
+            // The simple roots of d0 + d1 τ + d2 τ², in the stable form: each one in (0, h) is a
+            // sign change (a double root only touches).
+            let disc = d1 * d1 - 4.0 * d2 * d0;
+            if disc <= 0.0 {
+                continue;
+            }
+            let r = -0.5 * (d1 + d1.signum() * disc.sqrt());
+            for tau in [d0 / r, r / d2] {
+                if tau > 0.0 && tau < h && first.is_none_or(|(t, _)| tau < t) {
+                    first = Some((tau, (d1 + 2.0 * d2 * tau).abs()));
                 }
             }
         }
-        (first < h).then_some(first)
+        first
     }
 
     /// Largest ball load of one bearing, N.
@@ -481,7 +481,7 @@ mod tests {
                 });
             let predicted = b.next_contact_change(q0, v, a, b.cage_direction(0.0), h);
             match (exact, predicted) {
-                (Some(e), Some(p)) => {
+                (Some(e), Some((p, _))) => {
                     crossings += 1;
                     assert!((e - p).abs() < 1e-3 * h, "exact {e:e} s, predicted {p:e} s");
                 }
@@ -494,6 +494,29 @@ mod tests {
         assert_eq!(
             b.next_contact_change([0.0, -1e-6], [0.0; 2], [0.0; 2], [1.0, 0.0], h),
             None
+        );
+    }
+
+    /// The first change does not depend on which ball is numbered first: of four balls, one
+    /// enters contact at 2e-5 s and leaves at 8e-5 s, another enters at 5e-5 s; numbered from
+    /// 0 or from a quarter turn on, the first change is at 2e-5 s.
+    #[test]
+    fn predicted_contact_change_does_not_depend_on_the_ball_numbering() {
+        let g = 5e-6;
+        let (q, v, a) = ([g - 1e-10, g - 1e-10], [6.25e-6, 2e-6], [-0.125, 0.0]);
+        let first = |theta0: f64| {
+            NbbBearing::new(2, 4, 9.3e9, g, 0.0, theta0)
+                .next_contact_change(q, v, a, [1.0, 0.0], 1e-4)
+                .map(|(tau, _)| tau)
+        };
+        let (from_zero, from_quarter) = (first(0.0), first(PI / 2.0));
+        assert!(
+            from_zero.is_some_and(|t| (t - 2e-5).abs() < 1e-9),
+            "{from_zero:?}"
+        );
+        assert!(
+            from_quarter.is_some_and(|t| (t - 2e-5).abs() < 1e-9),
+            "{from_quarter:?}"
         );
     }
 }

@@ -7,7 +7,7 @@ use num_complex::Complex64;
 use crate::bearing::{ForceAndStiffness, NbbBearing};
 use crate::error::{SolverError, StateSnapshot};
 use crate::integrator::{
-    initial_state, integrate, DynamicSystem, NewmarkSettings, SolverStats, State,
+    initial_state, integrate, DynamicSystem, Kink, NewmarkSettings, SolverStats, State,
 };
 use crate::magnetic::MagneticPull;
 use serde::Serialize;
@@ -399,9 +399,18 @@ impl DynamicSystem for RotorSystem {
         a: [f64; 2],
         ctx: &StepContext,
         h: f64,
-    ) -> Option<f64> {
+    ) -> Option<Kink> {
         match &self.support {
-            Support::Nbb(b) => b.next_contact_change(q, v, a, ctx.cage, h),
+            // F = n K_n (δ̇ (t - t_e))^(3/2): over the step it moves the rotor by about
+            // (n K_n / m) δ̇^(3/2) h^(7/2).
+            Support::Nbb(b) => b
+                .next_contact_change(q, v, a, ctx.cage, h)
+                .map(|(tau, rate)| Kink {
+                    after_s: tau,
+                    displacement_m: b.count * b.contact_stiffness / self.mass
+                        * rate.powf(1.5)
+                        * h.powf(3.5),
+                }),
             Support::Linear { .. } => None,
         }
     }

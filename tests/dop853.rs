@@ -6,7 +6,7 @@ use motordyn::bearing::ForceAndStiffness;
 use motordyn::config::SolverMethod;
 use motordyn::error::SolverError;
 use motordyn::integrator::{
-    integrate_sampled, Dop853Settings, DynamicSystem, SampleTimes, SolverStats, State,
+    integrate_sampled, Dop853Settings, DynamicSystem, Kink, SampleTimes, SolverStats, State,
 };
 use motordyn::reference::{forced_vibration, free_vibration};
 
@@ -316,7 +316,7 @@ impl DynamicSystem for HertzImpact {
         )
     }
     /// The first root in (0, h) of the approach d + v τ + a τ²/2 that changes its sign.
-    fn next_kink(&self, q: [f64; 2], v: [f64; 2], a: [f64; 2], _: &(), h: f64) -> Option<f64> {
+    fn next_kink(&self, q: [f64; 2], v: [f64; 2], a: [f64; 2], _: &(), h: f64) -> Option<Kink> {
         if !self.predict_kinks {
             return None;
         }
@@ -334,7 +334,12 @@ impl DynamicSystem for HertzImpact {
                 hi = mid;
             }
         }
-        Some(hi)
+        // The term K (δ̇ (t - t_e))^(3/2) moves the mass by about (K/m) δ̇^(3/2) h^(7/2).
+        let rate = (v + 2.0 * a * hi).abs();
+        Some(Kink {
+            after_s: hi,
+            displacement_m: IMPACT_STIFFNESS / IMPACT_MASS * rate.powf(1.5) * h.powf(3.5),
+        })
     }
 }
 

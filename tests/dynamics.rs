@@ -29,6 +29,22 @@ fn nbb_only_without_unbalance_vibrates_at_the_ball_pass_frequency() {
     );
 }
 
+/// DOP853 cuts its steps at predicted ball contact changes where balls change contact, and
+/// nowhere else: the default record has them, the pull on linear springs none.
+#[test]
+fn steps_are_cut_at_contact_changes_only_where_balls_change_contact() {
+    let short = ["solver.samples=2049", "solver.transient_s=0.5"];
+    let cuts = |case: &str| {
+        let case = format!("operating.case=\"{case}\"");
+        default_with(&[short[0], short[1], &case])
+            .stats
+            .contact_cuts
+    };
+    assert!(cuts("coupled") > 100, "coupled: {} cuts", cuts("coupled"));
+    assert_eq!(cuts("ump-only"), 0);
+    assert_eq!(cuts("linear"), 0);
+}
+
 #[test]
 fn the_default_static_equilibrium_and_record_contract() {
     // The factory-balanced rotor: 1 s is not a whole number of revolutions, and the mean of a

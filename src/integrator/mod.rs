@@ -33,7 +33,7 @@ pub trait DynamicSystem {
     fn internal_force_only(&self, q: [f64; 2], ctx: &Self::Context) -> [f64; 2] {
         self.internal_force(q, ctx).0
     }
-    /// The earliest time in (0, h) after `t` at which the force law is predicted to lose
+    /// The first point within (0, h) after `t` at which the force law is predicted to lose
     /// smoothness (a ball entering or leaving contact), from the state and its acceleration at
     /// `t`; `None` if there is none or the system is smooth.
     fn next_kink(
@@ -43,13 +43,23 @@ pub trait DynamicSystem {
         _a: [f64; 2],
         _ctx: &Self::Context,
         _h: f64,
-    ) -> Option<f64> {
+    ) -> Option<Kink> {
         None
     }
     /// Called on every accepted step (e.g. the rub check); never inside a Newton trial or a stage.
     fn check_accepted(&self, _t: f64, _state: &State) -> Result<(), SolverError> {
         Ok(())
     }
+}
+
+/// A predicted kink of the force law: a term that grows as (t - t_e)^(3/2) from `after_s`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Kink {
+    /// t_e - t, s.
+    pub after_s: f64,
+    /// The displacement that term alone makes over the step of size h, (F/m) h², m: the scale of
+    /// the error it can cause, which decides whether the step is worth cutting.
+    pub displacement_m: f64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

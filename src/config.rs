@@ -449,7 +449,9 @@ const RANGES: &[(&str, Range)] = &[
     ("solver.newton_tolerance_m", Range::open_closed(0.0, 1e-3)),
     ("solver.max_newton_iterations", Range::closed(1.0, 1000.0)),
     ("solver.rtol", Range::closed(1e-13, 1e-2)),
-    ("solver.atol_um", Range::closed(1e-12, 10.0)),
+    // Above 0.01 µm the kinks of the ball contacts slip through the error control: at 0.1 µm the
+    // bearing force maximum of the default record is a third too high.
+    ("solver.atol_um", Range::closed(1e-12, 0.01)),
     ("solver.max_steps", Range::closed(1.0, 1e12)),
     ("analysis.spectrum_max_hz", Range::open_closed(0.0, 1e7)),
 ];

@@ -449,12 +449,11 @@ const SAFETY: f64 = 0.9;
 const MAX_SHRINK: f64 = 1.0 / 0.333;
 const MAX_GROWTH: f64 = 6.0;
 /// A kink predicted at θ = τ/h in this window, whose (t - t_e)^(3/2) term moves the rotor by
-/// more than KINK_SIZE times the displacement tolerance over the step, cuts the step to KINK_OVERSHOOT · τ and the next
-/// one to at most KINK_NEXT_STEP · h. Uncut, such steps come out with an error estimate of
-/// about 1e-3 to 4e-3 of that size, so nearly all of them (95 %) would be rejected; smaller
-/// kinks are left to the error control, which accepts most of them. Measured on the default
-/// record and on looser tolerances and 64-ball bearings: the values never cost more than 0.5 %
-/// over stepping blind, and save up to 23 %.
+/// more than KINK_SIZE displacement tolerances over the step, cuts the step to KINK_OVERSHOOT · τ
+/// and the next one to at most KINK_NEXT_STEP · h. An uncut step's error estimate is about 1e-3
+/// to 1e-2 of that size: on the default record 11 % of the uncut steps with a kink below 100
+/// tolerances are rejected, 47 % of those at 100-1000 and over 80 % above. The window, overshoot
+/// and cap were chosen by the force evaluations of the default record.
 const KINK_WINDOW: (f64, f64) = (0.01, 0.95);
 const KINK_SIZE: f64 = 100.0;
 const KINK_OVERSHOOT: f64 = 1.02;

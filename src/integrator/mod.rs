@@ -77,7 +77,7 @@ pub struct SolverStats {
     pub steps: u64,
     /// Steps the error control rejected (always 0 for Newmark).
     pub rejected_steps: u64,
-    /// Steps ended just past a ball's predicted contact change (DOP853).
+    /// Accepted steps that ended just past a ball's predicted contact change (DOP853).
     pub contact_cuts: u64,
     /// Evaluations of the force model: with its Jacobian for Newmark, without for DOP853.
     pub force_evaluations: u64,

@@ -112,6 +112,10 @@ pub struct JointFit {
     pub condition_number: f64,
 }
 
+/// Above this condition number the record barely separates the named lines, and their
+/// amplitudes are ill-determined (a record shorter than the beat of two lines).
+pub const BARELY_SEPARABLE_CONDITION: f64 = 1e3;
+
 /// Rows per block of the streaming QR.
 const FIT_BLOCK_ROWS: usize = 4096;
 

@@ -495,7 +495,7 @@ fn warnings(fit: &JointFit, rate: f64, supply_hz: f64) -> Vec<String> {
             5.0 * supply_hz
         ));
     }
-    if fit.condition_number > 1e3 {
+    if fit.condition_number > crate::analysis::BARELY_SEPARABLE_CONDITION {
         w.push(format!(
             "the named lines are barely separable in this record (fit condition number {:.0})",
             fit.condition_number

@@ -643,6 +643,14 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
     let started = std::time::Instant::now();
     let result = motordyn::run(&config)?;
     let wall = started.elapsed().as_secs_f64();
+    if result.fit.condition_number > motordyn::analysis::BARELY_SEPARABLE_CONDITION {
+        eprintln!(
+            "warning: the named lines are barely separable in this record (fit condition number \
+             {:.0}): their amplitudes are ill-determined; a longer record (--set solver.samples=N) \
+             separates them",
+            result.fit.condition_number
+        );
+    }
     if let Some(dir) = &args.out {
         let files = motordyn::output::write_run(dir, &result)
             .with_context(|| format!("writing {}", dir.display()))?;

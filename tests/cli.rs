@@ -123,6 +123,18 @@ fn conformity_just_inside_its_bound_solves_or_names_the_key() {
     }
 }
 
+/// A record too short to separate the named lines (31 ms: fr, 2fr and fvc - fr are 12-31 Hz
+/// apart) gives ill-determined amplitudes, and `run` says so; a record of one second does not.
+#[test]
+fn a_record_too_short_to_separate_the_lines_is_flagged() {
+    let short = ["solver.samples=64", "solver.transient_s=0"];
+    let o = motordyn(&["run", "--set", short[0], "--set", short[1]]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("barely separable"), "{}", stderr(&o));
+    let o = motordyn(&["run", "--set", SHORT]);
+    assert!(!stderr(&o).contains("barely separable"), "{}", stderr(&o));
+}
+
 #[test]
 fn a_run_over_the_step_cap_is_refused_before_it_starts() {
     // A bare word for a string key is that string, even when it reads as a number.

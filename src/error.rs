@@ -186,6 +186,14 @@ impl ConfigError {
 }
 
 impl Error {
+    /// A file or folder at `path` that could not be written.
+    pub fn output(path: &std::path::Path, e: impl std::fmt::Display) -> Self {
+        Error::Output {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        }
+    }
+
     pub fn kind(&self) -> ErrorKind {
         match self {
             Error::Output { .. } | Error::Input { .. } | Error::SweepFolder { .. } => ErrorKind::Io,

@@ -8,18 +8,11 @@ use crate::error::Error;
 use crate::plots;
 use crate::run::RunResult;
 
-fn output_error(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Output {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    }
-}
-
 /// Check, before any work, that `dir` can be an output folder: neither it nor a parent is a
 /// file. (Whether it can be written shows only when it is.)
 pub fn check_folder(dir: &Path) -> Result<(), Error> {
     match dir.ancestors().find(|a| a.exists()).filter(|a| !a.is_dir()) {
-        Some(f) => Err(output_error(
+        Some(f) => Err(Error::output(
             dir,
             format!(
                 "{} is a file, not a folder; the output goes into a folder: choose another --out",
@@ -34,7 +27,7 @@ pub fn check_folder(dir: &Path) -> Result<(), Error> {
 /// stands where the folder should be.
 pub fn create_dir(dir: &Path) -> Result<(), Error> {
     check_folder(dir)?;
-    std::fs::create_dir_all(dir).map_err(|e| output_error(dir, e))
+    std::fs::create_dir_all(dir).map_err(|e| Error::output(dir, e))
 }
 
 /// Write `bytes` to `path` atomically.
@@ -43,11 +36,11 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
-    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(|e| output_error(path, e))?;
-    tmp.write_all(bytes).map_err(|e| output_error(path, e))?;
+    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(|e| Error::output(path, e))?;
+    tmp.write_all(bytes).map_err(|e| Error::output(path, e))?;
     tmp.as_file()
         .sync_all()
-        .map_err(|e| output_error(path, e))?;
+        .map_err(|e| Error::output(path, e))?;
     // tempfile creates 0600; results are ordinary readable files.
     #[cfg(unix)]
     {
@@ -55,9 +48,10 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
         let mode = std::fs::Permissions::from_mode(0o644);
         tmp.as_file()
             .set_permissions(mode)
-            .map_err(|e| output_error(path, e))?;
+            .map_err(|e| Error::output(path, e))?;
     }
-    tmp.persist(path).map_err(|e| output_error(path, e.error))?;
+    tmp.persist(path)
+        .map_err(|e| Error::output(path, e.error))?;
     Ok(())
 }
 
@@ -107,33 +101,33 @@ pub fn spectrum_csv(result: &RunResult) -> Result<Vec<u8>, csv::Error> {
 /// Write every output of one run into `dir` (created if missing); returns the paths written.
 pub fn write_run(dir: &Path, result: &RunResult) -> Result<Vec<PathBuf>, Error> {
     create_dir(dir)?;
-    let summary = serde_json::to_vec_pretty(&result.summary).map_err(|e| output_error(dir, e))?;
+    let summary = serde_json::to_vec_pretty(&result.summary).map_err(|e| Error::output(dir, e))?;
     let files: Vec<(&str, Vec<u8>)> = vec![
         ("summary.json", summary),
         (
             "response.csv",
-            response_csv(result).map_err(|e| output_error(dir, e))?,
+            response_csv(result).map_err(|e| Error::output(dir, e))?,
         ),
         (
             "spectrum.csv",
-            spectrum_csv(result).map_err(|e| output_error(dir, e))?,
+            spectrum_csv(result).map_err(|e| Error::output(dir, e))?,
         ),
         (
             "time_y.svg",
             plots::time_history_svg(result)
-                .map_err(|e| output_error(dir, e))?
+                .map_err(|e| Error::output(dir, e))?
                 .into_bytes(),
         ),
         (
             "orbit.svg",
             plots::orbit_svg(result)
-                .map_err(|e| output_error(dir, e))?
+                .map_err(|e| Error::output(dir, e))?
                 .into_bytes(),
         ),
         (
             "spectrum.svg",
             plots::spectrum_svg(result)
-                .map_err(|e| output_error(dir, e))?
+                .map_err(|e| Error::output(dir, e))?
                 .into_bytes(),
         ),
     ];

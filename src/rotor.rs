@@ -408,8 +408,8 @@ impl DynamicSystem for RotorSystem {
                 .map(|(tau, rate)| Kink {
                     after_s: tau,
                     displacement_m: b.count * b.contact_stiffness / self.mass
-                        * rate.powf(1.5)
-                        * h.powf(3.5),
+                        * (rate * rate.sqrt())
+                        * (h * h * h * h.sqrt()),
                 }),
             Support::Linear { .. } => None,
         }

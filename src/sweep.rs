@@ -445,13 +445,6 @@ pub struct SweepOutcome {
     pub wall_s: f64,
 }
 
-fn io_error(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Output {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    }
-}
-
 fn point_path(dir: &Path, index: usize) -> PathBuf {
     dir.join("points").join(format!("{index:05}.json"))
 }
@@ -501,7 +494,7 @@ fn lock_folder(dir: &Path) -> Result<std::fs::File, Error> {
         .truncate(false)
         .write(true)
         .open(&lock_path)
-        .map_err(|e| io_error(&lock_path, e))?;
+        .map_err(|e| Error::output(&lock_path, e))?;
     match lock.try_lock() {
         Ok(()) => Ok(lock),
         Err(std::fs::TryLockError::WouldBlock) => Err(Error::SweepFolder {
@@ -509,7 +502,7 @@ fn lock_folder(dir: &Path) -> Result<std::fs::File, Error> {
             message: "another sweep or merge is writing into this folder; wait for it to finish or choose another --out"
                 .into(),
         }),
-        Err(std::fs::TryLockError::Error(e)) => Err(io_error(&lock_path, e)),
+        Err(std::fs::TryLockError::Error(e)) => Err(Error::output(&lock_path, e)),
     }
 }
 
@@ -566,12 +559,12 @@ pub fn run_sweep(
             });
         }
     } else if points_dir.exists() {
-        std::fs::remove_dir_all(&points_dir).map_err(|e| io_error(&points_dir, e))?;
+        std::fs::remove_dir_all(&points_dir).map_err(|e| Error::output(&points_dir, e))?;
     }
     crate::output::create_dir(&points_dir)?;
     // A killed run may leave the temporary file of a point it was writing.
     for entry in std::fs::read_dir(&points_dir)
-        .map_err(|e| io_error(&points_dir, e))?
+        .map_err(|e| Error::output(&points_dir, e))?
         .flatten()
     {
         if entry.file_name().to_string_lossy().starts_with(".tmp") {
@@ -728,7 +721,7 @@ fn run_point(
         let path = out
             .join("records")
             .join(format!("{:05}-{}.csv", p.index, p.case));
-        let bytes = response_csv(&result).map_err(|e| io_error(&path, e))?;
+        let bytes = response_csv(&result).map_err(|e| Error::output(&path, e))?;
         write_atomic(&path, &bytes)?;
     }
     Ok(PointRecord {
@@ -763,16 +756,19 @@ pub fn write_tables(out: &Path, records: &[PointRecord]) -> Result<(), Error> {
     columns.push("error".into());
     let path = out.join("sweep.csv");
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(&columns).map_err(|e| io_error(&path, e))?;
+    w.write_record(&columns)
+        .map_err(|e| Error::output(&path, e))?;
     for row in &rows {
         w.write_record(columns.iter().map(|c| match row.get(c) {
             None | Some(Value::Null) => String::new(),
             Some(Value::String(s)) => s.clone(),
             Some(v) => v.to_string(),
         }))
-        .map_err(|e| io_error(&path, e))?;
+        .map_err(|e| Error::output(&path, e))?;
     }
-    let bytes = w.into_inner().map_err(|e| io_error(&path, e.error()))?;
+    let bytes = w
+        .into_inner()
+        .map_err(|e| Error::output(&path, e.error()))?;
     write_atomic(&path, &bytes)?;
     write_atomic(
         &out.join("sweep.json"),
@@ -895,7 +891,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
     // Staged inside `out`, so that the renames below never cross a filesystem; what a killed
     // merge staged is removed first (the lock says no other merge is running).
     for entry in std::fs::read_dir(out)
-        .map_err(|e| io_error(out, e))?
+        .map_err(|e| Error::output(out, e))?
         .flatten()
     {
         if entry
@@ -909,7 +905,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
     let staging = tempfile::Builder::new()
         .prefix(".motordyn-merge-")
         .tempdir_in(out)
-        .map_err(|e| io_error(out, e))?;
+        .map_err(|e| Error::output(out, e))?;
     let stage = staging.path();
     crate::output::create_dir(&stage.join("points"))?;
     for r in &records {
@@ -928,11 +924,11 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
     let old_points = out.join("points");
     if old_points.exists() {
         std::fs::rename(&old_points, stage.join("former-points"))
-            .map_err(|e| io_error(&old_points, e))?;
+            .map_err(|e| Error::output(&old_points, e))?;
     }
     for name in ["points", "sweep-manifest.json", "sweep.csv", "sweep.json"] {
         std::fs::rename(stage.join(name), out.join(name))
-            .map_err(|e| io_error(&out.join(name), e))?;
+            .map_err(|e| Error::output(&out.join(name), e))?;
     }
     let failed = records.iter().filter(|r| r.error.is_some()).count();
     Ok(SweepOutcome {

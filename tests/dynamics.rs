@@ -40,7 +40,8 @@ fn steps_are_cut_at_contact_changes_only_where_balls_change_contact() {
             .stats
             .contact_cuts
     };
-    assert!(cuts("coupled") > 100, "coupled: {} cuts", cuts("coupled"));
+    let coupled = cuts("coupled");
+    assert!(coupled > 100, "coupled: {coupled} cuts");
     assert_eq!(cuts("ump-only"), 0);
     assert_eq!(cuts("linear"), 0);
 }

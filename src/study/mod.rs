@@ -347,13 +347,6 @@ pub struct StudyOutcome {
     pub sweep_s: f64,
 }
 
-fn output_error(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Output {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    }
-}
-
 /// Run the study into `out`: `sweep.csv`, `findings.json`, `findings.md`, `figures/*.svg` and
 /// `*.png`, `tables/*.csv` and `index.html`.
 pub fn run_study(
@@ -374,7 +367,7 @@ pub fn run_study(
         records: &sweep.records,
     };
     let mut findings = findings::check(&data, &interactions, &config);
-    let figures = figures(&data, &interactions).map_err(|e| output_error(out, e))?;
+    let figures = figures(&data, &interactions).map_err(|e| Error::output(out, e))?;
     for f in &mut findings {
         f.figures
             .retain(|name| figures.iter().any(|g| g.name == *name));
@@ -384,7 +377,7 @@ pub fn run_study(
     for dir in ["figures", "tables"] {
         let path = out.join(dir);
         if path.is_dir() {
-            std::fs::remove_dir_all(&path).map_err(|e| output_error(&path, e))?;
+            std::fs::remove_dir_all(&path).map_err(|e| Error::output(&path, e))?;
         }
         crate::output::create_dir(&path)?;
     }
@@ -393,7 +386,7 @@ pub fn run_study(
         figures.par_iter().try_for_each(|f| {
             let path = out.join("figures").join(format!("{}.svg", f.name));
             write_atomic(&path, f.svg.as_bytes())?;
-            let png = crate::plots::png(&f.svg).map_err(|e| output_error(&path, e))?;
+            let png = crate::plots::png(&f.svg).map_err(|e| Error::output(&path, e))?;
             write_atomic(&out.join("figures").join(format!("{}.png", f.name)), &png)
         })
     })?;
@@ -401,7 +394,7 @@ pub fn run_study(
     tables.push(solver_table(&sweep));
     for t in &tables {
         let path = out.join("tables").join(format!("{}.csv", t.name));
-        let bytes = t.csv().map_err(|e| output_error(&path, e))?;
+        let bytes = t.csv().map_err(|e| Error::output(&path, e))?;
         write_atomic(&path, &bytes)?;
     }
     write_atomic(

@@ -127,3 +127,29 @@ fn reference_linear_jeffcott(bencher: Bencher, index: usize) {
     let case = &motordyn::reference::linear_jeffcott_cases()[index];
     bencher.bench(|| motordyn::run(black_box(&case.config)).expect("the reference case runs"));
 }
+
+/// The exact pull with its Jacobian at the reference points of the tests (three pole-pair
+/// counts, eccentricities up to 0.56 of the gap): ns per evaluation, averaged over the 36 points.
+#[divan::bench]
+fn reference_maxwell_pull(bencher: Bencher) {
+    let points: Vec<_> = motordyn::reference::maxwell_pull_cases()
+        .into_iter()
+        .map(|case| {
+            let pull = Model::prepare(&case.config)
+                .expect("the reference case prepares")
+                .magnetic;
+            match case.expected {
+                motordyn::reference::Expected::MaxwellPull { q_m, time_s, .. } => {
+                    (pull, q_m, pull.pulsation(time_s))
+                }
+                _ => unreachable!("maxwell_pull_cases gives pull cases"),
+            }
+        })
+        .collect();
+    bencher.bench(|| {
+        points
+            .iter()
+            .map(|(pull, q, w)| pull.force_and_stiffness(black_box(*q), *w).0[0])
+            .sum::<f64>()
+    });
+}

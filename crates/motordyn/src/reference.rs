@@ -4,6 +4,7 @@
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
+use crate::config::Config;
 use crate::model::magnetic::VACUUM_PERMEABILITY;
 
 /// Steady unbalance response of the linear Jeffcott rotor (docs/model.md §5):
@@ -109,18 +110,6 @@ pub fn truncated_permeance_pull(
     )
 }
 
-/// docs/model.md §2.1 worked example: P_w = 20 W, P_fe = 15 W, R_w = 1.2, R_fe = 0.9, R_ic = 0.3 K/W
-/// gives θ_w = 18.75 K and θ_fe = 17.44 K.
-pub const NETWORK_EXAMPLE: ([f64; 5], [f64; 2]) = ([20.0, 15.0, 1.2, 0.9, 0.3], [18.75, 17.44]);
-
-/// Static radial deflection of one 6205 (K_n = 9.30e9 N/m^1.5, one ball on the load line):
-/// (G_r µm, [(F N, δ µm)]), from the worked table of docs/model.md §3.
-pub const DEFLECTION_TABLE: [(f64, [(f64, f64); 3]); 3] = [
-    (0.0, [(100.0, 3.02), (500.0, 8.82), (1000.0, 14.00)]),
-    (10.0, [(100.0, 8.77), (500.0, 14.65), (1000.0, 19.88)]),
-    (20.0, [(100.0, 14.38), (500.0, 20.37), (1000.0, 25.62)]),
-];
-
 /// Stribeck's approximation of the maximum ball deflection (Harris), µm:
 /// δ = 4.36e-4 Q_max^(2/3) / D^(1/3) mm with Q_max = 4.37 F / Z (N, mm).
 pub fn stribeck_deflection_um(load_n: f64, balls: u32, ball_diameter_mm: f64) -> f64 {
@@ -207,7 +196,7 @@ pub struct ReferenceCase {
     /// A short name for messages.
     pub name: String,
     /// The configuration to run.
-    pub config: crate::config::Config,
+    pub config: Config,
     /// What its run must give.
     pub expected: Expected,
 }
@@ -225,6 +214,178 @@ pub enum Expected {
         /// Mean of y, m.
         sag_m: f64,
     },
+    /// The Hertz contact constant K_n of the configuration's bearing geometry (docs/model.md §3).
+    ContactStiffness {
+        /// K_n, N/m^1.5.
+        n_per_m1_5: f64,
+        /// Allowed relative deviation (the worked value's rounding).
+        rel_tol: f64,
+    },
+    /// The static radial deflection of one bearing of the configuration's geometry and
+    /// clearance, one ball on the load line (docs/model.md §3 worked table).
+    StaticDeflection {
+        /// Radial load on the bearing, N.
+        load_n: f64,
+        /// Deflection of the ring, µm.
+        deflection_um: f64,
+        /// Allowed relative deviation (the table's rounding).
+        rel_tol: f64,
+    },
+    /// The steady temperature rises of the rotor network for the configuration's losses and
+    /// resistances (docs/model.md §2.1 worked example): computed-mode temperatures minus ambient.
+    RotorNetwork {
+        /// Winding rise θ_w, K.
+        winding_rise_k: f64,
+        /// Core rise θ_fe, K.
+        core_rise_k: f64,
+        /// Allowed deviation (the example's rounding), K.
+        tol_k: f64,
+    },
+    /// The pull on the rotor displaced to `q_m` at time `time_s`, by direct quadrature of the
+    /// Maxwell stress with the exact permeance ([`maxwell_stress_pull`]).
+    MaxwellPull {
+        /// Rotor displacement (x, y), m.
+        q_m: [f64; 2],
+        /// Time, s (the pulsation's phase 2 ω_s t).
+        time_s: f64,
+        /// Force (x, y) on the rotor, N.
+        force_n: [f64; 2],
+    },
+}
+
+fn with_values(mut config: Config, values: &[(&str, f64)]) -> Config {
+    for (key, value) in values {
+        config.set(key, *value).expect("a valid reference value");
+    }
+    config
+}
+
+/// The 6205's Hertz constant from its geometry, with the default conformities (0.52) and with an
+/// outer conformity of 0.53 (docs/model.md §3: 9.30e9 and 8.69e9 N/m^1.5, Harris & Kotzalas'
+/// elliptic-contact formulas evaluated independently).
+pub fn hertz_constant_cases() -> Vec<ReferenceCase> {
+    [(0.52, 9.30e9), (0.53, 8.69e9)]
+        .into_iter()
+        .map(|(outer_conformity, n_per_m1_5)| ReferenceCase {
+            name: format!("6205 Hertz constant, f_o = {outer_conformity}"),
+            config: with_values(
+                Config::default(),
+                &[("bearing.outer_conformity", outer_conformity)],
+            ),
+            expected: Expected::ContactStiffness {
+                n_per_m1_5,
+                rel_tol: 0.01,
+            },
+        })
+        .collect()
+}
+
+/// Static radial deflection of one 6205 (K_n = 9.30e9 N/m^1.5, one ball on the load line) at
+/// G_r = 0, 10 and 20 µm under 100, 500 and 1000 N, from the worked table of docs/model.md §3.
+pub fn static_deflection_cases() -> Vec<ReferenceCase> {
+    const TABLE: [(f64, [(f64, f64); 3]); 3] = [
+        (0.0, [(100.0, 3.02), (500.0, 8.82), (1000.0, 14.00)]),
+        (10.0, [(100.0, 8.77), (500.0, 14.65), (1000.0, 19.88)]),
+        (20.0, [(100.0, 14.38), (500.0, 20.37), (1000.0, 25.62)]),
+    ];
+    TABLE
+        .into_iter()
+        .flat_map(|(clearance_um, rows)| {
+            rows.into_iter()
+                .map(move |(load_n, deflection_um)| ReferenceCase {
+                    name: format!("6205 deflection, G_r = {clearance_um} µm, F = {load_n} N"),
+                    config: with_values(
+                        Config::default(),
+                        &[("bearing.radial_clearance_um", clearance_um)],
+                    ),
+                    expected: Expected::StaticDeflection {
+                        load_n,
+                        deflection_um,
+                        rel_tol: 0.01,
+                    },
+                })
+        })
+        .collect()
+}
+
+/// The rotor network of docs/model.md §2.1, worked: P_w = 20 W, P_fe = 15 W, R_w = 1.2,
+/// R_fe = 0.9, R_ic = 0.3 K/W give θ_w = 18.75 K and θ_fe = 17.44 K (hand solution of the two
+/// node balances).
+pub fn rotor_network_case() -> ReferenceCase {
+    let mut config = with_values(
+        Config::default(),
+        &[
+            ("thermal.winding_loss_w", 20.0),
+            ("thermal.core_loss_w", 15.0),
+            ("thermal.r_winding_k_per_w", 1.2),
+            ("thermal.r_core_k_per_w", 0.9),
+            ("thermal.r_winding_core_k_per_w", 0.3),
+        ],
+    );
+    config
+        .set("thermal.mode", "computed")
+        .expect("a valid reference value");
+    ReferenceCase {
+        name: "rotor network worked example".into(),
+        config,
+        expected: Expected::RotorNetwork {
+            winding_rise_k: 18.75,
+            core_rise_k: 17.44,
+            tol_k: 0.005,
+        },
+    }
+}
+
+/// The pull of the default motor (exact permeance) with p = 1, 2, 3 at f_s = 20 Hz, at
+/// eccentricities 0.01-0.56 of the gap in several directions and times, against direct
+/// quadrature of the Maxwell stress on 4096 gap angles (docs/model.md §4). The geometry is read
+/// at the reference temperature, where the thermal state leaves it unexpanded.
+pub fn maxwell_pull_cases() -> Vec<ReferenceCase> {
+    let supply_hz = 20.0;
+    let mut cases = Vec::new();
+    for pole_pairs in [1_u32, 2, 3] {
+        let mut config = Config::default();
+        config
+            .set("motor.pole_pairs", i64::from(pole_pairs))
+            .expect("a valid reference value");
+        config
+            .set_operating(crate::config::OperatingSpec::Supply {
+                supply_frequency_hz: supply_hz,
+                slip: None,
+            })
+            .expect("a valid reference operating point");
+        let m = &config.motor;
+        let (radius, length, gap) = (
+            m.rotor_radius_mm * 1e-3,
+            m.core_length_mm * 1e-3,
+            m.air_gap_mm * 1e-3,
+        );
+        let mmf = match m.magnetisation {
+            crate::config::Magnetisation::Flux(b0) => b0 * gap / VACUUM_PERMEABILITY,
+            crate::config::Magnetisation::Mmf(f) => f,
+        };
+        for eps in [0.01, 0.1, 0.3, 0.56] {
+            for (direction, time_s) in [(0.3, 0.0), (2.1, 0.0123), (-1.2, 0.04)] {
+                let q_m = [
+                    eps * gap * f64::cos(direction),
+                    eps * gap * f64::sin(direction),
+                ];
+                let omega_t = 2.0 * PI * supply_hz * time_s;
+                let force_n =
+                    maxwell_stress_pull(radius, length, gap, mmf, pole_pairs, omega_t, q_m, 4096);
+                cases.push(ReferenceCase {
+                    name: format!("Maxwell pull, p = {pole_pairs}, ε = {eps}, γ = {direction}"),
+                    config: config.clone(),
+                    expected: Expected::MaxwellPull {
+                        q_m,
+                        time_s,
+                        force_n,
+                    },
+                });
+            }
+        }
+    }
+    cases
 }
 
 /// The `linear` case with a soft support (k = 2e6 N/m, ω_n = 6040 rpm) at 1196, 3000 and
@@ -236,7 +397,7 @@ pub fn linear_jeffcott_cases() -> Vec<ReferenceCase> {
     [1196.0, 3000.0, 5860.0]
         .into_iter()
         .map(|speed_rpm| {
-            let mut config = crate::config::Config::default();
+            let mut config = Config::default();
             for (key, value) in [
                 ("operating.speed_rpm", speed_rpm),
                 ("bearing.linear_stiffness_n_per_m", stiffness),

@@ -3,58 +3,76 @@
 //! equivalent springs against a direct average over discrete cage angles.
 
 use motordyn::model::bearing::{static_deflection, BearingGeometry, NbbBearing};
-use motordyn::reference::{stribeck_deflection_um, DEFLECTION_TABLE};
-use motordyn::{Config, ConfigBuilder};
+use motordyn::reference::{
+    hertz_constant_cases, static_deflection_cases, stribeck_deflection_um, Expected,
+};
+use motordyn::Config;
 use std::f64::consts::PI;
 
 #[test]
 fn hertz_constant_of_the_6205() {
-    let k = BearingGeometry::from_config(&Config::default().bearing)
-        .unwrap()
-        .contact_stiffness;
-    assert!((k / 9.30e9 - 1.0).abs() < 0.01, "K_n = {k:e}");
-    let c = ConfigBuilder::new()
-        .with_set("bearing.outer_conformity=0.53")
-        .unwrap()
-        .build()
-        .unwrap();
-    let k53 = BearingGeometry::from_config(&c.bearing)
-        .unwrap()
-        .contact_stiffness;
-    assert!(
-        (k53 / 8.69e9 - 1.0).abs() < 0.01,
-        "K_n(f_o = 0.53) = {k53:e}"
-    );
+    let cases = hertz_constant_cases();
+    assert_eq!(cases.len(), 2);
+    for case in cases {
+        let Expected::ContactStiffness {
+            n_per_m1_5,
+            rel_tol,
+        } = case.expected
+        else {
+            panic!("{}: not a contact-stiffness case", case.name);
+        };
+        let k = BearingGeometry::from_config(&case.config.bearing)
+            .unwrap()
+            .contact_stiffness;
+        assert!(
+            (k / n_per_m1_5 - 1.0).abs() < rel_tol,
+            "{}: K_n = {k:e}, expected {n_per_m1_5:e}",
+            case.name
+        );
+    }
 }
 
 #[test]
 fn static_deflection_table_and_stribeck() {
-    for (clearance_um, rows) in DEFLECTION_TABLE {
-        for (load, expect_um) in rows {
-            let d = static_deflection(9, 9.30e9, clearance_um * 1e-6 / 2.0, load).unwrap();
-            let got = d.deflection_m * 1e6;
+    let cases = static_deflection_cases();
+    assert_eq!(cases.len(), 9);
+    for case in cases {
+        let Expected::StaticDeflection {
+            load_n: load,
+            deflection_um: expect_um,
+            rel_tol,
+        } = case.expected
+        else {
+            panic!("{}: not a deflection case", case.name);
+        };
+        let b = &case.config.bearing;
+        let geometry = BearingGeometry::from_config(b).unwrap();
+        let (balls, k_n) = (b.balls, geometry.contact_stiffness);
+        let clearance = b.radial_clearance_um * 1e-6 / 2.0;
+        let d = static_deflection(balls, k_n, clearance, load).unwrap();
+        let got = d.deflection_m * 1e6;
+        assert!(
+            (got / expect_um - 1.0).abs() < rel_tol,
+            "{}: {got} µm vs {expect_um}",
+            case.name
+        );
+        // dF/dδ against a central difference of the load-deflection curve.
+        let h = 1e-10;
+        let f = |dd: f64| {
+            NbbBearing::new(1, balls, k_n, clearance, 0.0, 0.0)
+                .force_and_stiffness([dd, 0.0], [1.0, 0.0])
+                .0[0]
+        };
+        let numeric = (f(d.deflection_m + h) - f(d.deflection_m - h)) / (2.0 * h);
+        assert!((numeric / d.stiffness_n_per_m - 1.0).abs() < 1e-5);
+        if clearance == 0.0 {
+            let stribeck = stribeck_deflection_um(load, balls, b.ball_diameter_mm);
+            let below = 1.0 - stribeck / got;
             assert!(
-                (got / expect_um - 1.0).abs() < 0.01,
-                "G_r = {clearance_um} µm, F = {load} N: {got} µm vs {expect_um}"
+                (0.03..0.04).contains(&below),
+                "Stribeck lies {:.2} % below at {load} N",
+                below * 100.0
             );
-            // dF/dδ against a central difference of the load-deflection curve.
-            let h = 1e-10;
-            let f = |dd: f64| {
-                NbbBearing::new(1, 9, 9.30e9, clearance_um * 1e-6 / 2.0, 0.0, 0.0)
-                    .force_and_stiffness([dd, 0.0], [1.0, 0.0])
-                    .0[0]
-            };
-            let numeric = (f(d.deflection_m + h) - f(d.deflection_m - h)) / (2.0 * h);
-            assert!((numeric / d.stiffness_n_per_m - 1.0).abs() < 1e-5);
-            if clearance_um == 0.0 {
-                let stribeck = stribeck_deflection_um(load, 9, 7.938);
-                let below = 1.0 - stribeck / got;
-                assert!(
-                    (0.03..0.04).contains(&below),
-                    "Stribeck lies {:.2} % below at {load} N",
-                    below * 100.0
-                );
-            }
         }
     }
 }

@@ -9,7 +9,9 @@ fn linear_case_matches_the_closed_form_steady_state() {
     let cases = linear_jeffcott_cases();
     assert_eq!(cases.len(), 3);
     for case in cases {
-        let Expected::SteadyUnbalance { x_m, y_m, sag_m } = case.expected;
+        let Expected::SteadyUnbalance { x_m, y_m, sag_m } = case.expected else {
+            panic!("{}: not a steady-unbalance case", case.name);
+        };
         let result = motordyn::run(&case.config).unwrap();
         let fr = result
             .fit

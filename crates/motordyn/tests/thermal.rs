@@ -2,20 +2,44 @@
 //! fixed point, the spec's computed-mode figures, and the expansions of §2.4.
 
 use motordyn::model::thermal::rotor_network;
-use motordyn::reference::NETWORK_EXAMPLE;
+use motordyn::reference::{rotor_network_case, Expected};
 use motordyn::{ConfigBuilder, Model};
 
 #[test]
 fn rotor_network_worked_example() {
-    let ([p_w, p_fe, r_w, r_fe, r_ic], [theta_w, theta_fe]) = NETWORK_EXAMPLE;
+    let case = rotor_network_case();
+    let Expected::RotorNetwork {
+        winding_rise_k,
+        core_rise_k,
+        tol_k,
+    } = case.expected
+    else {
+        panic!("{}: not a rotor-network case", case.name);
+    };
+    let t = &case.config.thermal;
+    let (p_w, p_fe) = (t.winding_loss_w, t.core_loss_w);
+    let (r_w, r_fe, r_ic) = (
+        t.r_winding_k_per_w,
+        t.r_core_k_per_w,
+        t.r_winding_core_k_per_w,
+    );
     let (w, fe) = rotor_network(p_w, p_fe, r_w, r_fe, r_ic);
     assert!(
-        (w - theta_w).abs() < 0.005 && (fe - theta_fe).abs() < 0.005,
+        (w - winding_rise_k).abs() < tol_k && (fe - core_rise_k).abs() < tol_k,
         "{w} {fe}"
     );
     // The closed form satisfies the node balances.
     assert!((p_w - w / r_w - (w - fe) / r_ic).abs() < 1e-12);
     assert!((p_fe - fe / r_fe - (fe - w) / r_ic).abs() < 1e-12);
+    // The computed mode of a whole model gives the same rises over the ambient.
+    let model = Model::prepare(&case.config).unwrap();
+    let th = &model.thermal;
+    let ambient = t.reference_temperature_c;
+    assert!((th.core_temperature_c - ambient - core_rise_k).abs() < tol_k);
+    let winding = th
+        .winding_temperature_c
+        .expect("computed mode gives the winding");
+    assert!((winding - ambient - winding_rise_k).abs() < tol_k);
 }
 
 fn computed(speed_rpm: f64) -> Model {

@@ -7,9 +7,10 @@ use std::sync::LazyLock;
 use motordyn::config::{Magnetisation, UmpModelKind};
 use motordyn::model::magnetic::MagneticPull;
 use motordyn::reference::{
-    central_difference_jacobian, maxwell_stress_pull, truncated_permeance_pull,
+    central_difference_jacobian, maxwell_pull_cases, maxwell_stress_pull, truncated_permeance_pull,
+    Expected,
 };
-use motordyn::Config;
+use motordyn::{Config, Model};
 
 // The default motor's rotor radius, core length and air gap (m) and air-gap flux density (T).
 static R: LazyLock<f64> = LazyLock::new(|| Config::default().motor.rotor_radius_mm * 1e-3);
@@ -39,20 +40,26 @@ fn rel(a: [f64; 2], b: [f64; 2]) -> f64 {
 
 #[test]
 fn exact_form_equals_maxwell_stress_quadrature() {
-    for p in [1, 2, 3] {
-        let ump = pull(UmpModelKind::Exact, p);
-        let mmf = MagneticPull::mmf_for_flux(*B0, *GAP);
-        for eps in [0.01, 0.1, 0.3, 0.56] {
-            for (gamma, t) in [(0.3, 0.0), (2.1, 0.0123), (-1.2, 0.04)] {
-                let q = [eps * *GAP * f64::cos(gamma), eps * *GAP * f64::sin(gamma)];
-                let closed = ump.force_and_stiffness(q, ump.pulsation(t)).0;
-                let quad = maxwell_stress_pull(*R, *L, *GAP, mmf, p, OMEGA * t, q, 4096);
-                assert!(
-                    rel(closed, quad) < 1e-8,
-                    "p={p} ε={eps} γ={gamma}: {closed:?} vs {quad:?}"
-                );
-            }
-        }
+    let cases = maxwell_pull_cases();
+    assert_eq!(cases.len(), 36);
+    for case in cases {
+        let Expected::MaxwellPull {
+            q_m,
+            time_s,
+            force_n,
+        } = case.expected
+        else {
+            panic!("{}: not a pull case", case.name);
+        };
+        // The model's own pull, built from the configuration as a run builds it.
+        let model = Model::prepare(&case.config).unwrap();
+        let ump = &model.magnetic;
+        let closed = ump.force_and_stiffness(q_m, ump.pulsation(time_s)).0;
+        assert!(
+            rel(closed, force_n) < 1e-8,
+            "{}: {closed:?} vs {force_n:?}",
+            case.name
+        );
     }
 }
 

@@ -209,3 +209,32 @@ fn ball_pass_ratio_of_the_6205() {
     // f_vc/f_r = (N/2)(1 - D/d_m) = 4.5 (1 - 7.938/38.5).
     assert!((g.ball_pass_ratio() - 3.5722).abs() < 1e-4);
 }
+
+#[test]
+fn fault_frequencies_of_the_cwru_drive_end_bearing() {
+    // The Case Western Reserve drive-end 6205: 9 balls of 7.94 mm on a 39.04 mm pitch, 0°. The
+    // published ratios to f_r (its bearing data page) are 3.5848, 5.4152, 2.3568 and 0.3983.
+    let mut c = Config::default();
+    c.set("bearing.ball_diameter_mm", 7.94).unwrap();
+    c.set("bearing.pitch_diameter_mm", 39.04).unwrap();
+    let f = BearingGeometry::from_config(&c.bearing)
+        .unwrap()
+        .fault_ratios();
+    for (name, got, published) in [
+        ("BPFO", f.bpfo, 3.5848),
+        ("BPFI", f.bpfi, 5.4152),
+        ("BSF", f.bsf, 2.3568),
+        ("FTF", f.ftf, 0.3983),
+    ] {
+        assert!(
+            (got - published).abs() < 1e-4,
+            "{name}: {got} vs {published}"
+        );
+    }
+    // BPFO and FTF are the model's ball-pass and cage ratios (§3.1).
+    let g = BearingGeometry::from_config(&c.bearing).unwrap();
+    assert!((f.bpfo - g.ball_pass_ratio()).abs() < 1e-15);
+    assert!((f.ftf - g.cage_ratio()).abs() < 1e-15);
+    // BPFO + BPFI = N, the passes of both races.
+    assert!((f.bpfo + f.bpfi - 9.0).abs() < 1e-12);
+}

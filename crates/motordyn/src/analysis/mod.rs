@@ -1,6 +1,7 @@
 //! Signal analysis (docs/model.md §7): named component amplitudes by one joint least-squares fit,
 //! the single-sided amplitude spectrum, and orbit statistics.
 
+pub mod envelope;
 pub mod lines;
 pub mod summary;
 

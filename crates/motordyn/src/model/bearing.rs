@@ -98,11 +98,39 @@ impl BearingGeometry {
         self.balls as f64 * self.cage_ratio()
     }
 
+    /// The bearing's fault frequencies per unit rotor frequency, inner ring rotating and outer
+    /// ring fixed (Harris & Kotzalas, *Rolling Bearing Analysis*, 5th ed., vol. 1 ch. 10;
+    /// docs/model.md §3.1). With r = D_b0 cos α / d_m: FTF = ½(1 - r), BPFO = N/2 (1 - r),
+    /// BPFI = N/2 (1 + r), BSF = d_m/(2 D_b0) (1 - r²).
+    pub fn fault_ratios(&self) -> FaultRatios {
+        let r = self.ball_diameter * self.contact_angle.cos() / self.pitch_diameter;
+        let n = self.balls as f64;
+        FaultRatios {
+            ftf: 0.5 * (1.0 - r),
+            bpfo: 0.5 * n * (1.0 - r),
+            bpfi: 0.5 * n * (1.0 + r),
+            bsf: self.pitch_diameter / (2.0 * self.ball_diameter) * (1.0 - r * r),
+        }
+    }
+
     /// ω_R / ω_r = (d_m / 2D_b0)(1 - (D_b0/d_m)²), the ball's spin about its own axis (§2.3).
     pub(crate) fn ball_spin_ratio(&self) -> f64 {
         let r = self.ball_diameter / self.pitch_diameter;
         (1.0 - r * r) / (2.0 * r)
     }
+}
+
+/// Fault frequencies divided by the rotor frequency f_r ([`BearingGeometry::fault_ratios`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FaultRatios {
+    /// Fundamental train (cage) frequency FTF / f_r, the same as f_c / f_r.
+    pub ftf: f64,
+    /// Ball-pass frequency of the outer race BPFO / f_r, the same as f_vc / f_r.
+    pub bpfo: f64,
+    /// Ball-pass frequency of the inner race BPFI / f_r.
+    pub bpfi: f64,
+    /// Ball spin frequency BSF / f_r (a ball defect strikes both races: 2 BSF).
+    pub bsf: f64,
 }
 
 /// The 64-point Gauss-Legendre rule, computed once: the sag solve evaluates the averaged law ~100

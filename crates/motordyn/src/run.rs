@@ -15,7 +15,7 @@ use crate::analysis::{
 };
 use crate::config::{Config, SolverMethod, UmpModelKind, Window};
 use crate::error::{ConfigError, Error, SolverError};
-use crate::model::bearing::{BearingGeometry, EquivalentSprings, NbbBearing};
+use crate::model::bearing::{BearingGeometry, Defect, EquivalentSprings, NbbBearing};
 use crate::model::magnetic::MagneticPull;
 use crate::model::operating::OperatingPoint;
 use crate::model::rotor::{RotorSystem, StaticEquilibrium, StepContext, Support};
@@ -201,6 +201,17 @@ impl Model {
         let geometry = BearingGeometry::from_config(&config.bearing)?;
         let b = &config.bearing;
         let r = &config.rotor;
+        if !config.fault.is_healthy() && !case.has_nbb() {
+            return Err(ConfigError::Inconsistent {
+                keys: "fault.kind, operating.case".into(),
+                message: format!(
+                    "a {} defect acts through the balls, and the {case} case has linear springs \
+                     in their place: run the coupled or nbb-only case",
+                    config.fault.kind.name().replace('_', " ")
+                ),
+            }
+            .into());
+        }
         let cage_speed = op.rotor_angular_speed() * geometry.cage_ratio();
         let nbb = |clearance: f64| {
             NbbBearing::new(
@@ -288,6 +299,16 @@ impl Model {
             expansion.air_gap,
         );
         let support = if case.has_nbb() {
+            // The defect (§3.6) acts in the dynamics only: the thermal state and the equivalent
+            // springs are those of the healthy bearings.
+            let mut bearing = bearing;
+            bearing.defect = Defect::new(
+                &config.fault,
+                &geometry,
+                op.rotor_angular_speed(),
+                cage_speed,
+                b.initial_cage_angle_deg.to_radians(),
+            );
             Support::Nbb(bearing)
         } else {
             Support::Linear {

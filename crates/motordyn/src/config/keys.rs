@@ -4,7 +4,9 @@
 
 use toml::Value;
 
-use super::{Case, Config, Magnetisation, SolverMethod, ThermalMode, UmpModelKind, Window};
+use super::{
+    Case, Config, FaultKind, Magnetisation, SolverMethod, ThermalMode, UmpModelKind, Window,
+};
 use crate::error::{number, ConfigError};
 
 /// An allowed interval; each end open or closed.
@@ -372,6 +374,11 @@ pub(crate) const KEYS: &[KeySpec] = &[
     whole!(solver.max_steps: u64 = 50_000_000, closed(1.0, 1e12), "accepted plus rejected steps before a run is refused (newmark: checked up front)"),
     choice!(analysis.window = Window::Rectangular, "amplitude-spectrum window (hann: coherent-gain corrected)"),
     maybe!(analysis.spectrum_max_hz, example 100.0, open_closed(0.0, 1e7), "Hz", "spectrum.csv and plot upper frequency; default 5 f_s"),
+    choice!(fault.kind = FaultKind::None, "localized bearing defect (docs/model.md §3.6)"),
+    number!(fault.width_mm = 1.0, open_closed(0.0, 50.0), "mm", "along the rolling direction; below the ball diameter and the balls' spacing"),
+    number!(fault.depth_um = 50.0, closed(0.0, 5000.0), "µm", "the ball drops at most as far as its curvature allows in the width"),
+    number!(fault.position_deg = 0.0, closed(-360.0, 360.0), "degrees", "outer race: angle in space (0 = +x, 90 = top); inner race: on the shaft at t = 0; ball: spin angle of ball 1's defect at t = 0 (0 faces the outer race)"),
+    whole!(fault.bearing_index: u32 = 0, closed(0.0, 7.0), "the bearing with the defect, from 0, below bearing.count"),
 ];
 
 /// The head of the file `motordyn init` prints.

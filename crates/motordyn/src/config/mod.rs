@@ -38,6 +38,13 @@ pub struct Config {
     pub solver: SolverConfig,
     /// `[analysis]`: the amplitude spectrum.
     pub analysis: AnalysisConfig,
+    /// `[fault]`: a localized defect in one bearing; left out of the file when there is none.
+    #[serde(default = "healthy", skip_serializing_if = "FaultConfig::is_healthy")]
+    pub fault: FaultConfig,
+}
+
+fn healthy() -> FaultConfig {
+    Config::default().fault
 }
 
 /// `[rotor]`: the rigid two-degree-of-freedom rotor (docs/model.md §0, §5).
@@ -602,6 +609,62 @@ pub struct AnalysisConfig {
     pub spectrum_max_hz: Option<f64>,
 }
 
+/// `[fault]`: a localized defect in one of the bearings (docs/model.md §3.6).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FaultConfig {
+    /// Where the defect sits, or none.
+    pub kind: FaultKind,
+    /// Width along the rolling direction, mm.
+    pub width_mm: f64,
+    /// Depth, µm; the ball drops at most as far as its curvature allows in the width.
+    pub depth_um: f64,
+    /// The defect's angle, degrees: in space for the outer race (0 along +x, 90 at the top), on
+    /// the shaft at t = 0 for the inner race, and the defect's spin angle on ball 1 at t = 0 for
+    /// a ball (0: facing the outer race).
+    pub position_deg: f64,
+    /// Which of the `bearing.count` bearings has it, from 0.
+    pub bearing_index: u32,
+}
+
+impl FaultConfig {
+    /// Whether there is no defect.
+    pub fn is_healthy(&self) -> bool {
+        self.kind == FaultKind::None
+    }
+}
+
+/// The site of a localized bearing defect, `fault.kind` (docs/model.md §3.6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FaultKind {
+    /// A healthy bearing (the default).
+    None,
+    /// A defect on the outer race, fixed in space.
+    OuterRace,
+    /// A defect on the inner race, turning with the shaft.
+    InnerRace,
+    /// A defect on one ball, turning with its spin.
+    Ball,
+}
+
+impl FaultKind {
+    /// Every kind, in the order of declaration.
+    pub const ALL: [FaultKind; 4] = [
+        FaultKind::None,
+        FaultKind::OuterRace,
+        FaultKind::InnerRace,
+        FaultKind::Ball,
+    ];
+    /// The names in the file, in the order of [`FaultKind::ALL`].
+    pub(crate) const NAMES: [&'static str; 4] = ["none", "outer_race", "inner_race", "ball"];
+
+    /// The kind's name in the file.
+    pub fn name(self) -> &'static str {
+        Self::NAMES[self as usize]
+    }
+}
+
 /// The operating-point flags of `run`, which replace all three operating keys of the file (§1).
 #[derive(Debug, Clone, Default)]
 pub struct OperatingOverride {
@@ -710,6 +773,13 @@ impl Config {
             analysis: AnalysisConfig {
                 window: Window::Rectangular,
                 spectrum_max_hz: None,
+            },
+            fault: FaultConfig {
+                kind: FaultKind::None,
+                width_mm: 0.0,
+                depth_um: 0.0,
+                position_deg: 0.0,
+                bearing_index: 0,
             },
         }
     }
@@ -839,6 +909,42 @@ impl Config {
                     number(l.nu40_cst)
                 ),
             );
+        }
+        let f = &self.fault;
+        if !f.is_healthy() {
+            if f.bearing_index >= b.count {
+                return inconsistent(
+                    "fault.bearing_index, bearing.count",
+                    format!(
+                        "bearing {} does not exist: the bearings are numbered 0 to {}",
+                        f.bearing_index,
+                        b.count - 1
+                    ),
+                );
+            }
+            // §3.6: one ball at a time crosses a race defect, and the ball spans the defect.
+            let (d, dm) = (b.ball_diameter_mm, b.pitch_diameter_mm);
+            let spacing = std::f64::consts::PI * (dm - d) / b.balls as f64;
+            let (limit, what) = match f.kind {
+                FaultKind::Ball => (d, format!("the ball diameter {} mm", number(d))),
+                _ if spacing < d => (
+                    spacing,
+                    format!(
+                        "the balls' spacing on the inner race {} mm",
+                        number(spacing)
+                    ),
+                ),
+                _ => (d, format!("the ball diameter {} mm", number(d))),
+            };
+            if f.width_mm >= limit {
+                return inconsistent(
+                    "fault.width_mm",
+                    format!(
+                        "a defect {} mm wide must be narrower than {what}",
+                        number(f.width_mm)
+                    ),
+                );
+            }
         }
         Ok(())
     }
@@ -1129,16 +1235,26 @@ mod tests {
     #[test]
     fn every_key_is_written_by_its_default() {
         // A blank field left by the defaults would show as a difference here.
-        let text = Config::default().to_toml_string();
-        let table: Table = text.parse().unwrap();
+        // A healthy bearing leaves `[fault]` out, so a fault is set to write that group too.
+        let mut faulty = Config::default();
+        faulty.set("fault.kind", "ball").unwrap();
+        let healthy: Table = Config::default().to_toml_string().parse().unwrap();
+        assert!(healthy.get("fault").is_none());
+        let table: Table = faulty.to_toml_string().parse().unwrap();
         for k in KEYS {
             let value = table.get(k.group()).and_then(|g| g.get(k.name()));
-            assert_eq!(value.cloned(), k.get(&Config::default()), "{}", k.path);
+            assert_eq!(value.cloned(), k.get(&faulty), "{}", k.path);
+            if k.group() != "fault" {
+                let same = healthy.get(k.group()).and_then(|g| g.get(k.name()));
+                assert_eq!(same, value, "{}", k.path);
+            }
             match k.initial {
                 Initial::Unset { .. } => assert!(value.is_none(), "{}", k.path),
                 _ => assert!(value.is_some(), "{}", k.path),
             }
         }
+        // And the file reads back to the same configuration.
+        assert_eq!(Config::from_toml_str(&faulty.to_toml_string()).unwrap(), faulty);
     }
 
     #[test]

@@ -153,6 +153,150 @@ pub struct NbbBearing {
     pub cage_angular_speed: f64,
     /// (cos, sin) of each ball's angle at t = 0: 2π(j-1)/N + θ0.
     ball_directions: Vec<[f64; 2]>,
+    /// θ0, rad.
+    initial_cage_angle: f64,
+    /// A localized defect in one of the bearings (§3.6).
+    pub defect: Option<Defect>,
+}
+
+/// A localized defect in one of the `count` bearings (docs/model.md §3.6): while a ball crosses
+/// it, that ball of that bearing has extra clearance, the drop its curvature allows.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Defect {
+    /// Where it sits.
+    pub site: DefectSite,
+    /// Half its width along the rolling direction, m.
+    pub half_width: f64,
+    /// Its depth, m.
+    pub depth: f64,
+    /// The ball's radius D_b0/2, m.
+    pub ball_radius: f64,
+    /// Rolling radius of the race a race defect is on, or of the race a ball defect strikes
+    /// (inner and outer, m): (d_m ∓ D_b0 cos α)/2.
+    pub race_radii: [f64; 2],
+    /// The defect's angle at t = 0, rad: in the cage frame for a race defect (relative to
+    /// ball 1's θ0), the spin angle of ball 1's defect for a ball defect.
+    pub angle0: f64,
+    /// The angle's rate, rad/s: ω_c - ω_ring for a race (ring: 0 outer, ω_r inner), the ball's
+    /// spin relative to the cage for a ball.
+    pub angular_speed: f64,
+}
+
+/// The site of a [`Defect`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum DefectSite {
+    /// The outer race, fixed in space.
+    Outer,
+    /// The inner race, turning with the shaft.
+    Inner,
+    /// Ball 1, turning with its spin: it strikes the outer race, then the inner.
+    Ball,
+}
+
+/// A ball crossing the defect: which ball (from 0) and its extra clearance, m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BallDrop {
+    /// The ball, from 0.
+    pub ball: usize,
+    /// Its extra clearance, m.
+    pub drop: f64,
+}
+
+/// (a + π) mod 2π - π: the angle in [-π, π).
+fn wrapped(a: f64) -> f64 {
+    (a + PI).rem_euclid(2.0 * PI) - PI
+}
+
+impl Defect {
+    /// The defect a `[fault]` group describes, for this geometry and these speeds (rad/s);
+    /// `None` for a healthy bearing.
+    pub fn new(
+        fault: &crate::config::FaultConfig,
+        geometry: &BearingGeometry,
+        rotor_angular_speed: f64,
+        cage_angular_speed: f64,
+        initial_cage_angle: f64,
+    ) -> Option<Defect> {
+        use crate::config::FaultKind;
+        let position = fault.position_deg.to_radians();
+        let ratios = geometry.fault_ratios();
+        let (site, angle0, angular_speed) = match fault.kind {
+            FaultKind::None => return None,
+            // A ball at cage-frame angle a_j sits on the defect when a_j = φ - (ω_c - ω_ring) t.
+            FaultKind::OuterRace => (
+                DefectSite::Outer,
+                position - initial_cage_angle,
+                -cage_angular_speed,
+            ),
+            FaultKind::InnerRace => (
+                DefectSite::Inner,
+                position - initial_cage_angle,
+                rotor_angular_speed - cage_angular_speed,
+            ),
+            // BSF / f_r is the spin relative to the cage per unit rotor speed.
+            FaultKind::Ball => (DefectSite::Ball, position, ratios.bsf * rotor_angular_speed),
+        };
+        let r = 0.5 * geometry.ball_diameter * geometry.contact_angle.cos();
+        Some(Defect {
+            site,
+            half_width: 0.5 * fault.width_mm * 1e-3,
+            depth: fault.depth_um * 1e-6,
+            ball_radius: 0.5 * geometry.ball_diameter,
+            race_radii: [
+                0.5 * geometry.pitch_diameter - r,
+                0.5 * geometry.pitch_diameter + r,
+            ],
+            angle0,
+            angular_speed,
+        })
+    }
+
+    /// How far a ball resting on one edge drops at distance `s` past it (m), with the race of
+    /// rolling radius `race_radius`: the ball's sag r - √(r² - s²), plus the convex inner race's
+    /// own sag, minus the concave outer race's.
+    fn sag(&self, s: f64, race: usize) -> f64 {
+        let sag = |radius: f64| radius - (radius * radius - s * s).max(0.0).sqrt();
+        let race_sag = sag(self.race_radii[race]);
+        sag(self.ball_radius) + if race == 0 { race_sag } else { -race_sag }
+    }
+
+    /// The geometric limit of the drop (§3.6): at the defect's middle, the ball resting on both
+    /// edges, m. The drop is the smaller of this and the depth.
+    pub fn geometric_limit(&self) -> f64 {
+        let race = usize::from(self.site == DefectSite::Outer);
+        self.sag(self.half_width, race)
+    }
+
+    /// The ball on the defect at time `t`, and its drop min(depth, sag(w/2 - |u|)) at the arc
+    /// distance u from the defect's middle: zero at the edges, with zero slope there. `balls`
+    /// is N.
+    pub fn ball_drop(&self, t: f64, balls: usize) -> Option<BallDrop> {
+        let angle = self.angle0 + self.angular_speed * t;
+        let (ball, offset, radius, race) = match self.site {
+            DefectSite::Outer | DefectSite::Inner => {
+                // Ball j sits at 2π j / N in the cage frame; the nearest to the defect:
+                let spacing = 2.0 * PI / balls as f64;
+                let j = (angle / spacing).round();
+                let ball = (j as i64).rem_euclid(balls as i64) as usize;
+                let race = usize::from(self.site == DefectSite::Outer);
+                (ball, angle - j * spacing, self.race_radii[race], race)
+            }
+            DefectSite::Ball => {
+                // Facing the outer race at spin angle 0, the inner race at π.
+                let a = wrapped(angle);
+                if a.abs() <= 0.5 * PI {
+                    (0, a, self.ball_radius, 1)
+                } else {
+                    (0, wrapped(angle - PI), self.ball_radius, 0)
+                }
+            }
+        };
+        let past_edge = self.half_width - (offset * radius).abs();
+        (past_edge > 0.0).then(|| BallDrop {
+            ball,
+            drop: self.depth.min(self.sag(past_edge, race)),
+        })
+    }
 }
 
 pub use crate::solve::ForceAndStiffness;
@@ -180,7 +324,21 @@ impl NbbBearing {
             clearance,
             cage_angular_speed,
             ball_directions,
+            initial_cage_angle,
+            defect: None,
         }
+    }
+
+    /// θ0, rad.
+    pub fn initial_cage_angle(&self) -> f64 {
+        self.initial_cage_angle
+    }
+
+    /// The ball on the defect at time `t` and its extra clearance; `None` when healthy or no
+    /// ball is on it.
+    #[inline]
+    pub fn ball_drop(&self, t: f64) -> Option<BallDrop> {
+        self.defect.as_ref()?.ball_drop(t, self.balls())
     }
 
     /// Balls per bearing N.
@@ -208,19 +366,42 @@ impl NbbBearing {
     /// δ_j = x cos θ_j + y sin θ_j - γ0 (§3).
     #[inline]
     pub fn force_and_stiffness(&self, q: [f64; 2], cage: [f64; 2]) -> ForceAndStiffness {
-        self.evaluate::<true>(q, cage)
+        self.evaluate::<true>(q, cage, None)
     }
 
     /// F_b alone, without the tangent stiffness.
     #[inline]
     pub fn force(&self, q: [f64; 2], cage: [f64; 2]) -> [f64; 2] {
-        self.evaluate::<false>(q, cage).0
+        self.evaluate::<false>(q, cage, None).0
+    }
+
+    /// F_b and ∂F_b/∂q with one ball of the faulty bearing on its defect (§3.6): that ball's
+    /// approach is δ_j - drop in that bearing, δ_j in the others.
+    #[inline]
+    pub fn force_and_stiffness_with(
+        &self,
+        q: [f64; 2],
+        cage: [f64; 2],
+        drop: Option<BallDrop>,
+    ) -> ForceAndStiffness {
+        self.evaluate::<true>(q, cage, drop)
+    }
+
+    /// F_b alone with a ball on the defect.
+    #[inline]
+    pub fn force_with(&self, q: [f64; 2], cage: [f64; 2], drop: Option<BallDrop>) -> [f64; 2] {
+        self.evaluate::<false>(q, cage, drop).0
     }
 
     /// Summed in the cage's frame: the shaft position is turned into it once, each ball's
     /// direction there is fixed, and the sums are turned back, which saves a rotation per ball.
     #[inline(always)]
-    fn evaluate<const STIFFNESS: bool>(&self, q: [f64; 2], cage: [f64; 2]) -> ForceAndStiffness {
+    fn evaluate<const STIFFNESS: bool>(
+        &self,
+        q: [f64; 2],
+        cage: [f64; 2],
+        drop: Option<BallDrop>,
+    ) -> ForceAndStiffness {
         let [c0, s0] = cage;
         let (qx, qy) = (c0 * q[0] + s0 * q[1], c0 * q[1] - s0 * q[0]);
         let (mut fx, mut fy) = (0.0, 0.0);
@@ -237,6 +418,24 @@ impl NbbBearing {
                     kxy += root * c * s;
                     kyy += root * s * s;
                 }
+            }
+        }
+        // One of the `count` bearings sees that ball with the extra clearance: its share,
+        // 1/count of the sums, changes from δ^(3/2) to (δ - drop)^(3/2).
+        if let Some(BallDrop { ball, drop }) = drop {
+            let [c, s] = self.ball_directions[ball];
+            let delta = qx * c + qy * s - self.clearance;
+            let (healthy, faulty) = (delta.max(0.0), (delta - drop).max(0.0));
+            let (r0, r1) = (healthy.sqrt(), faulty.sqrt());
+            let share = 1.0 / self.count;
+            let load = share * (faulty * r1 - healthy * r0);
+            fx += load * c;
+            fy += load * s;
+            if STIFFNESS {
+                let root = share * (r1 - r0);
+                kxx += root * c * c;
+                kxy += root * c * s;
+                kyy += root * s * s;
             }
         }
         let f = self.count * self.contact_stiffness;

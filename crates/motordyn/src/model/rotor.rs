@@ -5,7 +5,7 @@
 use num_complex::Complex64;
 
 use crate::error::{SolverError, StateSnapshot};
-use crate::model::bearing::{ForceAndStiffness, NbbBearing};
+use crate::model::bearing::{BallDrop, ForceAndStiffness, NbbBearing};
 use crate::model::magnetic::MagneticPull;
 use crate::solve::{
     initial_state, integrate, DynamicSystem, Kink, NewmarkSettings, SolverStats, State,
@@ -52,6 +52,8 @@ pub struct RotorSystem {
 /// Everything that depends on time only.
 #[derive(Debug, Clone, Copy)]
 pub struct StepContext {
+    /// The ball on a bearing defect and its extra clearance, if any (§3.6).
+    pub drop: Option<BallDrop>,
     /// (cos ω_c t, sin ω_c t).
     pub cage: [f64; 2],
     /// e^{2iωt}.
@@ -123,6 +125,7 @@ impl RotorSystem {
     #[inline]
     fn context_from(
         &self,
+        t: f64,
         unbalance: Complex64,
         cage: [f64; 2],
         pulsation: Complex64,
@@ -132,6 +135,10 @@ impl RotorSystem {
             * self.rotor_angular_speed
             * self.rotor_angular_speed;
         StepContext {
+            drop: match &self.support {
+                Support::Nbb(b) => b.ball_drop(t),
+                Support::Linear { .. } => None,
+            },
             cage,
             pulsation,
             unbalance,
@@ -145,7 +152,7 @@ impl RotorSystem {
     /// F_b, what the rotor at `q` (m) applies to the bearings (N), and ∂F_b/∂q (N/m).
     pub(crate) fn bearing_force(&self, q: [f64; 2], ctx: &StepContext) -> ForceAndStiffness {
         match &self.support {
-            Support::Nbb(b) => b.force_and_stiffness(q, ctx.cage),
+            Support::Nbb(b) => b.force_and_stiffness_with(q, ctx.cage, ctx.drop),
             Support::Linear { stiffness: k } => ([k * q[0], k * q[1]], [[*k, 0.0], [0.0, *k]]),
         }
     }
@@ -341,6 +348,7 @@ impl DynamicSystem for RotorSystem {
     fn context(&self, t: f64) -> StepContext {
         let one = Complex64::new(1.0, 0.0);
         self.context_from(
+            t,
             Complex64::from_polar(1.0, self.rotor_angular_speed * t + self.unbalance_phase),
             match &self.support {
                 Support::Nbb(b) => b.cage_direction(t),
@@ -353,7 +361,7 @@ impl DynamicSystem for RotorSystem {
     /// Rotate the three phasors of `base` by their angles over `dt`: the stage angles of one
     /// step are small, so this costs less than three fresh `sin_cos` of large arguments.
     #[inline]
-    fn advance_context(&self, base: &StepContext, _t0: f64, dt: f64) -> StepContext {
+    fn advance_context(&self, base: &StepContext, t0: f64, dt: f64) -> StepContext {
         let unbalance = base.unbalance * rotation(self.rotor_angular_speed * dt);
         let cage = match &self.support {
             Support::Nbb(b) => {
@@ -367,13 +375,13 @@ impl DynamicSystem for RotorSystem {
             Some(u) => base.pulsation * rotation(2.0 * u.supply_angular_speed * dt),
             None => base.pulsation,
         };
-        self.context_from(unbalance, cage, pulsation)
+        self.context_from(t0 + dt, unbalance, cage, pulsation)
     }
 
     #[inline]
     fn internal_force_only(&self, q: [f64; 2], ctx: &StepContext) -> [f64; 2] {
         let fb = match &self.support {
-            Support::Nbb(b) => b.force(q, ctx.cage),
+            Support::Nbb(b) => b.force_with(q, ctx.cage, ctx.drop),
             Support::Linear { stiffness: k } => [k * q[0], k * q[1]],
         };
         let fu = self

@@ -356,7 +356,7 @@ pub(crate) const KEYS: &[KeySpec] = &[
     number!(thermal.r_winding_core_k_per_w = 0.3, open_closed(0.0, 1e3), "K/W", "R_ic, windings to core"),
     number!(air.conductivity_w_mk = 0.0263, open_closed(0.0, 1.0), "W/(m·K)", "k_air"),
     number!(air.kinematic_viscosity_m2_s = 1.57e-5, open_closed(0.0, 1e-2), "m²/s", "ν_air"),
-    operating!(speed_rpm, Speed, Initial::Number(super::DEFAULT_SPEED_RPM), open_closed(0.0, 1e5), "rpm", "rotor speed; or supply_frequency_hz (+ slip), docs/model.md §1"),
+    operating!(speed_rpm, Speed, Initial::Number(super::DEFAULT_SPEED_RPM), open_closed(0.0, 1e5), "rpm", "rotor speed, the default when supply_frequency_hz is not given either; or supply_frequency_hz (+ slip), docs/model.md §1"),
     operating!(supply_frequency_hz, Supply, Initial::Unset { example: 20.0 }, open_closed(0.0, 5000.0), "Hz", "inverter supply frequency f_s"),
     operating!(slip, Slip, Initial::Unset { example: 0.0033 }, closed_open(0.0, 1.0), "", "default 0.0033 (no-load); an error if both of the above are given"),
     choice!(operating.case = Case::Coupled, "study case (docs/model.md §5)"),
@@ -401,8 +401,12 @@ pub fn init_text() -> String {
             out.push_str(&format!("\n[{group}]\n"));
         }
         let assignment = format!("{} = {}", k.name(), k.initial_text());
+        // The default speed is no given speed (§1): a file `init` wrote still takes a supply
+        // frequency alone as the operating point.
+        let implied = matches!(k.field, Field::Operating(OperatingKey::Speed));
         let line = match k.initial {
             Initial::Unset { .. } => format!("# {assignment}"),
+            _ if implied => format!("# {assignment}"),
             _ => assignment,
         };
         out.push_str(&format!("{line:<34} # {}\n", k.comment()));

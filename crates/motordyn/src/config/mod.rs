@@ -801,8 +801,10 @@ impl Config {
     /// count) and lie in its range; a name must be one of the key's choices. `value` is any
     /// [`toml::Value`] or what converts into one (`f64`, `i64`, `&str`, ...).
     ///
-    /// The operating keys replace their own value and keep the others, then §1 applies to the
-    /// result (so a slip beside both speed and supply frequency is an error); setting
+    /// The operating keys act as in a file (§1): a speed replaces a supply frequency given alone
+    /// and the other way round, keeping the slip; with both given (as by
+    /// [`Config::set_operating`]) each replaces its own value, and a slip beside both is an
+    /// error; setting
     /// `motor.mmf_a` or `motor.airgap_flux_density_t` switches the [`Magnetisation`]. Checks that
     /// join several keys (ball below pitch diameter, ...) are [`Config::validate`]'s.
     pub fn set(&mut self, key: &str, value: impl Into<Value>) -> Result<(), ConfigError> {
@@ -852,15 +854,32 @@ impl Config {
         self.set("rotor.unbalance_phase_deg", phase_deg)
     }
 
-    /// Replace one operating key, keep the others, and apply §1 to the result.
+    /// Replace one operating key and apply §1 to the result, as a file giving that key does: a
+    /// speed replaces a supply frequency given alone and the other way round (the slip is
+    /// kept); with both given ([`OperatingSpec::SpeedAndSupply`]) each replaces its own value, and
+    /// a slip beside both is an error.
     fn set_operating_key(&mut self, which: OperatingKey, value: f64) -> Result<(), ConfigError> {
-        let p = &self.operating.point;
-        let (mut n, mut f, mut s) = (p.speed_rpm(), p.supply_frequency_hz(), p.slip());
-        match which {
-            OperatingKey::Speed => n = Some(value),
-            OperatingKey::Supply => f = Some(value),
-            OperatingKey::Slip => s = Some(value),
-        }
+        use OperatingSpec::{Speed, SpeedAndSupply, Supply};
+        let p = self.operating.point;
+        let (n, f, s) = match (which, p) {
+            (
+                OperatingKey::Speed,
+                SpeedAndSupply {
+                    supply_frequency_hz,
+                    ..
+                },
+            ) => (Some(value), Some(supply_frequency_hz), None),
+            (OperatingKey::Speed, Speed { slip, .. } | Supply { slip, .. }) => {
+                (Some(value), None, slip)
+            }
+            (OperatingKey::Supply, SpeedAndSupply { speed_rpm, .. }) => {
+                (Some(speed_rpm), Some(value), None)
+            }
+            (OperatingKey::Supply, Speed { slip, .. } | Supply { slip, .. }) => {
+                (None, Some(value), slip)
+            }
+            (OperatingKey::Slip, _) => (p.speed_rpm(), p.supply_frequency_hz(), Some(value)),
+        };
         self.operating.point = OperatingSpec::from_keys(n, f, s)?;
         Ok(())
     }
@@ -1113,17 +1132,26 @@ impl ConfigBuilder {
         index(path).is_some_and(|i| self.user.contains_key(&i))
     }
 
-    /// `--speed-rpm`, `--supply-hz`, `--slip`: replace all three operating keys when a speed or a
-    /// supply frequency is given (docs/model.md §1).
+    /// `--speed-rpm`, `--supply-hz`, `--slip`: replace the operating keys when a speed or a
+    /// supply frequency is given (docs/model.md §1); a speed or a supply frequency alone, without
+    /// a slip, keeps the configured slip.
     /// A speed, supply frequency or slip assigned one by one is not dropped: `build` refuses
     /// it (the file's keys are replaced as documented).
     pub fn with_operating(mut self, op: &OperatingOverride) -> Self {
         if op.speed_rpm.is_some() || op.supply_frequency_hz.is_some() {
-            for k in [
-                "operating.speed_rpm",
-                "operating.supply_frequency_hz",
-                "operating.slip",
-            ] {
+            // A speed or a supply frequency alone keeps the configured slip (§1).
+            let keeps_slip =
+                op.slip.is_none() && (op.speed_rpm.is_some() != op.supply_frequency_hz.is_some());
+            let replaced: &[&str] = if keeps_slip {
+                &["operating.speed_rpm", "operating.supply_frequency_hz"]
+            } else {
+                &[
+                    "operating.speed_rpm",
+                    "operating.supply_frequency_hz",
+                    "operating.slip",
+                ]
+            };
+            for &k in replaced {
                 if let Some(i) = index(k) {
                     if self.assigned.remove(&i) {
                         self.replaced_assignment.get_or_insert(KEYS[i].path);
@@ -1190,16 +1218,12 @@ impl ConfigBuilder {
             return Err(flux_or_mmf());
         }
         let mut config = Config::default();
-        // §1: the default speed applies only when neither speed nor supply frequency is given.
-        let supply = index("operating.supply_frequency_hz").and_then(|i| self.user.get(&i));
-        if let (Some(f), false) = (supply, self.has("operating.speed_rpm")) {
-            // Set again below, with its range check.
-            config.operating.point = OperatingSpec::Supply {
-                supply_frequency_hz: f
-                    .as_float()
-                    .or(f.as_integer().map(|i| i as f64))
-                    .unwrap_or(f64::NAN),
-                slip: None,
+        // §1: speed and supply frequency given together fix the slip; each is set again below,
+        // with its range check, replacing its own value.
+        if self.has("operating.speed_rpm") && self.has("operating.supply_frequency_hz") {
+            config.operating.point = OperatingSpec::SpeedAndSupply {
+                speed_rpm: DEFAULT_SPEED_RPM,
+                supply_frequency_hz: DEFAULT_SPEED_RPM / 60.0,
             };
         }
         for (i, value) in self.user {
@@ -1254,7 +1278,10 @@ mod tests {
             }
         }
         // And the file reads back to the same configuration.
-        assert_eq!(Config::from_toml_str(&faulty.to_toml_string()).unwrap(), faulty);
+        assert_eq!(
+            Config::from_toml_str(&faulty.to_toml_string()).unwrap(),
+            faulty
+        );
     }
 
     #[test]
@@ -1368,16 +1395,65 @@ mod tests {
         c.set("motor.mmf_a", 150.0).unwrap();
         assert_eq!(c.motor.magnetisation, Magnetisation::Mmf(150.0));
         assert_eq!(c.get("motor.airgap_flux_density_t").unwrap(), None);
-        // §1 on the result: speed and supply give the slip, and a slip beside them is an error.
+        // §1 as in a file: a supply frequency replaces the default speed, keeping the slip; a
+        // file giving it alone means the same.
+        c.set("operating.slip", 0.01).unwrap();
         c.set("operating.supply_frequency_hz", 20.0).unwrap();
+        let supply = OperatingSpec::Supply {
+            supply_frequency_hz: 20.0,
+            slip: Some(0.01),
+        };
+        assert_eq!(c.operating.point, supply);
+        let file = Config::from_toml_str("[operating]\nsupply_frequency_hz = 20.0\nslip = 0.01\n");
+        assert_eq!(file.unwrap().operating.point, supply);
+        // A speed replaces it back; with both given each replaces its own value, and a slip
+        // beside them is an error.
+        c.set("operating.speed_rpm", 900.0).unwrap();
+        assert_eq!(
+            c.operating.point,
+            OperatingSpec::Speed {
+                speed_rpm: 900.0,
+                slip: Some(0.01)
+            }
+        );
+        let both = OperatingSpec::SpeedAndSupply {
+            speed_rpm: 1196.0,
+            supply_frequency_hz: 20.0,
+        };
+        c.set_operating(both).unwrap();
+        c.set("operating.supply_frequency_hz", 25.0).unwrap();
         assert_eq!(
             c.operating.point,
             OperatingSpec::SpeedAndSupply {
                 speed_rpm: 1196.0,
-                supply_frequency_hz: 20.0
+                supply_frequency_hz: 25.0
             }
         );
         assert!(c.set("operating.slip", 0.01).is_err());
+        // A file with both keys, and both keys set one by one, give both.
+        let b = ConfigBuilder::new()
+            .with_set("operating.supply_frequency_hz=20")
+            .unwrap()
+            .with_set("operating.speed_rpm=1196")
+            .unwrap()
+            .build()
+            .unwrap();
+        assert_eq!(b.operating.point, both);
+        // `init`'s file gives no speed: a supply frequency alone is still the operating point.
+        let init = ConfigBuilder::new()
+            .with_toml_str(&init_text(), "init.toml")
+            .unwrap()
+            .with_set("operating.supply_frequency_hz=40")
+            .unwrap()
+            .build()
+            .unwrap();
+        assert_eq!(
+            init.operating.point,
+            OperatingSpec::Supply {
+                supply_frequency_hz: 40.0,
+                slip: None
+            }
+        );
     }
 
     #[test]
@@ -1391,13 +1467,29 @@ mod tests {
             })
             .build()
             .unwrap();
+        // The supply frequency replaces the speed; alone, it keeps the file's slip.
         assert_eq!(
             c.operating.point,
             OperatingSpec::Supply {
                 supply_frequency_hz: 40.0,
-                slip: None
+                slip: Some(0.01)
             }
         );
+        // Speed and supply together replace the slip.
+        let both = ConfigBuilder::new()
+            .with_toml_str("[operating]\nspeed_rpm = 600.0\nslip = 0.01\n", "f")
+            .unwrap()
+            .with_operating(&OperatingOverride {
+                speed_rpm: Some(1196.0),
+                supply_frequency_hz: Some(20.0),
+                slip: None,
+            })
+            .build()
+            .unwrap();
+        assert!(matches!(
+            both.operating.point,
+            OperatingSpec::SpeedAndSupply { .. }
+        ));
     }
 
     /// A whole operating point replaces a file's speed, supply and slip, but refuses one that
@@ -1407,7 +1499,7 @@ mod tests {
         let whole = OperatingOverride {
             speed_rpm: Some(1000.0),
             supply_frequency_hz: None,
-            slip: None,
+            slip: Some(0.01),
         };
         let err = ConfigBuilder::new()
             .with_set("operating.slip=0.05")
@@ -1426,9 +1518,20 @@ mod tests {
             from_file.operating.point,
             OperatingSpec::Speed {
                 speed_rpm: 1000.0,
-                slip: None
+                slip: Some(0.01)
             }
         );
+        // A speed alone keeps an assigned slip: nothing is dropped.
+        let kept = ConfigBuilder::new()
+            .with_set("operating.slip=0.05")
+            .unwrap()
+            .with_operating(&OperatingOverride {
+                slip: None,
+                ..whole
+            })
+            .build()
+            .unwrap();
+        assert_eq!(kept.operating.point.slip(), Some(0.05));
     }
 
     #[test]

@@ -75,8 +75,8 @@ fn bad_input_gives_a_clear_error() {
     // An operating --set that a speed flag or a sweep's points would replace is refused, not
     // dropped.
     assert_clean_error(
-        &["run", "--set", "operating.slip=0.05", "--speed-rpm", "1000"],
-        &["operating.slip", "operating point"],
+        &["run", "--set", "operating.supply_frequency_hz=30", "--speed-rpm", "1000"],
+        &["operating.supply_frequency_hz", "operating point"],
     );
     assert_clean_error(
         &["sweep", "speed", "--set", "operating.speed_rpm=900"],

@@ -305,6 +305,7 @@ impl Error {
             Error::Output { .. } | Error::Input { .. } | Error::SweepFolder { .. } => ErrorKind::Io,
             Error::Config(c) => c.kind(),
             Error::Record(r) => r.kind(),
+            Error::Analysis { .. } => ErrorKind::BadInput,
             Error::Solver(_)
             | Error::Hertz { .. }
             | Error::Threads { .. }
@@ -346,6 +347,13 @@ pub enum Error {
     #[error("calibration: {message}")]
     Calibration {
         /// What stopped it.
+        message: String,
+    },
+    /// Displacement signals that cannot be analysed (docs/model.md §7): no axis, signals of
+    /// unequal length, too few samples or a bad sample rate.
+    #[error("cannot analyse the displacements: {message}")]
+    Analysis {
+        /// What is wrong with them.
         message: String,
     },
     /// A file or folder that cannot be written.

@@ -7,10 +7,59 @@ pub mod summary;
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 use realfft::RealFftPlanner;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 use crate::config::Window;
+
+/// A displacement axis of the fixed frame (docs/model.md §0): x horizontal, y vertical with
+/// positive up. Signals given by axis are always taken in the order x, y.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Axis {
+    /// Horizontal.
+    X,
+    /// Vertical, positive up.
+    Y,
+}
+
+impl Axis {
+    /// Both axes, in the order signals take them.
+    pub const BOTH: [Axis; 2] = [Axis::X, Axis::Y];
+
+    /// `x` or `y`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Axis::X => "x",
+            Axis::Y => "y",
+        }
+    }
+}
+
+impl std::fmt::Display for Axis {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// One value per displacement axis; `None` for an axis the record does not have.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct PerAxis<T> {
+    /// The value of x.
+    pub x: Option<T>,
+    /// The value of y.
+    pub y: Option<T>,
+}
+
+impl<T> PerAxis<T> {
+    /// The value of `axis`.
+    pub fn get(&self, axis: Axis) -> Option<&T> {
+        match axis {
+            Axis::X => self.x.as_ref(),
+            Axis::Y => self.y.as_ref(),
+        }
+    }
+}
 
 /// A named spectral line to fit.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

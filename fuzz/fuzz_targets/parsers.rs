@@ -33,7 +33,7 @@ fuzz_target!(|data: &[u8]| {
             };
             if let Ok(a) = analyze(&record, &Config::default(), None) {
                 assert!(a.speed_rpm.is_finite() && a.noise_floor_um.is_finite());
-                for c in &a.components {
+                for c in a.components() {
                     for v in [c.y_um, c.x_um].into_iter().flatten() {
                         assert!(v.is_finite(), "{}: {v}", c.name);
                     }

@@ -7,6 +7,7 @@ use anyhow::Context;
 use clap::{Args, Parser, Subcommand};
 use serde::Serialize;
 
+use motordyn::analysis::Axis;
 use motordyn::config::{OperatingOverride, SolverMethod, Window};
 use motordyn::measured::files::{AnalysisReport, CalibrationReport};
 use motordyn::measured::Sidecar;
@@ -714,12 +715,13 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
     let started = std::time::Instant::now();
     let result = motordyn::run(&config)?;
     let wall = started.elapsed().as_secs_f64();
-    if result.fit.condition_number > motordyn::analysis::BARELY_SEPARABLE_CONDITION {
+    let condition_number = result.analysis.quality.condition_number;
+    if condition_number > motordyn::analysis::BARELY_SEPARABLE_CONDITION {
         eprintln!(
             "warning: the named lines are barely separable in this record (fit condition number \
              {:.0}): their amplitudes are ill-determined; a longer record (--set solver.samples=N) \
              separates them",
-            result.fit.condition_number
+            condition_number
         );
     }
     if let Some(dir) = &args.out {
@@ -784,6 +786,7 @@ fn print_summary(result: &RunResult, wall_s: f64) {
         let fmt = |v: Option<f64>| v.map_or("      —".to_string(), |a| format!("{a:9.4}"));
         let note = c
             .merged_into
+            .as_ref()
             .map(|m| format!("  (merged into {m})"))
             .unwrap_or_default();
         out!(
@@ -1039,26 +1042,29 @@ fn print_readings(a: &motordyn::measured::compare::RecordAnalysis) {
             a.noise_floor_um
         ),
     }
+    // The analysed column in the first column whatever its axis, then x beside a vertical one.
+    let axis = a.axis;
+    let paired_x = |x: Option<f64>| if axis == Axis::Y { x } else { None };
     out!("  name        f (Hz)     y (µm)     x (µm)   floor (µm)  above noise");
-    for c in &a.components {
+    for (c, floor) in a.components_with_floors() {
         let f = |v: Option<f64>| v.map_or("        —".into(), |v| format!("{v:9.5}"));
         out!(
             "  {:<9} {:>9.4} {} {} {:>11.5}  {}",
             c.name,
             c.hz,
-            f(c.y_um),
-            f(c.x_um),
-            c.noise_floor_um,
-            if c.above_noise { "yes" } else { "no" }
+            f(c.amplitude_um(axis)),
+            f(paired_x(c.x_um)),
+            floor.noise_floor_um,
+            if floor.above_noise { "yes" } else { "no" }
         );
     }
-    for l in &a.lines {
-        let x = l.x_um.map_or("        —".into(), |v| format!("{v:9.5}"));
+    for l in a.lines() {
+        let x = paired_x(l.x_um).map_or("        —".into(), |v| format!("{v:9.5}"));
         out!(
             "  {:<9} {:>9.4} {:9.5} {x}   (identified)",
             l.name,
             l.hz,
-            l.y_um
+            l.amplitude_um(axis).unwrap_or(f64::NAN)
         );
     }
     // What limits the reading goes where a user looks when the numbers seem wrong.
@@ -1109,8 +1115,8 @@ fn compare(args: CompareArgs) -> anyhow::Result<()> {
             out!(
                 "  {:<9} {} µm {} µm  {}{}",
                 r.name,
-                f(r.measured_y_um),
-                f(r.simulated_y_um),
+                f(r.measured_um),
+                f(r.simulated_um),
                 d,
                 if r.above_noise { "" } else { "  (below noise)" }
             );

@@ -276,8 +276,8 @@ fn analyze_holds_its_promises(path: &Path) -> Result<(), TestCaseError> {
     match analyze(&record, &motordyn::Config::default(), None) {
         Ok(a) => {
             prop_assert!(a.speed_rpm.is_finite() && a.noise_floor_um.is_finite());
-            for c in &a.components {
-                for v in [Some(c.hz), c.y_um, c.x_um, Some(c.noise_floor_um)]
+            for (c, floor) in a.components_with_floors() {
+                for v in [Some(c.hz), c.y_um, c.x_um, Some(floor.noise_floor_um)]
                     .into_iter()
                     .flatten()
                 {

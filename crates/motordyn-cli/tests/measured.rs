@@ -77,7 +77,7 @@ fn check_recovery(truth: &RunResult, path: &Path, d: &Distortion, true_speed_rpm
         "speed {} vs {true_speed_rpm}",
         a.speed_rpm
     );
-    let n = record.y.len();
+    let n = record.samples();
     for name in ["fr", "2fs", "fvc", "2fr"] {
         let t = truth.summary.component(name).unwrap();
         let m = a.component(name).unwrap();

@@ -108,15 +108,21 @@ fn analysis_with_lines(bencher: Bencher, speed_rpm: f64) {
     let model = model(SolverMethod::Dop853, speed_rpm);
     let (record, _) = model.integrate_record().expect("record");
     let rate = model.config.solver.sample_rate_hz;
+    let signals = motordyn::analysis::record::Displacements::new(
+        Some(&record.x),
+        Some(&record.y),
+        rate,
+        record.t[0],
+    )
+    .expect("a record of x and y");
+    let max_hz = 5.0 * model.operating.supply_hz;
+    let settings = motordyn::analysis::record::AnalysisSettings {
+        window: motordyn::config::Window::Rectangular,
+        spectrum_max_hz: max_hz,
+        lines_max_hz: max_hz,
+    };
     bencher.bench(|| {
-        motordyn::analysis::lines::fit_with_lines(
-            &[&record.x, &record.y],
-            rate,
-            record.t[0],
-            &model.named_frequencies(),
-            &model.line_basis(),
-            5.0 * model.operating.supply_hz,
-        )
+        motordyn::analysis::record::analyze_record(&signals, &model.line_basis(), &settings)
     });
 }
 

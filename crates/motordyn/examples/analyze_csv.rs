@@ -40,12 +40,13 @@ fn main() -> Result<(), Error> {
         a.speed_rpm,
         a.noise_floor_um
     );
-    for c in a.components.iter().filter(|c| c.above_noise) {
+    for (c, _) in a.components_with_floors().filter(|(_, f)| f.above_noise) {
         println!(
-            "  {:>10} at {:8.3} Hz: y {:.4} µm",
+            "  {:>10} at {:8.3} Hz: {} {:.4} µm",
             c.name,
             c.hz,
-            c.y_um.unwrap_or(0.0)
+            a.axis,
+            c.amplitude_um(a.axis).unwrap_or(0.0)
         );
     }
     Ok(())

@@ -4,6 +4,7 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use crate::analysis::Axis;
 use crate::error::Error;
 use crate::plot;
 use crate::run::RunResult;
@@ -125,16 +126,16 @@ pub(crate) fn response_csv(result: &RunResult) -> Result<Vec<u8>, csv::Error> {
 
 /// `f_hz,x_um,y_um`.
 pub(crate) fn spectrum_csv(result: &RunResult) -> Result<Vec<u8>, csv::Error> {
-    let s = &result.spectrum;
+    let a = &result.analysis;
+    let on = |axis| a.spectrum_of(axis).unwrap_or_default();
     csv_bytes(
         &["f_hz", "x_um", "y_um"],
-        (0..s.frequency_hz.len()).map(|k| {
-            vec![
-                s.frequency_hz[k],
-                s.amplitudes[0][k] * 1e6,
-                s.amplitudes[1][k] * 1e6,
-            ]
-        }),
+        a.spectrum
+            .frequency_hz
+            .iter()
+            .zip(on(Axis::X))
+            .zip(on(Axis::Y))
+            .map(|((f, x), y)| vec![*f, x * 1e6, y * 1e6]),
     )
 }
 

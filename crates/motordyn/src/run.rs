@@ -5,14 +5,13 @@
 use serde::Serialize;
 use std::time::Instant;
 
-use crate::analysis::lines::{fit_with_lines, FittedLine, LineBasis, LineFit};
+use crate::analysis::lines::{Line, LineBasis};
+use crate::analysis::record::{analyze_record, Analysis, AnalysisSettings, Displacements};
 use crate::analysis::summary::{
-    BearingSummary, ComponentSummary, FitSummary, ForceSummary, OperatingSummary, ResponseSummary,
-    SolverSummary, StaticSummary, Summary, ThermalSummary, UmpSummary,
+    BearingSummary, ForceSummary, OperatingSummary, RunParts, SolverSummary, StaticSummary,
+    Summary, ThermalSummary, UmpSummary,
 };
-use crate::analysis::{
-    amplitude_spectrum, named_frequencies, JointFit, NamedFrequency, SignalStats, Spectrum,
-};
+use crate::analysis::{amplitude_spectrum, NamedFrequency, SignalStats, Spectrum};
 use crate::config::{Config, SolverMethod, UmpModelKind, Window};
 use crate::error::{ConfigError, Error, SolverError};
 use crate::model::bearing::{BearingGeometry, EquivalentSprings, NbbBearing};
@@ -109,19 +108,16 @@ pub struct RunResult {
     pub summary: Summary,
     /// The sampled record.
     pub record: Record,
-    /// The joint fit of the named components (§7.1).
-    pub fit: JointFit,
-    /// The lines beyond the named set, identified and fitted jointly with it (§7).
-    pub lines: Vec<FittedLine>,
-    /// The amplitude spectrum (§7.3).
-    pub spectrum: Spectrum,
+    /// The record's analysis (§7): the joint fit of the named components and of the identified
+    /// lines, the peaks no combination names, and the amplitude spectrum of x and y.
+    pub analysis: Analysis,
     /// Integrator statistics.
     pub stats: SolverStats,
 }
 
 impl RunResult {
     /// The named component (§7.1) of that name, as in `summary.json`.
-    pub fn component(&self, name: &str) -> Option<&ComponentSummary> {
+    pub fn component(&self, name: &str) -> Option<&Line> {
         self.summary.component(name)
     }
 
@@ -382,14 +378,7 @@ impl Model {
 
     /// The named lines of §7 at this operating point.
     pub fn named_frequencies(&self) -> Vec<NamedFrequency> {
-        let op = &self.operating;
-        named_frequencies(
-            op.rotor_hz,
-            op.supply_hz,
-            self.cage_hz(),
-            self.ball_pass_hz(),
-            op.pole_pairs,
-        )
+        self.line_basis().named()
     }
 
     /// The base frequencies of line identification at this operating point.
@@ -399,6 +388,7 @@ impl Model {
             supply_hz: self.operating.supply_hz,
             ball_pass_hz: self.ball_pass_hz(),
             cage_hz: self.cage_hz(),
+            pole_pairs: self.operating.pole_pairs,
         }
     }
 
@@ -471,158 +461,124 @@ impl Model {
     pub fn simulate(&self) -> Result<RunResult, Error> {
         let started = Instant::now();
         let (record, stats) = self.integrate_record()?;
-        let fs = self.config.solver.sample_rate_hz;
         let max_hz = self
             .config
             .analysis
             .spectrum_max_hz
             .unwrap_or(5.0 * self.operating.supply_hz);
-        let LineFit {
-            fit,
-            lines,
-            unidentified,
-        } = fit_with_lines(
-            &[&record.x, &record.y],
-            fs,
-            record.t[0],
-            &self.named_frequencies(),
+        let signals = Displacements::new(
+            Some(&record.x),
+            Some(&record.y),
+            self.config.solver.sample_rate_hz,
+            record.t.first().copied().unwrap_or(0.0),
+        )?;
+        let analysis = analyze_record(
+            &signals,
             &self.line_basis(),
-            max_hz,
-        );
-        let spectrum = amplitude_spectrum(
-            &[&record.x, &record.y],
-            fs,
-            self.config.analysis.window,
-            max_hz,
+            &AnalysisSettings {
+                window: self.config.analysis.window,
+                spectrum_max_hz: max_hz,
+                lines_max_hz: max_hz,
+            },
         );
         let wall_s = started.elapsed().as_secs_f64();
-        let mut summary = summarise(self, &record, &fit, &stats, wall_s);
-        summary.set_lines(&lines, &unidentified);
+        let summary = Summary::of_analysis(self.run_parts(&record, &stats, wall_s), &analysis);
         Ok(RunResult {
             summary,
             record,
-            fit,
-            lines,
-            spectrum,
+            analysis,
             stats,
         })
     }
-}
 
-/// The summary of a finished run: its model's operating point, thermal state, bearing and pull,
-/// and the record's statistics and fit.
-fn summarise(
-    model: &Model,
-    record: &Record,
-    fit: &JointFit,
-    stats: &SolverStats,
-    wall_s: f64,
-) -> Summary {
-    let op = &model.operating;
-    let th = &model.thermal;
-    let (x, y) = (SignalStats::of(&record.x), SignalStats::of(&record.y));
-    let (fbx, fby) = (
-        SignalStats::of(&record.bearing_x),
-        SignalStats::of(&record.bearing_y),
-    );
-    let (fux, fuy) = (
-        SignalStats::of(&record.ump_x),
-        SignalStats::of(&record.ump_y),
-    );
-    let heat = th.bearing_heat.as_ref();
-    Summary {
-        case: model.config.operating.case,
-        operating_point: OperatingSummary {
-            speed_rpm: op.speed_rpm,
-            rotor_hz: op.rotor_hz,
-            supply_hz: op.supply_hz,
-            slip: op.slip,
-            pole_pairs: op.pole_pairs,
-            cage_hz: model.cage_hz(),
-            ball_pass_hz: model.ball_pass_hz(),
-        },
-        thermal: ThermalSummary {
-            mode: th.mode,
-            bearing_temperature_c: th.bearing_temperature_c,
-            core_temperature_c: th.core_temperature_c,
-            clearance_per_side_um: th.expansion.clearance_per_side * 1e6,
-            air_gap_mm: th.expansion.air_gap * 1e3,
-            ball_diameter_mm: th.expansion.ball_diameter * 1e3,
-            rotor_radius_mm: th.expansion.rotor_radius * 1e3,
-            radial_load_per_bearing_n: th.radial_load_per_bearing_n,
-            spin_moment_nmm: th.spin_moment_nm * 1e3,
-            gyroscopic_moment_nmm: th.gyroscopic_moment_nm * 1e3,
-            winding_temperature_c: th.winding_temperature_c,
-            bearing_heat_w: heat.map(|h| h.heat_w),
-            viscous_torque_nmm: heat.map(|h| h.viscous_torque_nmm),
-            load_torque_nmm: heat.map(|h| h.load_torque_nmm),
-            viscosity_cst: heat.map(|h| h.viscosity_cst),
-            iterations: heat.map(|h| h.iterations),
-        },
-        bearing: BearingSummary {
-            contact_stiffness_n_per_m1_5: model.geometry.contact_stiffness,
-            stiffness_x_n_per_m: model.springs.stiffness_x,
-            stiffness_y_n_per_m: model.springs.stiffness_y,
-            linear_stiffness_n_per_m: model.linear_stiffness,
-            gravity_sag_um: model.springs.gravity_sag * 1e6,
-            cage_ratio: model.geometry.cage_ratio(),
-            ball_pass_ratio: model.geometry.ball_pass_ratio(),
-        },
-        ump: UmpSummary {
-            model: model.config.motor.ump_model,
-            stiffness_n_per_m: model.magnetic.stiffness(),
-            active: model.system.ump.is_some(),
-        },
-        static_position: StaticSummary {
-            x_um: model.equilibrium.position[0] * 1e6,
-            y_um: model.equilibrium.position[1] * 1e6,
-            stable: model.equilibrium.stable,
-            residual_n: model.equilibrium.residual_n,
-        },
-        response: ResponseSummary {
-            x_mean_um: x.mean * 1e6,
-            y_mean_um: y.mean * 1e6,
-            x_pp_um: x.peak_to_peak() * 1e6,
-            y_pp_um: y.peak_to_peak() * 1e6,
-            x_max_abs_um: x.max_abs() * 1e6,
-            y_max_abs_um: y.max_abs() * 1e6,
-        },
-        components: fit
-            .components
-            .iter()
-            .map(ComponentSummary::from_fit)
-            .collect(),
-        lines: Vec::new(),
-        unidentified: Vec::new(),
-        forces: ForceSummary {
-            bearing_y_max_n: fby.max_abs(),
-            ump_y_max_n: fuy.max_abs(),
-            bearing_y_amplitude_n: fby.amplitude(),
-            ump_y_amplitude_n: fuy.amplitude(),
-            bearing_x_max_n: fbx.max_abs(),
-            ump_x_max_n: fux.max_abs(),
-        },
-        fit: FitSummary {
-            condition_number: fit.condition_number,
-            residual_rms_x_um: fit.residual_rms[0] * 1e6,
-            residual_rms_y_um: fit.residual_rms[1] * 1e6,
-        },
-        solver: SolverSummary {
-            method: stats.method,
-            time_step_s: stats.mean_step_s(),
-            steps: stats.steps,
-            rejected_steps: stats.rejected_steps,
-            contact_cuts: stats.contact_cuts,
-            force_evaluations: stats.force_evaluations,
-            min_step_s: stats.min_step_s,
-            mean_step_s: stats.mean_step_s(),
-            max_step_s: stats.max_step_s,
-            newton_iterations_mean: stats.newton_iterations_mean(),
-            newton_iterations_max: stats.newton_iterations_max,
-            worst_residual_n: stats.worst_residual_n,
-            samples: record.t.len(),
-            first_sample_s: record.t.first().copied().unwrap_or(0.0),
-            wall_s,
-        },
+    /// What the summary of a finished run takes from its model, its record's forces and its
+    /// integrator: everything but the record's analysis.
+    fn run_parts(&self, record: &Record, stats: &SolverStats, wall_s: f64) -> RunParts {
+        let op = &self.operating;
+        let th = &self.thermal;
+        let (fbx, fby) = (
+            SignalStats::of(&record.bearing_x),
+            SignalStats::of(&record.bearing_y),
+        );
+        let (fux, fuy) = (
+            SignalStats::of(&record.ump_x),
+            SignalStats::of(&record.ump_y),
+        );
+        let heat = th.bearing_heat.as_ref();
+        RunParts {
+            case: self.config.operating.case,
+            operating_point: OperatingSummary {
+                speed_rpm: op.speed_rpm,
+                rotor_hz: op.rotor_hz,
+                supply_hz: op.supply_hz,
+                slip: op.slip,
+                pole_pairs: op.pole_pairs,
+                cage_hz: self.cage_hz(),
+                ball_pass_hz: self.ball_pass_hz(),
+            },
+            thermal: ThermalSummary {
+                mode: th.mode,
+                bearing_temperature_c: th.bearing_temperature_c,
+                core_temperature_c: th.core_temperature_c,
+                clearance_per_side_um: th.expansion.clearance_per_side * 1e6,
+                air_gap_mm: th.expansion.air_gap * 1e3,
+                ball_diameter_mm: th.expansion.ball_diameter * 1e3,
+                rotor_radius_mm: th.expansion.rotor_radius * 1e3,
+                radial_load_per_bearing_n: th.radial_load_per_bearing_n,
+                spin_moment_nmm: th.spin_moment_nm * 1e3,
+                gyroscopic_moment_nmm: th.gyroscopic_moment_nm * 1e3,
+                winding_temperature_c: th.winding_temperature_c,
+                bearing_heat_w: heat.map(|h| h.heat_w),
+                viscous_torque_nmm: heat.map(|h| h.viscous_torque_nmm),
+                load_torque_nmm: heat.map(|h| h.load_torque_nmm),
+                viscosity_cst: heat.map(|h| h.viscosity_cst),
+                iterations: heat.map(|h| h.iterations),
+            },
+            bearing: BearingSummary {
+                contact_stiffness_n_per_m1_5: self.geometry.contact_stiffness,
+                stiffness_x_n_per_m: self.springs.stiffness_x,
+                stiffness_y_n_per_m: self.springs.stiffness_y,
+                linear_stiffness_n_per_m: self.linear_stiffness,
+                gravity_sag_um: self.springs.gravity_sag * 1e6,
+                cage_ratio: self.geometry.cage_ratio(),
+                ball_pass_ratio: self.geometry.ball_pass_ratio(),
+            },
+            ump: UmpSummary {
+                model: self.config.motor.ump_model,
+                stiffness_n_per_m: self.magnetic.stiffness(),
+                active: self.system.ump.is_some(),
+            },
+            static_position: StaticSummary {
+                x_um: self.equilibrium.position[0] * 1e6,
+                y_um: self.equilibrium.position[1] * 1e6,
+                stable: self.equilibrium.stable,
+                residual_n: self.equilibrium.residual_n,
+            },
+            forces: ForceSummary {
+                bearing_y_max_n: fby.max_abs(),
+                ump_y_max_n: fuy.max_abs(),
+                bearing_y_amplitude_n: fby.amplitude(),
+                ump_y_amplitude_n: fuy.amplitude(),
+                bearing_x_max_n: fbx.max_abs(),
+                ump_x_max_n: fux.max_abs(),
+            },
+            solver: SolverSummary {
+                method: stats.method,
+                time_step_s: stats.mean_step_s(),
+                steps: stats.steps,
+                rejected_steps: stats.rejected_steps,
+                contact_cuts: stats.contact_cuts,
+                force_evaluations: stats.force_evaluations,
+                min_step_s: stats.min_step_s,
+                mean_step_s: stats.mean_step_s(),
+                max_step_s: stats.max_step_s,
+                newton_iterations_mean: stats.newton_iterations_mean(),
+                newton_iterations_max: stats.newton_iterations_max,
+                worst_residual_n: stats.worst_residual_n,
+                samples: record.t.len(),
+                first_sample_s: record.t.first().copied().unwrap_or(0.0),
+                wall_s,
+            },
+        }
     }
 }

@@ -17,8 +17,8 @@ fn nbb_only_without_unbalance_vibrates_at_the_ball_pass_frequency() {
         "operating.case=\"nbb-only\"",
         "rotor.unbalance_eccentricity_um=0",
     ]);
-    let s = &r.spectrum;
-    let y = &s.amplitudes[1];
+    let s = &r.analysis.spectrum;
+    let y = r.analysis.spectrum_of(motordyn::analysis::Axis::Y).unwrap();
     let peak = (1..y.len()).max_by(|&a, &b| y[a].total_cmp(&y[b])).unwrap();
     let bin = s.frequency_hz[1];
     let f_vc = 3.5722 * 1196.0 / 60.0;

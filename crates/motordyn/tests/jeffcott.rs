@@ -12,6 +12,7 @@ fn linear_case_matches_the_closed_form_steady_state() {
         let Expected::SteadyUnbalance { x_m, y_m, sag_m } = case.expected;
         let result = motordyn::run(&case.config).unwrap();
         let fr = result
+            .analysis
             .fit
             .components
             .iter()
@@ -40,7 +41,9 @@ fn linear_case_matches_the_closed_form_steady_state() {
             );
         }
         // The static offset is the gravity sag m g / k.
-        let mean_y = result.fit.constants[1];
+        // The fit's signals are x, y.
+        assert_eq!(result.analysis.axes, motordyn::analysis::Axis::BOTH);
+        let mean_y = result.analysis.fit.constants[1];
         assert!((mean_y / sag_m - 1.0).abs() < 1e-6, "mean y {mean_y}");
     }
 }

@@ -1,8 +1,9 @@
 //! Line identification against synthetic records whose lines are known: the names, the fitted
 //! amplitudes, and no lines where there are none.
 
-use motordyn::analysis::lines::{fit_with_lines, LineBasis};
-use motordyn::analysis::named_frequencies;
+use motordyn::analysis::lines::LineBasis;
+use motordyn::analysis::record::{analyze_record, Analysis, AnalysisSettings, Displacements};
+use motordyn::config::Window;
 use std::f64::consts::TAU;
 
 const RATE: f64 = 2049.0;
@@ -14,6 +15,7 @@ fn basis() -> LineBasis {
         supply_hz: rotor_hz / (1.0 - 0.0033),
         ball_pass_hz: 3.5722 * rotor_hz,
         cage_hz: 0.3969 * rotor_hz,
+        pole_pairs: 1,
     }
 }
 
@@ -39,8 +41,18 @@ fn record(lines: &[(f64, f64, f64)], noise_um: f64) -> (Vec<f64>, Vec<f64>) {
     (x, y)
 }
 
-fn named(b: &LineBasis) -> Vec<motordyn::analysis::NamedFrequency> {
-    named_frequencies(b.rotor_hz, b.supply_hz, b.cage_hz, b.ball_pass_hz, 1)
+/// The analysis of x and y, sampled from t = 2 s, with lines up to `max_hz`.
+fn analyse(x: &[f64], y: &[f64], b: &LineBasis, max_hz: f64) -> Analysis {
+    let signals = Displacements::new(Some(x), Some(y), RATE, 2.0).unwrap();
+    analyze_record(
+        &signals,
+        b,
+        &AnalysisSettings {
+            window: Window::Rectangular,
+            spectrum_max_hz: max_hz,
+            lines_max_hz: max_hz,
+        },
+    )
 }
 
 #[test]
@@ -56,33 +68,30 @@ fn lines_beyond_the_named_set_are_named_and_fitted() {
         (fvc, 0.05, -1.2),
     ];
     let (x, y) = record(&truth, 0.002);
-    let fit = fit_with_lines(&[&x, &y], RATE, 2.0, &named(&b), &b, 150.0);
+    let fit = analyse(&x, &y, &b, 150.0);
     let names: Vec<&str> = fit.lines.iter().map(|l| l.name.as_str()).collect();
     assert_eq!(names, ["fvc-2fs", "4fs", "6fs"], "{:?}", fit.unidentified);
     assert!(fit.unidentified.is_empty(), "{:?}", fit.unidentified);
     let expected = [("fvc-2fs", 0.2, 0.7), ("4fs", 1.6, -0.4), ("6fs", 0.3, 2.0)];
     for (line, (name, amplitude, phase)) in fit.lines.iter().zip(expected) {
         assert_eq!(line.name, name);
-        let y = line.phasors[1];
-        let x = line.phasors[0];
+        let (y, x) = (line.y_um.unwrap(), line.x_um.unwrap());
+        assert!((y / amplitude - 1.0).abs() < 2e-3, "{name}: y {y} µm");
         assert!(
-            (y.norm() * 1e6 / amplitude - 1.0).abs() < 2e-3,
-            "{name}: y {} µm",
-            y.norm() * 1e6
+            (x / (0.6 * amplitude) - 1.0).abs() < 2e-3,
+            "{name}: x {x} µm"
         );
-        assert!(
-            (x.norm() * 1e6 / (0.6 * amplitude) - 1.0).abs() < 2e-3,
-            "{name}: x {} µm",
-            x.norm() * 1e6
-        );
-        // The phasor's angle is the cosine phase in absolute time.
-        let d = (y.arg() - phase + std::f64::consts::PI).rem_euclid(TAU) - std::f64::consts::PI;
-        assert!(d.abs() < 2e-3, "{name}: phase {} rad, not {phase}", y.arg());
+        // The phase is the cosine phase in absolute time, the same in x and y.
+        for phase_deg in [line.y_phase_deg.unwrap(), line.x_phase_deg.unwrap()] {
+            let got = phase_deg.to_radians();
+            let d = (got - phase + std::f64::consts::PI).rem_euclid(TAU) - std::f64::consts::PI;
+            assert!(d.abs() < 2e-3, "{name}: phase {got} rad, not {phase}");
+        }
+        assert!(line.combination.is_some() && line.is_fitted(), "{line:?}");
     }
     // The named lines keep their amplitudes, the small fvc included.
     for (name, amplitude) in [("fr", 5.0), ("2fs", 1.0), ("fvc", 0.05)] {
-        let c = fit.fit.components.iter().find(|c| c.name == name).unwrap();
-        let y = c.phasors.as_ref().unwrap()[1].norm() * 1e6;
+        let y = fit.component(name).unwrap().y_um.unwrap();
         assert!((y / amplitude - 1.0).abs() < 5e-3, "{name}: {y} µm");
     }
 }
@@ -92,7 +101,7 @@ fn a_record_of_named_lines_has_no_other_lines() {
     let b = basis();
     let truth = [(b.rotor_hz, 5.0, 0.3), (2.0 * b.supply_hz, 1.0, 1.1)];
     let (x, y) = record(&truth, 0.0);
-    let fit = fit_with_lines(&[&x, &y], RATE, 2.0, &named(&b), &b, 100.0);
+    let fit = analyse(&x, &y, &b, 100.0);
     assert!(fit.lines.is_empty(), "{:?}", fit.lines);
     assert!(fit.unidentified.is_empty(), "{:?}", fit.unidentified);
 }
@@ -104,7 +113,7 @@ fn a_line_no_combination_names_is_unidentified() {
     let odd = b.rotor_hz / 3.0 + 0.011;
     let truth = [(b.rotor_hz, 5.0, 0.3), (odd, 0.5, 0.0)];
     let (x, y) = record(&truth, 0.0);
-    let fit = fit_with_lines(&[&x, &y], RATE, 2.0, &named(&b), &b, 100.0);
+    let fit = analyse(&x, &y, &b, 100.0);
     assert!(fit.lines.is_empty(), "{:?}", fit.lines);
     assert_eq!(fit.unidentified.len(), 1, "{:?}", fit.unidentified);
     let peak = &fit.unidentified[0];
@@ -114,9 +123,5 @@ fn a_line_no_combination_names_is_unidentified() {
         peak.hz
     );
     // Blackman-Harris scalloping is at most 0.83 dB.
-    assert!(
-        (peak.amplitudes[1] * 1e6 / 0.5 - 1.0).abs() < 0.1,
-        "{:?}",
-        peak.amplitudes
-    );
+    assert!((peak.y_um.unwrap() / 0.5 - 1.0).abs() < 0.1, "{peak:?}");
 }

@@ -11,14 +11,21 @@
 //!   most 6), then the fewest base frequencies, then the nearest. The name lists the positive
 //!   terms first, each group in the order fvc, fs, fr, fc: `4fs`, `fvc-2fs`, `3fr`, `fvc+2fs`.
 //!   The ten named lines of §7 keep their names and are never identified again.
+//!
+//! Every line, named or identified, simulated or measured, is reported as one [`Line`]; a peak no
+//! combination names as a [`Peak`].
 
 use num_complex::Complex64;
 use serde::Serialize;
 use std::f64::consts::PI;
 
-use crate::analysis::{joint_fit_many, median, FitStatus, JointFit, NamedFrequency};
+use crate::analysis::{
+    joint_fit_many, median, named_frequencies, Axis, ComponentFit, FitStatus, JointFit,
+    NamedFrequency,
+};
 
-/// The base frequencies lines are combinations of, Hz.
+/// The base frequencies lines are combinations of, Hz, and the pole pairs that decide which
+/// named lines exist (§7.1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct LineBasis {
     /// Rotor frequency f_r.
@@ -29,6 +36,140 @@ pub struct LineBasis {
     pub ball_pass_hz: f64,
     /// Cage frequency f_c.
     pub cage_hz: f64,
+    /// Pole pairs p (the pull's sidebands 2fs-fr and 3fr-2fs are named for p = 1 only).
+    pub pole_pairs: u32,
+}
+
+impl LineBasis {
+    /// The named lines of §7.1 on this basis, in list order.
+    pub fn named(&self) -> Vec<NamedFrequency> {
+        named_frequencies(
+            self.rotor_hz,
+            self.supply_hz,
+            self.cage_hz,
+            self.ball_pass_hz,
+            self.pole_pairs,
+        )
+    }
+}
+
+/// One spectral line of a record: a named component of the joint fit (§7.1), an identified line
+/// beyond the named set (§7.2), simulated or measured. Amplitudes are in µm and phases are cosine
+/// phases in degrees (the angle of the phasor X of Re(X e^{i2πft}), t the absolute time); an axis
+/// the record does not have, or a line the record cannot resolve, has none.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Line {
+    /// The line's name: `fr`, `2fs`, … for a named one, the combination's for an identified one
+    /// (`4fs`, `fvc-2fs`).
+    pub name: String,
+    /// Frequency, in Hz.
+    pub hz: f64,
+    /// The integer coefficients (a, b, c, d) of an identified line; `None` for a named one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub combination: Option<Combination>,
+    /// Amplitude in x, in µm.
+    pub x_um: Option<f64>,
+    /// Amplitude in y, in µm.
+    pub y_um: Option<f64>,
+    /// Cosine phase in x, in degrees.
+    pub x_phase_deg: Option<f64>,
+    /// Cosine phase in y, in degrees.
+    pub y_phase_deg: Option<f64>,
+    /// The name whose column this one shares, when the two are too close to resolve (it then
+    /// repeats that line's amplitudes).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub merged_into: Option<String>,
+    /// Why the line cannot be resolved, when it cannot.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub excluded: Option<String>,
+}
+
+impl Line {
+    /// The line of one fitted column: `phasors` one per signal of `axes` (in metres), `None`
+    /// when the line is excluded.
+    fn of_phasors(
+        name: String,
+        hz: f64,
+        combination: Option<Combination>,
+        phasors: Option<&[Complex64]>,
+        axes: &[Axis],
+    ) -> Self {
+        let on = |axis: Axis| {
+            let i = axes.iter().position(|&a| a == axis)?;
+            phasors.map(|p| p[i])
+        };
+        let (x, y) = (on(Axis::X), on(Axis::Y));
+        Line {
+            name,
+            hz,
+            combination,
+            x_um: x.map(|p| p.norm() * 1e6),
+            y_um: y.map(|p| p.norm() * 1e6),
+            x_phase_deg: x.map(|p| p.arg().to_degrees()),
+            y_phase_deg: y.map(|p| p.arg().to_degrees()),
+            merged_into: None,
+            excluded: None,
+        }
+    }
+
+    /// The line of a named component of the joint fit, its signals those of `axes`.
+    pub(crate) fn of_component(c: &ComponentFit, axes: &[Axis]) -> Self {
+        Line {
+            merged_into: match c.status {
+                FitStatus::MergedInto(n) => Some(n.to_string()),
+                _ => None,
+            },
+            excluded: match &c.status {
+                FitStatus::Excluded(why) => Some(why.clone()),
+                _ => None,
+            },
+            ..Line::of_phasors(c.name.to_string(), c.hz, None, c.phasors.as_deref(), axes)
+        }
+    }
+
+    /// Amplitude on `axis`, in µm.
+    pub fn amplitude_um(&self, axis: Axis) -> Option<f64> {
+        match axis {
+            Axis::X => self.x_um,
+            Axis::Y => self.y_um,
+        }
+    }
+
+    /// Cosine phase on `axis`, in degrees.
+    pub fn phase_deg(&self, axis: Axis) -> Option<f64> {
+        match axis {
+            Axis::X => self.x_phase_deg,
+            Axis::Y => self.y_phase_deg,
+        }
+    }
+
+    /// Whether the line has a column of its own in the fit: neither merged into an earlier name
+    /// nor excluded.
+    pub fn is_fitted(&self) -> bool {
+        self.merged_into.is_none() && self.excluded.is_none()
+    }
+}
+
+/// A spectral peak above the threshold that no combination names (§7.2): its frequency and its
+/// Blackman-Harris spectrum amplitudes, in µm; `None` for an axis the record does not have.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Peak {
+    /// Peak frequency, in Hz, refined between bins by a parabola through the log amplitudes.
+    pub hz: f64,
+    /// Spectral amplitude in x, in µm.
+    pub x_um: Option<f64>,
+    /// Spectral amplitude in y, in µm.
+    pub y_um: Option<f64>,
+}
+
+impl Peak {
+    /// Spectral amplitude on `axis`, in µm.
+    pub fn amplitude_um(&self, axis: Axis) -> Option<f64> {
+        match axis {
+            Axis::X => self.x_um,
+            Axis::Y => self.y_um,
+        }
+    }
 }
 
 /// a·fr + b·fs + c·fvc + d·fc.
@@ -101,13 +242,29 @@ pub(crate) const NAMED_GUARD_BINS: f64 = 2.0;
 /// The absolute floor of the peak threshold, µm.
 pub(crate) const FLOOR_UM: f64 = 1e-4;
 
-/// A spectral peak: its frequency (interpolated between bins) and its amplitude per signal.
+/// A spectral peak as found: its frequency (interpolated between bins) and its amplitude per
+/// signal.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Peak {
+pub(crate) struct SpectralPeak {
     /// Frequency, Hz, refined between bins by a parabola through the log amplitudes.
     pub hz: f64,
     /// Blackman-Harris amplitude at the peak's bin, per signal, in the signals' unit.
     pub amplitudes: Vec<f64>,
+}
+
+impl SpectralPeak {
+    /// The reported peak, its signals those of `axes` (in metres).
+    fn reported(&self, axes: &[Axis]) -> Peak {
+        let on = |axis: Axis| {
+            let i = axes.iter().position(|&a| a == axis)?;
+            Some(self.amplitudes[i] * 1e6)
+        };
+        Peak {
+            hz: self.hz,
+            x_um: on(Axis::X),
+            y_um: on(Axis::Y),
+        }
+    }
 }
 
 /// A peak with its name.
@@ -131,7 +288,7 @@ pub(crate) struct LineSearch {
     /// Peaks named by a combination, largest first.
     pub identified: Vec<IdentifiedPeak>,
     /// Peaks that no combination names.
-    pub unidentified: Vec<Peak>,
+    pub unidentified: Vec<SpectralPeak>,
 }
 
 /// 4-term Blackman-Harris window (Harris 1978, Proc. IEEE 66(1), table 1: −92 dB sidelobes):
@@ -152,7 +309,7 @@ pub(crate) fn find_peaks(
     sample_rate: f64,
     max_hz: f64,
     named: &[NamedFrequency],
-) -> Vec<Peak> {
+) -> Vec<SpectralPeak> {
     let n = signals.first().map_or(0, |s| s.len());
     if n < 16 {
         return Vec::new();
@@ -209,7 +366,7 @@ pub(crate) fn find_peaks(
         {
             continue;
         }
-        peaks.push(Peak {
+        peaks.push(SpectralPeak {
             hz,
             amplitudes: spectrum.amplitudes.iter().map(|s| s[k]).collect(),
         });
@@ -220,7 +377,7 @@ pub(crate) fn find_peaks(
 /// Name each peak as the simplest combination within [`MATCH_BINS`] of it; a combination that
 /// is a named line, or that names an earlier (larger) peak, is not taken again.
 pub(crate) fn identify(
-    peaks: &[Peak],
+    peaks: &[SpectralPeak],
     basis: &LineBasis,
     bin_hz: f64,
     named: &[NamedFrequency],
@@ -246,7 +403,7 @@ pub(crate) fn identify(
     });
     candidates.sort_by_key(|c| (c.order(), c.bases()));
     let mut order: Vec<usize> = (0..peaks.len()).collect();
-    let size = |p: &Peak| p.amplitudes.iter().map(|a| a * a).sum::<f64>();
+    let size = |p: &SpectralPeak| p.amplitudes.iter().map(|a| a * a).sum::<f64>();
     order.sort_by(|&i, &j| size(&peaks[j]).total_cmp(&size(&peaks[i])));
     let mut search = LineSearch::default();
     for i in order {
@@ -283,44 +440,33 @@ pub(crate) fn identify(
     search
 }
 
-/// An identified line as fitted: phasors per signal as in [`crate::analysis::ComponentFit`].
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct FittedLine {
-    /// The combination's name.
-    pub name: String,
-    /// The integer coefficients.
-    pub combination: Combination,
-    /// The combination's frequency, Hz.
-    pub hz: f64,
-    /// One phasor per signal, in the signals' unit.
-    pub phasors: Vec<Complex64>,
-}
-
 /// The joint fit of the named lines and the identified ones.
 #[derive(Debug, Clone, PartialEq)]
-pub struct LineFit {
+pub(crate) struct LineFit {
     /// The fit, its components the named set only.
     pub fit: JointFit,
-    /// The identified lines that the fit resolved.
-    pub lines: Vec<FittedLine>,
-    /// Peaks that no combination names.
+    /// The identified lines that the fit resolved, by frequency.
+    pub lines: Vec<Line>,
+    /// Peaks that no combination names, by frequency.
     pub unidentified: Vec<Peak>,
 }
 
-/// Find and name the peaks up to `max_hz`, then fit them jointly with the named set.
-pub fn fit_with_lines(
+/// Find and name the peaks of `signals` (those of `axes`, in metres) up to `max_hz`, then fit
+/// them jointly with the named set.
+pub(crate) fn fit_with_lines(
     signals: &[&[f64]],
+    axes: &[Axis],
     sample_rate: f64,
     start_time: f64,
-    named: &[NamedFrequency],
     basis: &LineBasis,
     max_hz: f64,
 ) -> LineFit {
+    let named = basis.named();
     let n = signals.first().map_or(0, |s| s.len());
     let bin = sample_rate / n.max(1) as f64;
-    let peaks = find_peaks(signals, sample_rate, max_hz, named);
-    let search = identify(&peaks, basis, bin, named);
-    let mut all = named.to_vec();
+    let peaks = find_peaks(signals, sample_rate, max_hz, &named);
+    let search = identify(&peaks, basis, bin, &named);
+    let mut all = named.clone();
     all.extend(search.identified.iter().map(|l| NamedFrequency {
         name: "identified",
         hz: l.hz,
@@ -332,19 +478,24 @@ pub fn fit_with_lines(
         .into_iter()
         .zip(extra)
         .filter_map(|(line, c)| match (c.status, c.phasors) {
-            (FitStatus::Fitted, Some(phasors)) => Some(FittedLine {
-                name: line.name,
-                combination: line.combination,
-                hz: line.hz,
-                phasors,
-            }),
+            (FitStatus::Fitted, Some(phasors)) => Some(Line::of_phasors(
+                line.name,
+                line.hz,
+                Some(line.combination),
+                Some(&phasors),
+                axes,
+            )),
             _ => None, // beyond the band, or the same column as another line
         })
         .collect();
     LineFit {
         fit,
         lines,
-        unidentified: search.unidentified,
+        unidentified: search
+            .unidentified
+            .iter()
+            .map(|p| p.reported(axes))
+            .collect(),
     }
 }
 

@@ -1,7 +1,10 @@
 //! Signal analysis (docs/model.md §7): named component amplitudes by one joint least-squares fit,
-//! the single-sided amplitude spectrum, and orbit statistics.
+//! the single-sided amplitude spectrum, and orbit statistics. [`record::analyze_record`] is the
+//! one analysis of a displacement record, simulated or measured; the fit and spectrum functions
+//! here are its parts.
 
 pub mod lines;
+pub mod record;
 pub mod summary;
 
 use nalgebra::DMatrix;
@@ -58,6 +61,18 @@ impl<T> PerAxis<T> {
             Axis::X => self.x.as_ref(),
             Axis::Y => self.y.as_ref(),
         }
+    }
+
+    /// The values of `axes` (each at most once, in the order x, y) from `values`, one per axis.
+    pub(crate) fn from_axes(axes: &[Axis], values: impl IntoIterator<Item = T>) -> Self {
+        let mut out = PerAxis { x: None, y: None };
+        for (axis, v) in axes.iter().zip(values) {
+            match axis {
+                Axis::X => out.x = Some(v),
+                Axis::Y => out.y = Some(v),
+            }
+        }
+        out
     }
 }
 

@@ -4,7 +4,9 @@
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Serialize, Serializer};
 
-use crate::analysis::{ComponentFit, FitStatus};
+use crate::analysis::lines::{Line, Peak};
+use crate::analysis::record::{Analysis, ResponseStatistics};
+use crate::analysis::Axis;
 use crate::config::{Case, SolverMethod, ThermalMode, UmpModelKind};
 
 /// The summary of one run (docs/model.md §9.2), serialised as `summary.json`.
@@ -26,49 +28,19 @@ pub struct Summary {
     /// Statistics of the displacement record (§7.4).
     pub response: ResponseSummary,
     /// The named components of the joint fit, in list order (§7.1), serialised as a map by name.
+    /// A merged name repeats the line it merged into; an excluded one has no amplitude.
     #[serde(serialize_with = "components_as_map")]
-    pub components: Vec<ComponentSummary>,
+    pub components: Vec<Line>,
     /// The identified lines beyond the named set, by frequency (§7).
-    pub lines: Vec<LineSummary>,
+    pub lines: Vec<Line>,
     /// Peaks above the threshold that no combination names.
-    pub unidentified: Vec<PeakSummary>,
+    pub unidentified: Vec<Peak>,
     /// Bearing and pull forces over the record (§7.4).
     pub forces: ForceSummary,
     /// Quality of the joint fit (§7.1).
     pub fit: FitSummary,
     /// Integrator statistics (§6.5).
     pub solver: SolverSummary,
-}
-
-/// An identified line: its name, the combination a·fr + b·fs + c·fvc + d·fc, and its fitted
-/// amplitudes (µm) and cosine phases (degrees), as for a named component.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct LineSummary {
-    /// The line's name, e.g. `4fs` or `fvc-2fs`.
-    pub name: String,
-    /// Frequency, in Hz.
-    pub hz: f64,
-    /// The integer coefficients (a, b, c, d) of the combination.
-    pub combination: crate::analysis::lines::Combination,
-    /// Amplitude in x, in µm.
-    pub x_um: f64,
-    /// Amplitude in y, in µm.
-    pub y_um: f64,
-    /// Cosine phase in x, in degrees.
-    pub x_phase_deg: f64,
-    /// Cosine phase in y, in degrees.
-    pub y_phase_deg: f64,
-}
-
-/// A peak no combination names: its frequency and its spectral amplitudes (µm).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct PeakSummary {
-    /// Peak frequency, in Hz.
-    pub hz: f64,
-    /// Spectral amplitude in x, in µm.
-    pub x_um: f64,
-    /// Spectral amplitude in y, in µm.
-    pub y_um: f64,
 }
 
 /// Quality of the joint fit (§7).
@@ -205,31 +177,6 @@ pub struct ResponseSummary {
     pub y_max_abs_um: f64,
 }
 
-/// One named line: amplitudes (µm) and cosine phases (degrees, of Re(X e^{iωt}) in absolute time).
-/// A merged name repeats the line it merged into; an excluded one has no amplitude.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ComponentSummary {
-    /// The component's name, e.g. `fr` (the map key in JSON).
-    #[serde(skip)]
-    pub name: &'static str,
-    /// Frequency, in Hz.
-    pub hz: f64,
-    /// Amplitude in x, in µm; `None` when excluded.
-    pub x_um: Option<f64>,
-    /// Amplitude in y, in µm; `None` when excluded.
-    pub y_um: Option<f64>,
-    /// Cosine phase in x, in degrees; `None` when excluded.
-    pub x_phase_deg: Option<f64>,
-    /// Cosine phase in y, in degrees; `None` when excluded.
-    pub y_phase_deg: Option<f64>,
-    /// The name whose column this one shares, when the two are too close to resolve.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub merged_into: Option<&'static str>,
-    /// Why the line cannot be resolved, when it cannot.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub excluded: Option<String>,
-}
-
 /// Forces over the record (docs/model.md §7.4): F_b on the bearings, F_u on the rotor.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ForceSummary {
@@ -282,73 +229,109 @@ pub struct SolverSummary {
     pub wall_s: f64,
 }
 
-fn components_as_map<S: Serializer>(list: &[ComponentSummary], s: S) -> Result<S::Ok, S::Error> {
+/// The named lines as a map by name (the key), each without its name.
+fn components_as_map<S: Serializer>(list: &[Line], s: S) -> Result<S::Ok, S::Error> {
+    /// A named line of `summary.json` (§9.2).
+    #[derive(Serialize)]
+    struct Entry<'a> {
+        hz: f64,
+        x_um: Option<f64>,
+        y_um: Option<f64>,
+        x_phase_deg: Option<f64>,
+        y_phase_deg: Option<f64>,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        merged_into: Option<&'a str>,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        excluded: Option<&'a str>,
+    }
     let mut map = s.serialize_map(Some(list.len()))?;
     for c in list {
-        map.serialize_entry(c.name, c)?;
+        let entry = Entry {
+            hz: c.hz,
+            x_um: c.x_um,
+            y_um: c.y_um,
+            x_phase_deg: c.x_phase_deg,
+            y_phase_deg: c.y_phase_deg,
+            merged_into: c.merged_into.as_deref(),
+            excluded: c.excluded.as_deref(),
+        };
+        map.serialize_entry(&c.name, &entry)?;
     }
     map.end()
 }
 
-impl ComponentSummary {
-    pub(crate) fn from_fit(c: &ComponentFit) -> Self {
-        let amp = |i: usize| c.phasors.as_ref().map(|p| p[i].norm() * 1e6);
-        let phase = |i: usize| c.phasors.as_ref().map(|p| p[i].arg().to_degrees());
-        ComponentSummary {
-            name: c.name,
-            hz: c.hz,
-            x_um: amp(0),
-            y_um: amp(1),
-            x_phase_deg: phase(0),
-            y_phase_deg: phase(1),
-            merged_into: match c.status {
-                FitStatus::MergedInto(n) => Some(n),
-                _ => None,
-            },
-            excluded: match &c.status {
-                FitStatus::Excluded(why) => Some(why.clone()),
-                _ => None,
-            },
-        }
-    }
+/// What a run's summary holds besides its record's analysis: the operating point and the state
+/// of the model it was run at (§1-§6), the forces over the record and the integrator's statistics.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct RunParts {
+    /// The study case.
+    pub case: Case,
+    /// Speed, supply, slip and the bearing frequencies.
+    pub operating_point: OperatingSummary,
+    /// Temperatures and the expanded geometry.
+    pub thermal: ThermalSummary,
+    /// Contact constant and equivalent stiffnesses.
+    pub bearing: BearingSummary,
+    /// The magnetic pull.
+    pub ump: UmpSummary,
+    /// The static equilibrium.
+    pub static_position: StaticSummary,
+    /// Bearing and pull forces over the record.
+    pub forces: ForceSummary,
+    /// Integrator statistics.
+    pub solver: SolverSummary,
 }
 
 impl Summary {
-    /// Record the identified lines and the unidentified peaks (signals x, y in metres).
-    pub(crate) fn set_lines(
-        &mut self,
-        lines: &[crate::analysis::lines::FittedLine],
-        peaks: &[crate::analysis::lines::Peak],
-    ) {
-        self.lines = lines
-            .iter()
-            .map(|l| LineSummary {
-                name: l.name.clone(),
-                hz: l.hz,
-                combination: l.combination,
-                x_um: l.phasors[0].norm() * 1e6,
-                y_um: l.phasors[1].norm() * 1e6,
-                x_phase_deg: l.phasors[0].arg().to_degrees(),
-                y_phase_deg: l.phasors[1].arg().to_degrees(),
-            })
-            .collect();
-        self.unidentified = peaks
-            .iter()
-            .map(|p| PeakSummary {
-                hz: p.hz,
-                x_um: p.amplitudes[0] * 1e6,
-                y_um: p.amplitudes[1] * 1e6,
-            })
-            .collect();
+    /// The summary of a record's analysis at its operating point. Its response and fit figures
+    /// are those of x and y; an axis the record does not have reads NaN (null in JSON).
+    pub(crate) fn of_analysis(parts: RunParts, analysis: &Analysis) -> Summary {
+        let response = |axis: Axis, figure: fn(&ResponseStatistics) -> f64| {
+            analysis.response.get(axis).map_or(f64::NAN, figure)
+        };
+        let residual = |axis: Axis| {
+            analysis
+                .quality
+                .residual_rms_um
+                .get(axis)
+                .copied()
+                .unwrap_or(f64::NAN)
+        };
+        Summary {
+            case: parts.case,
+            operating_point: parts.operating_point,
+            thermal: parts.thermal,
+            bearing: parts.bearing,
+            ump: parts.ump,
+            static_position: parts.static_position,
+            response: ResponseSummary {
+                x_mean_um: response(Axis::X, |r| r.mean_um),
+                y_mean_um: response(Axis::Y, |r| r.mean_um),
+                x_pp_um: response(Axis::X, |r| r.pp_um),
+                y_pp_um: response(Axis::Y, |r| r.pp_um),
+                x_max_abs_um: response(Axis::X, |r| r.max_abs_um),
+                y_max_abs_um: response(Axis::Y, |r| r.max_abs_um),
+            },
+            components: analysis.components.clone(),
+            lines: analysis.lines.clone(),
+            unidentified: analysis.unidentified.clone(),
+            forces: parts.forces,
+            fit: FitSummary {
+                condition_number: analysis.quality.condition_number,
+                residual_rms_x_um: residual(Axis::X),
+                residual_rms_y_um: residual(Axis::Y),
+            },
+            solver: parts.solver,
+        }
     }
 
     /// The identified line of that name.
-    pub fn line(&self, name: &str) -> Option<&LineSummary> {
+    pub fn line(&self, name: &str) -> Option<&Line> {
         self.lines.iter().find(|l| l.name == name)
     }
 
     /// The component of that name.
-    pub fn component(&self, name: &str) -> Option<&ComponentSummary> {
+    pub fn component(&self, name: &str) -> Option<&Line> {
         self.components.iter().find(|c| c.name == name)
     }
 }

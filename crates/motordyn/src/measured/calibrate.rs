@@ -14,6 +14,7 @@ use serde::Serialize;
 use std::cell::RefCell;
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use crate::analysis::Axis;
 use crate::config::{Config, ConfigBuilder};
 use crate::error::Error;
 use crate::measured::compare::{analyze, compare_components, simulate_like, RecordAnalysis};
@@ -112,7 +113,8 @@ pub struct ResidualRow {
     pub record: String,
     /// The named line.
     pub component: String,
-    /// `y` for the analysed column, `x` for the record's x.
+    /// `y` for the analysed column (whatever its axis), `x` for the x column paired with a
+    /// vertical one.
     pub axis: &'static str,
     /// Measured amplitude, in µm.
     pub measured_um: f64,
@@ -148,11 +150,30 @@ pub struct Calibration {
     pub wall_s: f64,
 }
 
+/// Which measured amplitude of a line a residual fits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Reading {
+    /// The analysed column's, against the model's same axis.
+    Analysed,
+    /// The x column's beside a vertical analysed one, against the model's x.
+    PairedX,
+}
+
+impl Reading {
+    /// The reading's label in `residuals.csv`.
+    fn label(self) -> &'static str {
+        match self {
+            Reading::Analysed => "y",
+            Reading::PairedX => "x",
+        }
+    }
+}
+
 struct Target<'a> {
     record: &'a MeasuredRecord,
     analysis: RecordAnalysis,
-    /// (component, axis 0 = y / 1 = x, measured µm, noise floor µm)
-    lines: Vec<(&'static str, usize, f64, f64)>,
+    /// (component, reading, measured µm, noise floor µm)
+    lines: Vec<(String, Reading, f64, f64)>,
 }
 
 /// Residuals at one parameter set, or why a simulation failed.
@@ -211,16 +232,14 @@ fn simulate(
             let rows = compare_components(&t.analysis, &sim);
             Ok(t.lines
                 .iter()
-                .map(|(name, axis, _, _)| {
-                    let r = rows
+                .map(|(name, reading, _, _)| {
+                    let v = rows
                         .iter()
                         .find(|r| r.name == *name)
-                        .expect("the same names");
-                    let v = if *axis == 0 {
-                        r.simulated_y_um
-                    } else {
-                        r.simulated_x_um
-                    };
+                        .and_then(|r| match reading {
+                            Reading::Analysed => r.simulated_um,
+                            Reading::PairedX => r.simulated_x_um,
+                        });
                     v.unwrap_or(0.0)
                 })
                 .collect())
@@ -364,28 +383,29 @@ pub fn calibrate(
         let analysis = analyze(record, &config, None)?;
         // Weak lines of a bearing with clearance are the sensitive, nearly chaotic ones: fit to the
         // lines of at least STRONG_LINE times the record's strongest.
+        let axis = analysis.axis;
         let strongest = analysis
-            .components
+            .components()
             .iter()
-            .filter_map(|c| c.y_um)
+            .filter_map(|c| c.amplitude_um(axis))
             .fold(0.0, f64::max);
         let mut lines = Vec::new();
-        for c in analysis.components.iter().filter(|c| {
-            c.above_noise
-                && c.merged_into.is_none()
-                && c.y_um.unwrap_or(0.0) >= STRONG_LINE * strongest
-        }) {
-            lines.push((
-                c.name,
-                0,
-                c.y_um.expect("above noise has an amplitude"),
-                c.noise_floor_um,
-            ));
-            if let Some(x) = c
-                .x_um
-                .filter(|x| *x > 3.0 * c.noise_floor_um && *x >= STRONG_LINE * strongest)
-            {
-                lines.push((c.name, 1, x, c.noise_floor_um));
+        for (c, floor) in analysis.components_with_floors() {
+            // Above the noise, so it has an amplitude.
+            let Some(measured) = c
+                .amplitude_um(axis)
+                .filter(|a| floor.above_noise && *a >= STRONG_LINE * strongest)
+            else {
+                continue;
+            };
+            if c.merged_into.is_some() {
+                continue;
+            }
+            let n = floor.noise_floor_um;
+            lines.push((c.name.clone(), Reading::Analysed, measured, n));
+            let paired_x = if axis == Axis::Y { c.x_um } else { None };
+            if let Some(x) = paired_x.filter(|x| *x > 3.0 * n && *x >= STRONG_LINE * strongest) {
+                lines.push((c.name.clone(), Reading::PairedX, x, n));
             }
         }
         targets.push(Target {
@@ -509,12 +529,12 @@ pub fn calibrate(
     let mut rows = Vec::new();
     let mut k = 0;
     for t in &targets {
-        for (name, axis, measured, floor) in &t.lines {
+        for (name, reading, measured, floor) in &t.lines {
             let simulated = |r: f64| (measured + floor) * r.exp() - floor;
             rows.push(ResidualRow {
                 record: t.record.path.display().to_string(),
-                component: name.to_string(),
-                axis: if *axis == 0 { "y" } else { "x" },
+                component: name.clone(),
+                axis: reading.label(),
                 measured_um: *measured,
                 before_um: simulated(before[k]),
                 after_um: simulated(after[k]),

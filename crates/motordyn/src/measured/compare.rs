@@ -1,12 +1,15 @@
-//! Analysis of measured records exactly as simulated ones are analysed (docs/model.md §7), and their
-//! comparison with the model at the same operating point, record length and sample rate.
+//! Analysis of measured records exactly as simulated ones are analysed (docs/model.md §7): the
+//! running speed is estimated from the analysed column, then the record's displacements by axis
+//! go through [`crate::analysis::record::analyze_record`] at that speed, and each named line gets
+//! its local noise floor. Then their comparison with the model at the same operating point, record
+//! length and sample rate.
 
 use serde::Serialize;
 
-use crate::analysis::lines::{fit_with_lines, LineBasis, LineFit};
+use crate::analysis::lines::{Line, LineBasis, Peak};
+use crate::analysis::record::{analyze_record, Analysis, AnalysisSettings, Displacements};
 use crate::analysis::{
-    amplitude_spectrum, joint_fit_normal, median, named_frequencies, FitStatus, JointFit, QuickFit,
-    Spectrum,
+    amplitude_spectrum, joint_fit_normal, median, Axis, FitStatus, JointFit, QuickFit,
 };
 use crate::config::{Config, ConfigBuilder, OperatingOverride, OperatingSpec};
 use crate::error::{number, Error, Setting};
@@ -18,49 +21,17 @@ use crate::run::RunResult;
 /// Half-width of the speed search around the nominal rotor frequency.
 pub(crate) const SPEED_SEARCH: f64 = 0.03;
 
-/// One named line read off a record.
+/// How a named line of a record stands against the spectrum around it: what a measured record
+/// reports beside the line itself.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ComponentReading {
-    /// The line's name.
-    pub name: &'static str,
-    /// Its frequency at the record's running speed, Hz.
-    pub hz: f64,
-    /// Fitted amplitude of the analysed column, in µm; `None` when excluded.
-    pub y_um: Option<f64>,
-    /// Fitted amplitude of x, in µm, when the record has x.
-    pub x_um: Option<f64>,
-    /// Median spectrum amplitude of y near the line, away from every named line, µm.
-    pub noise_floor_um: f64,
-    /// Whether the y amplitude exceeds three times the local noise floor.
-    pub above_noise: bool,
-    /// The name whose column this one shares, when the two are too close to resolve.
-    pub merged_into: Option<&'static str>,
-}
-
-/// An identified line of a record: its fitted amplitudes, µm.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct LineReading {
-    /// The combination's name.
+pub struct NoiseFloor {
+    /// The line's name, as in [`RecordAnalysis::components`].
     pub name: String,
-    /// Frequency, Hz.
-    pub hz: f64,
-    /// Amplitude of the analysed column, in µm.
-    pub y_um: f64,
-    /// Amplitude of x, in µm, when the record has x.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub x_um: Option<f64>,
-}
-
-/// A peak no combination names: its spectral amplitudes, µm.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct PeakReading {
-    /// Peak frequency, Hz.
-    pub hz: f64,
-    /// Amplitude of the analysed column, in µm.
-    pub y_um: f64,
-    /// Amplitude of x, in µm, when the record has x.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub x_um: Option<f64>,
+    /// Median spectrum amplitude of the analysed column near the line, away from every named
+    /// line, µm.
+    pub noise_floor_um: f64,
+    /// Whether the analysed column's amplitude exceeds three times the local noise floor.
+    pub above_noise: bool,
 }
 
 /// A record analysed as in §7.
@@ -68,7 +39,8 @@ pub struct PeakReading {
 pub struct RecordAnalysis {
     /// The speed the record's metadata gives, in rpm.
     pub nominal_speed_rpm: f64,
-    /// The running speed: the largest y peak within ±3 % of the nominal f_r, refined.
+    /// The running speed: the largest peak of the analysed column within ±3 % of the nominal
+    /// f_r, refined.
     pub speed_rpm: f64,
     /// The running rotor frequency f_r, Hz.
     pub rotor_hz: f64,
@@ -80,46 +52,73 @@ pub struct RecordAnalysis {
     pub samples: usize,
     /// The sensor's quantisation step, when the values sit on a grid, µm.
     pub quantization_um: Option<f64>,
-    /// Median amplitude of the y spectrum up to 5 f_s, µm.
+    /// Median amplitude of the analysed column's spectrum up to 5 f_s, µm.
     pub noise_floor_um: f64,
-    /// The named lines of §7.1, in list order.
-    pub components: Vec<ComponentReading>,
-    /// The identified lines beyond the named set (§7), by frequency.
-    pub lines: Vec<LineReading>,
-    /// Peaks above the threshold that no combination names.
-    pub unidentified: Vec<PeakReading>,
-    /// The model's axis the analysed column is compared with: `x` for a horizontal column
-    /// (`--column x`), else `y`.
-    pub axis: &'static str,
+    /// The axis of the analysed column, which the model's same axis is compared with: `x` for a
+    /// horizontal column (`--column x`), else `y`.
+    pub axis: Axis,
+    /// The record's analysis at the running speed, as a simulated record's (§7): its named
+    /// lines, identified lines and unidentified peaks, by axis; its spectrum reaches beyond the
+    /// highest named line (to 1.1 × max(2 fvc, 5 f_s) + 1 Hz).
+    pub analysis: Analysis,
+    /// The local noise floor of each named line, in the order of the analysis' components.
+    pub noise_floors: Vec<NoiseFloor>,
     /// What limits this record's analysis (e.g. lines beyond the Nyquist frequency).
     pub warnings: Vec<String>,
-    /// The amplitude spectrum of the analysed column (and of x, when present), in m.
-    #[serde(skip)]
-    pub spectrum: Spectrum,
 }
 
 impl RecordAnalysis {
+    /// The named lines of §7.1, in list order.
+    pub fn components(&self) -> &[Line] {
+        &self.analysis.components
+    }
+
+    /// The identified lines beyond the named set (§7.2), by frequency.
+    pub fn lines(&self) -> &[Line] {
+        &self.analysis.lines
+    }
+
+    /// Peaks above the threshold that no combination names.
+    pub fn unidentified(&self) -> &[Peak] {
+        &self.analysis.unidentified
+    }
+
     /// The named line of that name.
-    pub fn component(&self, name: &str) -> Option<&ComponentReading> {
-        self.components.iter().find(|c| c.name == name)
+    pub fn component(&self, name: &str) -> Option<&Line> {
+        self.analysis.component(name)
+    }
+
+    /// The noise floor of the named line of that name.
+    pub fn noise_floor(&self, name: &str) -> Option<&NoiseFloor> {
+        self.noise_floors.iter().find(|f| f.name == name)
+    }
+
+    /// Each named line with its noise floor, in list order.
+    pub fn components_with_floors(&self) -> impl Iterator<Item = (&Line, &NoiseFloor)> {
+        self.analysis.components.iter().zip(&self.noise_floors)
+    }
+
+    /// The amplitude spectrum of the analysed column, in metres.
+    pub fn analysed_spectrum(&self) -> &[f64] {
+        self.analysis.spectrum_of(self.axis).unwrap_or_default()
     }
 }
 
-/// The frequency of the largest spectral line within ±3 % of `nominal_hz` (to the bin; the joint
-/// fit refines it). `None` when no line in the band stands above three times its median level.
-pub(crate) fn largest_peak_hz(spectrum: &Spectrum, nominal_hz: f64) -> Option<f64> {
-    let amps = &spectrum.amplitudes[0];
+/// The frequency of the largest line of one signal's spectrum (bins `frequency_hz`, amplitudes
+/// `amps`) within ±3 % of `nominal_hz` (to the bin; the joint fit refines it). `None` when no
+/// line in the band stands above three times its median level.
+pub(crate) fn largest_peak_hz(frequency_hz: &[f64], amps: &[f64], nominal_hz: f64) -> Option<f64> {
     let (lo, hi) = (
         nominal_hz * (1.0 - SPEED_SEARCH),
         nominal_hz * (1.0 + SPEED_SEARCH),
     );
     let band: Vec<usize> = (0..amps.len())
-        .filter(|&k| spectrum.frequency_hz[k] >= lo && spectrum.frequency_hz[k] <= hi)
+        .filter(|&k| frequency_hz[k] >= lo && frequency_hz[k] <= hi)
         .collect();
     let k = *band.iter().max_by(|&&a, &&b| amps[a].total_cmp(&amps[b]))?;
     // The level a line must stand above: the median over the band, or over ±16 bins when the
     // band holds fewer (a short record's band is a few bins, all of them the line's own).
-    let bin = spectrum.frequency_hz.get(1).copied().unwrap_or(1.0);
+    let bin = frequency_hz.get(1).copied().unwrap_or(1.0);
     let centre = (nominal_hz / bin).round() as usize;
     let level = if band.len() >= 33 {
         median(band.iter().map(|&i| amps[i]).collect())
@@ -130,7 +129,7 @@ pub(crate) fn largest_peak_hz(spectrum: &Spectrum, nominal_hz: f64) -> Option<f6
         );
         median(amps[from..to].to_vec())
     };
-    (amps[k] > 3.0 * level).then(|| spectrum.frequency_hz[k])
+    (amps[k] > 3.0 * level).then(|| frequency_hz[k])
 }
 
 /// The minimum of a unimodal `f` on [a, b] by golden-section search, to `tolerance`.
@@ -183,10 +182,15 @@ pub fn analyze(
 ) -> Result<RecordAnalysis, Error> {
     let nominal = nominal_operating_point(record, config)?;
     let rate = record.sample_rate_hz;
-    let n = record.y.len();
+    let p = || record.path.display().to_string();
+    let axis = record.analysed_axis();
+    let analysed = record.analysed().ok_or_else(|| RecordError::Format {
+        path: p(),
+        message: format!("the record holds no {axis} column, the axis of the analysed one"),
+    })?;
+    let n = analysed.len();
     let record_s = n as f64 / rate;
     let min_samples = 64;
-    let p = || record.path.display().to_string();
     if n < min_samples {
         return Err(RecordError::TooShort {
             path: p(),
@@ -238,34 +242,41 @@ pub fn analyze(
     }
     let geometry = BearingGeometry::from_config(&config.bearing)?;
     let max_hz = 5.0 * nominal.supply_hz;
-    let signals: Vec<&[f64]> = std::iter::once(record.y.as_slice())
-        .chain(record.x.as_deref())
-        .collect();
+    let displacements = Displacements::new(
+        record.x.as_deref(),
+        record.y.as_deref(),
+        rate,
+        record.start_time_s,
+    )?;
+    // x before y, as every analysis takes them.
+    let signals = displacements.signals();
     // To beyond the highest named line (2 fvc, with the speed's ±3 %) and 5 f_s, so that every
     // named line has its noise floor around it; not to Nyquist, which for a long fast record
     // would hold as many bins as samples.
     let spectrum_hz = (1.1 * (2.0 * nominal.rotor_hz * geometry.ball_pass_ratio()).max(max_hz)
         + 1.0)
         .min(rate / 2.0);
-    let spectrum = amplitude_spectrum(&signals, rate, config.analysis.window, spectrum_hz);
+    // The speed is read off the analysed column's spectrum.
+    let search = amplitude_spectrum(&[analysed], rate, config.analysis.window, spectrum_hz);
+    let (search_hz, search_amps) = (&search.frequency_hz, &search.amplitudes[0]);
     let supply_of = |rotor_hz: f64| match record.meta.supply_frequency_hz {
         Some(f) => f,
         None => nominal.pole_pairs as f64 * rotor_hz / (1.0 - nominal.slip),
     };
-    let names_at = |rotor_hz: f64| {
-        named_frequencies(
-            rotor_hz,
-            supply_of(rotor_hz),
-            rotor_hz * geometry.cage_ratio(),
-            rotor_hz * geometry.ball_pass_ratio(),
-            nominal.pole_pairs,
-        )
+    // The bases of the lines, and the named lines, at a rotor frequency.
+    let basis_at = |rotor_hz: f64| LineBasis {
+        rotor_hz,
+        supply_hz: supply_of(rotor_hz),
+        ball_pass_hz: rotor_hz * geometry.ball_pass_ratio(),
+        cage_hz: rotor_hz * geometry.cage_ratio(),
+        pole_pairs: nominal.pole_pairs,
     };
+    let names_at = |rotor_hz: f64| basis_at(rotor_hz).named();
     // The peak gives f_r to the bin, or it may be one of the UMP sidebands 2 s f_s beside fr.
     // The joint fit of all named lines separates them: its residual over f_r has shallow local
     // minima a bin apart, so it is scanned at a tenth of a bin over ±1 bin around each reading of
     // the peak (as fr, as 2fs-fr, as 3fr-2fs), and the best point is refined by golden section.
-    let Some(peak_hz) = largest_peak_hz(&spectrum, nominal.rotor_hz) else {
+    let Some(peak_hz) = largest_peak_hz(search_hz, search_amps, nominal.rotor_hz) else {
         return Err(RecordError::Format {
             path: p(),
             message: format!(
@@ -281,7 +292,7 @@ pub fn analyze(
     // outside the band: the nominal speed is off by more than the search allows.
     let edge = {
         let k = (peak_hz / bin).round() as usize;
-        let amps = &spectrum.amplitudes[0];
+        let amps = search_amps;
         let outside = |j: usize| {
             let f = j as f64 * bin;
             f < nominal.rotor_hz * (1.0 - SPEED_SEARCH)
@@ -397,41 +408,22 @@ pub fn analyze(
         .into());
     }
     let supply_hz = supply_of(rotor_hz);
-    let names = names_at(rotor_hz);
-    let basis = LineBasis {
-        rotor_hz,
-        supply_hz,
-        ball_pass_hz: rotor_hz * geometry.ball_pass_ratio(),
-        cage_hz: rotor_hz * geometry.cage_ratio(),
-    };
-    let LineFit {
-        fit,
-        lines,
-        unidentified,
-    } = fit_with_lines(&signals, rate, record.start_time_s, &names, &basis, max_hz);
-    let components = readings(&fit, &spectrum, record.x.is_some());
-    let has_x = record.x.is_some();
-    let lines = lines
-        .into_iter()
-        .map(|l| LineReading {
-            y_um: l.phasors[0].norm() * 1e6,
-            x_um: has_x.then(|| l.phasors[1].norm() * 1e6),
-            name: l.name,
-            hz: l.hz,
-        })
-        .collect();
-    let unidentified = unidentified
-        .into_iter()
-        .map(|p| PeakReading {
-            hz: p.hz,
-            y_um: p.amplitudes[0] * 1e6,
-            x_um: has_x.then(|| p.amplitudes[1] * 1e6),
-        })
-        .collect();
-    let in_band: Vec<f64> = spectrum
+    let analysis = analyze_record(
+        &displacements,
+        &basis_at(rotor_hz),
+        &AnalysisSettings {
+            window: config.analysis.window,
+            spectrum_max_hz: spectrum_hz,
+            lines_max_hz: max_hz,
+        },
+    );
+    let noise_floors = noise_floors(&analysis, axis);
+    let spectrum = analysis.spectrum_of(axis).unwrap_or_default();
+    let in_band: Vec<f64> = analysis
+        .spectrum
         .frequency_hz
         .iter()
-        .zip(&spectrum.amplitudes[0])
+        .zip(spectrum)
         .skip(1)
         .filter(|(f, _)| **f <= max_hz)
         .map(|(_, a)| a * 1e6)
@@ -443,18 +435,16 @@ pub fn analyze(
         supply_hz,
         sample_rate_hz: rate,
         samples: n,
-        quantization_um: quantization_step(&record.y).map(|q| q * 1e6),
+        quantization_um: quantization_step(analysed).map(|q| q * 1e6),
         noise_floor_um: median(in_band),
-        warnings: warnings(&fit, rate, supply_hz)
+        warnings: warnings(&analysis.fit, rate, supply_hz)
             .into_iter()
             .chain(ambiguity)
             .chain(edge)
             .collect(),
-        components,
-        lines,
-        unidentified,
-        axis: if record.horizontal() { "x" } else { "y" },
-        spectrum,
+        noise_floors,
+        axis,
+        analysis,
     })
 }
 
@@ -489,17 +479,21 @@ fn warnings(fit: &JointFit, rate: f64, supply_hz: f64) -> Vec<String> {
     w
 }
 
-/// Amplitudes and local noise floors of the fitted lines.
-fn readings(fit: &JointFit, spectrum: &Spectrum, has_x: bool) -> Vec<ComponentReading> {
-    let f = &spectrum.frequency_hz;
-    let bin = f.get(1).copied().unwrap_or(1.0);
-    let lines: Vec<f64> = fit.components.iter().map(|c| c.hz).collect();
-    fit.components
+/// The local noise floor of each named line: the median of the spectrum of the analysed column,
+/// on `axis`, within 20 bins (at least 1 Hz) of the line and more than 3 bins from every named
+/// line.
+fn noise_floors(analysis: &Analysis, axis: Axis) -> Vec<NoiseFloor> {
+    let frequency_hz = &analysis.spectrum.frequency_hz;
+    let spectrum = analysis.spectrum_of(axis).unwrap_or_default();
+    let bin = frequency_hz.get(1).copied().unwrap_or(1.0);
+    let lines: Vec<f64> = analysis.components.iter().map(|c| c.hz).collect();
+    analysis
+        .components
         .iter()
         .map(|c| {
-            let near: Vec<f64> = f
+            let near: Vec<f64> = frequency_hz
                 .iter()
-                .zip(&spectrum.amplitudes[0])
+                .zip(spectrum)
                 .filter(|(fk, _)| {
                     (**fk - c.hz).abs() <= (20.0 * bin).max(1.0)
                         && lines.iter().all(|l| (**fk - l).abs() > 3.0 * bin)
@@ -507,19 +501,12 @@ fn readings(fit: &JointFit, spectrum: &Spectrum, has_x: bool) -> Vec<ComponentRe
                 .map(|(_, a)| a * 1e6)
                 .collect();
             let noise_floor_um = median(near);
-            let amp = |i: usize| c.phasors.as_ref().map(|p| p[i].norm() * 1e6);
-            let y_um = amp(0);
-            ComponentReading {
-                name: c.name,
-                hz: c.hz,
-                y_um,
-                x_um: if has_x { amp(1) } else { None },
+            NoiseFloor {
+                name: c.name.clone(),
                 noise_floor_um,
-                above_noise: noise_floor_um > 0.0 && y_um.is_some_and(|a| a > 3.0 * noise_floor_um),
-                merged_into: match c.status {
-                    FitStatus::MergedInto(m) => Some(m),
-                    _ => None,
-                },
+                above_noise: noise_floor_um > 0.0
+                    && c.amplitude_um(axis)
+                        .is_some_and(|a| a > 3.0 * noise_floor_um),
             }
         })
         .collect()
@@ -538,29 +525,30 @@ pub fn simulate_like(
             supply_frequency_hz: record.meta.supply_frequency_hz,
             slip: None,
         })
-        .with_record_length(record.sample_rate_hz, record.y.len() as u64)?;
+        .with_record_length(record.sample_rate_hz, record.samples() as u64)?;
     if let Some(t) = record.meta.temperature_c {
         b = b.with_temperature(t);
     }
     crate::run(&b.build()?)
 }
 
-/// One line of a comparison.
+/// One line of a comparison: the analysed column against the model's same axis, and a vertical
+/// record's paired x against the model's x.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ComponentComparison {
     /// The line's name.
-    pub name: &'static str,
+    pub name: String,
     /// Its frequency at the record's running speed, Hz.
     pub hz: f64,
-    /// Measured amplitude of the analysed column, in µm.
-    pub measured_y_um: Option<f64>,
+    /// Measured amplitude of the analysed column, on the axis [`RecordAnalysis::axis`], in µm.
+    pub measured_um: Option<f64>,
     /// Simulated amplitude on the same axis, in µm.
-    pub simulated_y_um: Option<f64>,
+    pub simulated_um: Option<f64>,
     /// (simulated - measured) / measured, in percent.
     pub deviation_pct: Option<f64>,
-    /// Measured amplitude of x, in µm, when the record has x.
+    /// Measured amplitude of x, in µm, when the record has x beside a vertical analysed column.
     pub measured_x_um: Option<f64>,
-    /// Simulated amplitude of x, in µm, when the record has x.
+    /// Simulated amplitude of x, in µm, when the record has x beside a vertical analysed column.
     pub simulated_x_um: Option<f64>,
     /// Whether the measured amplitude exceeds three times its local noise floor.
     pub above_noise: bool,
@@ -571,31 +559,35 @@ pub fn compare_components(
     measured: &RecordAnalysis,
     simulated: &RunResult,
 ) -> Vec<ComponentComparison> {
+    let axis = measured.axis;
     measured
-        .components
-        .iter()
-        .map(|m| {
-            let s = simulated.summary.component(m.name);
+        .components_with_floors()
+        .map(|(m, floor)| {
+            let s = simulated.summary.component(&m.name);
             // The analysed column against the model's same axis.
-            let sim_y = s.and_then(|s| if measured.axis == "x" { s.x_um } else { s.y_um });
+            let (meas, sim) = (m.amplitude_um(axis), s.and_then(|s| s.amplitude_um(axis)));
+            // x beside a vertical analysed column.
+            let paired_x = if axis == Axis::Y { m.x_um } else { None };
             ComponentComparison {
-                name: m.name,
+                name: m.name.clone(),
                 hz: m.hz,
-                measured_y_um: m.y_um,
-                simulated_y_um: sim_y,
-                deviation_pct: match (m.y_um, sim_y) {
+                measured_um: meas,
+                simulated_um: sim,
+                deviation_pct: match (meas, sim) {
                     (Some(a), Some(b)) if a > 0.0 => Some(100.0 * (b - a) / a),
                     _ => None,
                 },
-                measured_x_um: m.x_um,
-                simulated_x_um: m.x_um.and(s.and_then(|s| s.x_um)),
-                above_noise: m.above_noise,
+                measured_x_um: paired_x,
+                simulated_x_um: paired_x.and(s.and_then(|s| s.x_um)),
+                above_noise: floor.above_noise,
             }
         })
         .collect()
 }
 
-/// Overlay plots: the y spectra, the first half second of y, and the orbits where x exists.
+/// Overlay plots: the spectra of the analysed column and of the model's same axis, the first half
+/// second of each, and the orbits where the record has both x and y. (The titles say y whatever
+/// the analysed axis.)
 pub(crate) fn overlay_plots(
     record: &MeasuredRecord,
     measured: &RecordAnalysis,
@@ -608,26 +600,24 @@ pub(crate) fn overlay_plots(
         label: label.into(),
         points,
     };
+    let axis = measured.axis;
+    let sim = &simulated.analysis;
     // Both to the simulated spectrum's range, 5 f_s.
-    let max_hz = simulated
-        .spectrum
-        .frequency_hz
-        .last()
-        .copied()
-        .unwrap_or(0.0);
-    let sim_spectrum: Vec<(f64, f64)> = simulated
+    let max_hz = sim.spectrum.frequency_hz.last().copied().unwrap_or(0.0);
+    let sim_spectrum: Vec<(f64, f64)> = sim
         .spectrum
         .frequency_hz
         .iter()
-        .zip(&simulated.spectrum.amplitudes[usize::from(measured.axis == "y")])
+        .zip(sim.spectrum_of(axis).unwrap_or_default())
         .filter(|(f, _)| **f <= max_hz)
         .map(|(f, a)| (*f, a * 1e6))
         .collect();
     let meas_spectrum = measured
+        .analysis
         .spectrum
         .frequency_hz
         .iter()
-        .zip(&measured.spectrum.amplitudes[0])
+        .zip(measured.analysed_spectrum())
         .filter(|(f, _)| **f <= max_hz)
         .map(|(f, a)| (*f, a * 1e6))
         .collect();
@@ -647,9 +637,14 @@ pub(crate) fn overlay_plots(
         "spectra.svg".to_string(),
         panels_svg("Measured and simulated spectra", &[spectra], 1, (1000, 520))?,
     ));
-    let window = ((0.5 * record.sample_rate_hz) as usize).min(record.y.len());
+    let analysed = record.analysed().unwrap_or_default();
+    let window = ((0.5 * record.sample_rate_hz) as usize).min(analysed.len());
     let rate = record.sample_rate_hz;
     let r = &simulated.record;
+    let model = match axis {
+        Axis::X => &r.x,
+        Axis::Y => &r.y,
+    };
     let time = Panel {
         title: "the first 0.5 s of y, each from its own start".into(),
         x_desc: "time from the record's start (s)".into(),
@@ -659,17 +654,14 @@ pub(crate) fn overlay_plots(
                 "measured",
                 Case::Coupled,
                 (0..window)
-                    .map(|i| (i as f64 / rate, record.y[i] * 1e6))
+                    .map(|i| (i as f64 / rate, analysed[i] * 1e6))
                     .collect(),
             ),
             series(
                 "simulated",
                 Case::NbbOnly,
-                (0..window.min(r.y.len()))
-                    .map(|i| {
-                        let model = if measured.axis == "x" { &r.x } else { &r.y };
-                        (i as f64 / rate, model[i] * 1e6)
-                    })
+                (0..window.min(model.len()))
+                    .map(|i| (i as f64 / rate, model[i] * 1e6))
                     .collect(),
             ),
         ],
@@ -685,7 +677,7 @@ pub(crate) fn overlay_plots(
             (1000, 520),
         )?,
     ));
-    if let Some(x) = &record.x {
+    if let (Some(x), Some(y)) = (&record.x, &record.y) {
         let tail = x.len().saturating_sub(2048);
         let sim_tail = r.x.len().saturating_sub(2048);
         let orbit = Panel {
@@ -696,9 +688,7 @@ pub(crate) fn overlay_plots(
                 series(
                     "measured",
                     Case::Coupled,
-                    (tail..x.len())
-                        .map(|i| (x[i] * 1e6, record.y[i] * 1e6))
-                        .collect(),
+                    (tail..x.len()).map(|i| (x[i] * 1e6, y[i] * 1e6)).collect(),
                 ),
                 series(
                     "simulated",

@@ -5,12 +5,12 @@ use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
+use crate::analysis::lines::{Line, Peak};
+use crate::analysis::Axis;
 use crate::config::ConfigBuilder;
 use crate::error::Error;
 use crate::measured::calibrate::{calibrated_config, Calibration, ResidualRow};
-use crate::measured::compare::{
-    overlay_plots, ComponentComparison, ComponentReading, LineReading, PeakReading, RecordAnalysis,
-};
+use crate::measured::compare::{overlay_plots, ComponentComparison, NoiseFloor, RecordAnalysis};
 use crate::measured::MeasuredRecord;
 use crate::output::{create_dir, write_atomic, write_csv, write_json};
 use crate::run::RunResult;
@@ -18,35 +18,103 @@ use crate::run::RunResult;
 /// The simulated amplitudes beside a measured line, µm.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SimulatedAmplitudes {
-    /// Simulated y amplitude, µm.
+    /// Simulated amplitude on the analysed column's axis, µm.
     pub y_um: Option<f64>,
-    /// Simulated x amplitude, µm.
+    /// Simulated x amplitude beside a vertical analysed column, µm.
     pub x_um: Option<f64>,
 }
 
-/// One named line in `analysis.json` and `compare.json`.
+/// One line of `analysis.json` and `compare.json`: a named line (keyed by its name, with its
+/// noise floor, and in `compare.json` the model's amplitudes), an identified line (with its
+/// name) or an unidentified peak. Its `y_um` is the analysed column's amplitude, on the axis the
+/// report's `axis` gives (the key keeps its name for a horizontal column); its `x_um` that of the
+/// x column paired with a vertical one.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ComponentEntry {
+pub struct ReportLine {
+    /// The identified line's name (named lines are keyed by theirs, peaks have none).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
     /// The line's frequency, Hz.
     pub hz: f64,
-    /// Measured y amplitude, µm.
+    /// Measured amplitude of the analysed column, µm.
     pub y_um: Option<f64>,
-    /// Measured x amplitude, µm, when the record has x.
+    /// Measured x amplitude beside a vertical analysed column, µm.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub x_um: Option<f64>,
-    /// Median spectrum amplitude near the line, µm.
-    pub noise_floor_um: f64,
-    /// Whether the y amplitude exceeds three times the local noise floor.
-    pub above_noise: bool,
+    /// Median spectrum amplitude near a named line, µm.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub noise_floor_um: Option<f64>,
+    /// Whether a named line's amplitude exceeds three times its local noise floor.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub above_noise: Option<bool>,
     /// The line this name merged into, when two names share a frequency.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub merged_into: Option<&'static str>,
+    pub merged_into: Option<String>,
     /// The model's amplitudes (`compare` only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub simulated: Option<SimulatedAmplitudes>,
     /// (simulated − measured) / measured, %, (`compare` only; null when not comparable).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub deviation_pct: Option<Option<f64>>,
+}
+
+impl ReportLine {
+    /// The amplitudes of the analysed column, on `axis`, and of x beside a vertical one.
+    fn amplitudes(axis: Axis, on: impl Fn(Axis) -> Option<f64>) -> (Option<f64>, Option<f64>) {
+        let paired_x = match axis {
+            Axis::Y => on(Axis::X),
+            Axis::X => None,
+        };
+        (on(axis), paired_x)
+    }
+
+    fn named(line: &Line, floor: &NoiseFloor, axis: Axis) -> Self {
+        let (y_um, x_um) = Self::amplitudes(axis, |a| line.amplitude_um(a));
+        ReportLine {
+            name: None,
+            hz: line.hz,
+            y_um,
+            x_um,
+            noise_floor_um: Some(floor.noise_floor_um),
+            above_noise: Some(floor.above_noise),
+            merged_into: line.merged_into.clone(),
+            simulated: None,
+            deviation_pct: None,
+        }
+    }
+
+    fn identified(line: &Line, axis: Axis) -> Self {
+        let (y_um, x_um) = Self::amplitudes(axis, |a| line.amplitude_um(a));
+        ReportLine {
+            name: Some(line.name.clone()),
+            y_um,
+            x_um,
+            ..Self::peak_at(line.hz)
+        }
+    }
+
+    fn peak(peak: &Peak, axis: Axis) -> Self {
+        let (y_um, x_um) = Self::amplitudes(axis, |a| peak.amplitude_um(a));
+        ReportLine {
+            y_um,
+            x_um,
+            ..Self::peak_at(peak.hz)
+        }
+    }
+
+    fn peak_at(hz: f64) -> Self {
+        ReportLine {
+            name: None,
+            hz,
+            y_um: None,
+            x_um: None,
+            noise_floor_um: None,
+            above_noise: None,
+            merged_into: None,
+            simulated: None,
+            deviation_pct: None,
+        }
+    }
 }
 
 /// A JSON object from (key, value) pairs, in their order.
@@ -64,7 +132,7 @@ impl<K: Serialize, V: Serialize> Serialize for Keyed<K, V> {
 }
 
 /// The named lines, keyed by name in the analysis' order.
-pub type Components = Keyed<&'static str, ComponentEntry>;
+pub type Components = Keyed<String, ReportLine>;
 
 /// `analysis.json` and `analyze --json`; with the simulated amplitudes, `compare.json`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -81,38 +149,26 @@ pub struct AnalysisReport<'a> {
     pub sample_rate_hz: f64,
     /// Samples analysed.
     pub samples: usize,
-    /// The model axis the analysed column is compared with (`x` or `y`).
-    pub axis: &'static str,
+    /// The axis of the analysed column, which the model's same axis is compared with.
+    pub axis: Axis,
     /// The sensor's quantisation step, µm, when the values sit on a grid.
     pub quantization_um: Option<f64>,
-    /// Median amplitude of the y spectrum up to 5 f_s, µm.
+    /// Median amplitude of the analysed column's spectrum up to 5 f_s, µm.
     pub noise_floor_um: f64,
     /// What limits this record's analysis.
     pub warnings: &'a [String],
     /// The named lines.
     pub components: Components,
     /// The identified lines beyond the named set.
-    pub lines: &'a [LineReading],
+    pub lines: Vec<ReportLine>,
     /// Peaks that no combination names.
-    pub unidentified: &'a [PeakReading],
-}
-
-fn entry(c: &ComponentReading) -> ComponentEntry {
-    ComponentEntry {
-        hz: c.hz,
-        y_um: c.y_um,
-        x_um: c.x_um,
-        noise_floor_um: c.noise_floor_um,
-        above_noise: c.above_noise,
-        merged_into: c.merged_into,
-        simulated: None,
-        deviation_pct: None,
-    }
+    pub unidentified: Vec<ReportLine>,
 }
 
 impl<'a> AnalysisReport<'a> {
     /// The report of a measured record's analysis.
     pub fn of(a: &'a RecordAnalysis) -> Self {
+        let axis = a.axis;
         AnalysisReport {
             speed_rpm: a.speed_rpm,
             nominal_speed_rpm: a.nominal_speed_rpm,
@@ -120,13 +176,25 @@ impl<'a> AnalysisReport<'a> {
             supply_hz: a.supply_hz,
             sample_rate_hz: a.sample_rate_hz,
             samples: a.samples,
-            axis: a.axis,
+            axis,
             quantization_um: a.quantization_um,
             noise_floor_um: a.noise_floor_um,
             warnings: &a.warnings,
-            components: Keyed(a.components.iter().map(|c| (c.name, entry(c))).collect()),
-            lines: &a.lines,
-            unidentified: &a.unidentified,
+            components: Keyed(
+                a.components_with_floors()
+                    .map(|(c, floor)| (c.name.clone(), ReportLine::named(c, floor, axis)))
+                    .collect(),
+            ),
+            lines: a
+                .lines()
+                .iter()
+                .map(|l| ReportLine::identified(l, axis))
+                .collect(),
+            unidentified: a
+                .unidentified()
+                .iter()
+                .map(|p| ReportLine::peak(p, axis))
+                .collect(),
         }
     }
 
@@ -136,7 +204,7 @@ impl<'a> AnalysisReport<'a> {
         for r in rows {
             if let Some((_, e)) = report.components.0.iter_mut().find(|(n, _)| *n == r.name) {
                 e.simulated = Some(SimulatedAmplitudes {
-                    y_um: r.simulated_y_um,
+                    y_um: r.simulated_um,
                     x_um: r.simulated_x_um,
                 });
                 e.deviation_pct = Some(r.deviation_pct);
@@ -146,18 +214,20 @@ impl<'a> AnalysisReport<'a> {
     }
 }
 
-/// `analyze --out DIR`: `analysis.json` and `spectrum.csv` (f_hz, y_um of the analysed column).
+/// `analyze --out DIR`: `analysis.json` and `spectrum.csv` (f_hz, and y_um the analysed
+/// column's amplitude whatever its axis).
 pub fn write_analysis(dir: &Path, a: &RecordAnalysis) -> Result<Vec<PathBuf>, Error> {
     create_dir(dir)?;
     let (json, spectrum) = (dir.join("analysis.json"), dir.join("spectrum.csv"));
     write_json(&json, &AnalysisReport::of(a))?;
-    let s = &a.spectrum;
     write_csv(
         &spectrum,
         &["f_hz", "y_um"],
-        s.frequency_hz
+        a.analysis
+            .spectrum
+            .frequency_hz
             .iter()
-            .zip(&s.amplitudes[0])
+            .zip(a.analysed_spectrum())
             .map(|(f, y)| [format!("{f:.9e}"), format!("{:.9e}", y * 1e6)]),
     )?;
     Ok(vec![json, spectrum])
@@ -187,10 +257,10 @@ pub fn write_comparison(
         ],
         rows.iter().map(|r| {
             [
-                r.name.to_string(),
+                r.name.clone(),
                 format!("{:.6}", r.hz),
-                f(r.measured_y_um),
-                f(r.simulated_y_um),
+                f(r.measured_um),
+                f(r.simulated_um),
                 f(r.deviation_pct),
                 r.above_noise.to_string(),
             ]

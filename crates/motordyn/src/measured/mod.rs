@@ -9,6 +9,7 @@ pub mod files;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
+use crate::analysis::Axis;
 pub use crate::error::RecordError;
 use crate::error::Setting;
 
@@ -107,7 +108,9 @@ impl Sidecar {
     }
 }
 
-/// A measured record in SI units.
+/// A measured record in SI units, its displacements by axis (docs/model.md §0): the analysed
+/// column on its axis ([`MeasuredRecord::analysed_axis`]), and the horizontal column paired with
+/// a vertical one when the record has it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MeasuredRecord {
     /// The file it was read from.
@@ -116,22 +119,52 @@ pub struct MeasuredRecord {
     pub sample_rate_hz: f64,
     /// Time of the first sample, s (0 without a time column).
     pub start_time_s: f64,
-    /// Vertical displacement, m.
-    pub y: Vec<f64>,
-    /// Horizontal displacement, m, when the record has it.
+    /// Horizontal displacement, m: the analysed column when it is horizontal, else the `x…`
+    /// column paired with the vertical one, when the record has it.
     pub x: Option<Vec<f64>>,
+    /// Vertical displacement, m: the analysed column unless it is horizontal.
+    pub y: Option<Vec<f64>>,
     /// The record's metadata after flags overrode the sidecar.
     pub meta: Sidecar,
 }
 
+/// Whether a displacement column of that name is horizontal: its name starts with `x`.
+fn is_horizontal(column: Option<&str>) -> bool {
+    column.is_some_and(|c| c.trim().to_ascii_lowercase().starts_with('x'))
+}
+
 impl MeasuredRecord {
-    /// Whether the analysed column (`y` here) is a horizontal displacement: a `column` whose
-    /// name starts with `x`. The model is then compared with its x.
+    /// Whether the analysed column is a horizontal displacement: a `column` whose name starts
+    /// with `x`. It is then the record's x, compared with the model's x.
     pub(crate) fn horizontal(&self) -> bool {
-        self.meta
-            .column
-            .as_deref()
-            .is_some_and(|c| c.trim().to_ascii_lowercase().starts_with('x'))
+        is_horizontal(self.meta.column.as_deref())
+    }
+
+    /// The axis of the analysed column: x for a horizontal one, else y.
+    pub fn analysed_axis(&self) -> Axis {
+        if self.horizontal() {
+            Axis::X
+        } else {
+            Axis::Y
+        }
+    }
+
+    /// The displacement on `axis`, m, if the record has it.
+    pub fn signal(&self, axis: Axis) -> Option<&[f64]> {
+        match axis {
+            Axis::X => self.x.as_deref(),
+            Axis::Y => self.y.as_deref(),
+        }
+    }
+
+    /// The analysed column, m (`None` only for a record built without it).
+    pub fn analysed(&self) -> Option<&[f64]> {
+        self.signal(self.analysed_axis())
+    }
+
+    /// Samples in the record.
+    pub fn samples(&self) -> usize {
+        self.x.as_ref().or(self.y.as_ref()).map_or(0, Vec::len)
     }
 }
 
@@ -472,10 +505,16 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
     let meta = meta.clone();
     let flag_unit = meta.unit.as_deref().map(LengthUnit::parse).transpose()?;
     let wanted = meta.column.clone().unwrap_or_else(|| "y".into());
+    let axis = if is_horizontal(meta.column.as_deref()) {
+        Axis::X
+    } else {
+        Axis::Y
+    };
     // The columns move out of the table (no copies: a long record is large).
     let mut table = table;
     let names = table.names.take();
-    let (t, y, x, y_unit) = match &names {
+    // The analysed column, the x column paired with a vertical one, and the unit.
+    let (t, analysed, paired, unit) = match &names {
         Some(names) => {
             let n: Vec<String> = names.iter().map(|s| normalized(s)).collect();
             let find = |want: &str| {
@@ -534,12 +573,24 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
                     setting: Setting::SampleRate,
                 });
             }
+            if axis == Axis::X && c.len() > offset + 1 {
+                return Err(RecordError::Format {
+                    path: p(),
+                    message: format!(
+                        "`column = {}` takes the record's one displacement column as horizontal, \
+                         but this record without a header has {} (t y x): give a header naming \
+                         the columns",
+                        crate::error::echo(&wanted),
+                        c.len() - offset
+                    ),
+                });
+            }
             let time = (offset == 1).then(|| std::mem::take(&mut c[0]));
             let x = c.get_mut(offset + 1).map(std::mem::take);
             (time, std::mem::take(&mut c[offset]), x, flag_unit)
         }
     };
-    let unit = y_unit.ok_or_else(|| RecordError::NeedsSetting {
+    let unit = unit.ok_or_else(|| RecordError::NeedsSetting {
         path: p(),
         message: "the displacement unit is unknown: name the column with its unit (y_um, y_mm, \
                   y_m) or give the unit"
@@ -589,10 +640,14 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
                     ),
                 });
             }
-            if t.len() != y.len() {
+            if t.len() != analysed.len() {
                 return Err(RecordError::Format {
                     path: p(),
-                    message: format!("the time column has {} samples and y {}", t.len(), y.len()),
+                    message: format!(
+                        "the time column has {} samples and {axis} {}",
+                        t.len(),
+                        analysed.len()
+                    ),
                 });
             }
             if let Some(rate) = rate.filter(|r| (r / from_time - 1.0).abs() > 1e-3) {
@@ -624,28 +679,33 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
         });
     }
     let si = unit.to_si();
-    let y: Vec<f64> = y.iter().map(|v| v * si).collect();
-    let x: Option<Vec<f64>> = x.map(|x| x.iter().map(|v| v * si).collect());
-    check_signal(path, "y", &y)?;
-    if let Some(x) = &x {
-        if x.len() != y.len() {
+    let analysed: Vec<f64> = analysed.iter().map(|v| v * si).collect();
+    let paired: Option<Vec<f64>> = paired.map(|x| x.iter().map(|v| v * si).collect());
+    check_signal(path, axis.name(), &analysed)?;
+    if let Some(x) = &paired {
+        if x.len() != analysed.len() {
             return Err(RecordError::Format {
                 path: p(),
                 message: format!(
                     "x has {} samples and y {}: the columns must be equally long",
                     x.len(),
-                    y.len()
+                    analysed.len()
                 ),
             });
         }
         check_signal(path, "x", x)?;
     }
+    // Only a vertical column has an x paired with it (a horizontal one is x itself).
+    let (x, y) = match axis {
+        Axis::X => (Some(analysed), None),
+        Axis::Y => (paired, Some(analysed)),
+    };
     Ok(MeasuredRecord {
         path: path.to_path_buf(),
         sample_rate_hz,
         start_time_s,
-        y,
         x,
+        y,
         meta,
     })
 }

@@ -4,7 +4,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::analysis::FitStatus;
+use crate::analysis::{Axis, FitStatus};
 use crate::run::RunResult;
 
 pub(crate) mod panels;
@@ -146,7 +146,7 @@ pub(crate) fn orbit_svg(result: &RunResult) -> PlotResult {
 
 /// Amplitude spectra of x and y with the named components and the identified lines marked.
 pub(crate) fn spectrum_svg(result: &RunResult) -> PlotResult {
-    let s = &result.spectrum;
+    let s = &result.analysis.spectrum;
     let f_max = s.frequency_hz.last().copied().unwrap_or(1.0).max(1e-3);
     let peak = s
         .amplitudes
@@ -167,12 +167,13 @@ pub(crate) fn spectrum_svg(result: &RunResult) -> PlotResult {
             .y_desc("amplitude (µm)")
             .draw()?;
         // x first, so the (usually smaller) y trace stays visible on top.
-        for (label, idx, color) in [("x", 0, RED.mix(0.6)), ("y", 1, BLUE.mix(1.0))] {
+        for (axis, color) in [(Axis::X, RED.mix(0.6)), (Axis::Y, BLUE.mix(1.0))] {
+            let label = axis.name();
             chart
                 .draw_series(LineSeries::new(
                     s.frequency_hz
                         .iter()
-                        .zip(&s.amplitudes[idx])
+                        .zip(result.analysis.spectrum_of(axis).unwrap_or_default())
                         .map(|(&f, &a)| (f, a * 1e6)),
                     color,
                 ))?
@@ -181,6 +182,7 @@ pub(crate) fn spectrum_svg(result: &RunResult) -> PlotResult {
         }
         // The named lines in black, the identified ones in grey.
         let mut marked: Vec<(f64, String, RGBColor)> = result
+            .analysis
             .fit
             .components
             .iter()
@@ -188,6 +190,7 @@ pub(crate) fn spectrum_svg(result: &RunResult) -> PlotResult {
             .map(|c| (c.hz, c.name.to_string(), BLACK))
             .chain(
                 result
+                    .analysis
                     .lines
                     .iter()
                     .filter(|l| l.hz < f_max)

@@ -8,9 +8,9 @@ use serde::Serialize;
 use std::sync::Arc;
 
 use super::{StudyData, SweepPart, TEMPERATURE_SPEEDS_RPM};
-use crate::analysis::lines::{fit_with_lines, LineBasis};
-use crate::analysis::named_frequencies;
-use crate::config::{Case, Config, ConfigBuilder};
+use crate::analysis::lines::LineBasis;
+use crate::analysis::record::{analyze_record, AnalysisSettings, Displacements};
+use crate::config::{Case, Config, ConfigBuilder, Window};
 use crate::error::Error;
 use crate::sweep::{LineAmplitude, PointRecord, PointSummary, Trace};
 
@@ -102,14 +102,14 @@ pub(crate) fn interactions(
                 .iter()
                 .map(|r| trace(base, r))
                 .collect::<Result<Vec<_>, _>>()?;
-            Ok(interaction(
+            interaction(
                 *part,
                 *n,
                 *t,
                 four[0],
                 &traces,
                 config.solver.sample_rate_hz,
-            ))
+            )
         })
         .collect()
 }
@@ -122,7 +122,7 @@ fn interaction(
     coupled: &PointRecord,
     traces: &[Arc<Trace>],
     sample_rate_hz: f64,
-) -> Interaction {
+) -> Result<Interaction, Error> {
     let n = traces.iter().map(|t| t.x_m.len()).min().unwrap_or(0);
     let combine = |f: fn(&Trace) -> &[f64]| -> Vec<f64> {
         (0..n)
@@ -139,36 +139,34 @@ fn interaction(
         supply_hz: v(|s| s.operating_point.supply_hz),
         ball_pass_hz: v(|s| s.operating_point.ball_pass_hz),
         cage_hz: v(|s| s.operating_point.cage_hz),
+        pole_pairs: summary.map_or(0, |s| s.operating_point.pole_pairs),
     };
-    let named = named_frequencies(
-        basis.rotor_hz,
-        basis.supply_hz,
-        basis.cage_hz,
-        basis.ball_pass_hz,
-        summary.map_or(0, |s| s.operating_point.pole_pairs),
-    );
-    let fit = fit_with_lines(
-        &[&x, &y],
-        sample_rate_hz,
-        v(|s| s.solver.first_sample_s),
-        &named,
+    let band = 5.0 * basis.supply_hz;
+    let analysis = analyze_record(
+        &Displacements::new(
+            Some(&x),
+            Some(&y),
+            sample_rate_hz,
+            v(|s| s.solver.first_sample_s),
+        )?,
         &basis,
-        5.0 * basis.supply_hz,
+        &AnalysisSettings {
+            window: Window::Rectangular,
+            spectrum_max_hz: band,
+            lines_max_hz: band,
+        },
     );
-    let amplitude = |p: &Option<Vec<num_complex::Complex64>>, axis: usize| {
-        p.as_ref().map_or(0.0, |p| 1e6 * p[axis].norm())
-    };
-    let mut lines: Vec<LineAmplitude> = fit
-        .fit
+    let amplitude = |a: Option<f64>| a.unwrap_or(0.0);
+    let mut lines: Vec<LineAmplitude> = analysis
         .components
         .iter()
-        .filter(|c| c.status == crate::analysis::FitStatus::Fitted)
+        .filter(|c| c.is_fitted())
         .map(|c| LineAmplitude {
-            name: c.name.into(),
+            name: c.name.clone(),
             combination: None,
             hz: c.hz,
-            x_um: amplitude(&c.phasors, 0),
-            y_um: amplitude(&c.phasors, 1),
+            x_um: amplitude(c.x_um),
+            y_um: amplitude(c.y_um),
         })
         .collect();
     let named_y = |name: &str| {
@@ -178,17 +176,17 @@ fn interaction(
             .map_or(0.0, |l| l.y_um)
     };
     let (fr_y_um, band_y_um) = (named_y("fr"), named_y("2fr").hypot(named_y("2fs")));
-    lines.extend(fit.lines.iter().map(|l| LineAmplitude {
+    lines.extend(analysis.lines.iter().map(|l| LineAmplitude {
         name: l.name.clone(),
-        combination: Some(l.combination),
+        combination: l.combination,
         hz: l.hz,
-        x_um: 1e6 * l.phasors[0].norm(),
-        y_um: 1e6 * l.phasors[1].norm(),
+        x_um: amplitude(l.x_um),
+        y_um: amplitude(l.y_um),
     }));
     lines.sort_by(|a, b| b.y_um.total_cmp(&a.y_um));
     lines.truncate(5);
     let um = |v: f64| 1e6 * v;
-    Interaction {
+    Ok(Interaction {
         part,
         speed_rpm,
         temperature_c,
@@ -200,7 +198,7 @@ fn interaction(
         fr_y_um,
         band_y_um,
         largest_lines: lines,
-    }
+    })
 }
 
 #[cfg(test)]

@@ -146,6 +146,7 @@ fn line_frequencies(data: &StudyData, tracked: &[String]) -> Table {
                         supply_hz: r.value(Column::SupplyHz)?,
                         ball_pass_hz: r.value(Column::BallPassHz)?,
                         cage_hz: r.value(Column::CageHz)?,
+                        pole_pairs: r.summary.as_ref()?.operating_point.pole_pairs,
                     };
                     Some(combination.hz(&basis))
                 };

@@ -11,6 +11,7 @@ use crate::analysis::summary::{
     BearingSummary, FitSummary, ForceSummary, OperatingSummary, ResponseSummary, SolverSummary,
     StaticSummary, Summary, ThermalSummary, UmpSummary,
 };
+use crate::analysis::Axis;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::Instant;
@@ -316,9 +317,10 @@ impl PlotData {
             y_um: um(&r.y[..n]),
             orbit_x_um: um(&r.x[start..]),
             orbit_y_um: um(&r.y[start..]),
-            spectrum_hz: result.spectrum.frequency_hz.clone(),
-            spectrum_y_um: um(&result.spectrum.amplitudes[1]),
+            spectrum_hz: result.analysis.spectrum.frequency_hz.clone(),
+            spectrum_y_um: um(result.analysis.spectrum_of(Axis::Y).unwrap_or_default()),
             lines: result
+                .analysis
                 .fit
                 .components
                 .iter()
@@ -331,10 +333,10 @@ impl PlotData {
                 .iter()
                 .map(|l| LineAmplitude {
                     name: l.name.clone(),
-                    combination: Some(l.combination),
+                    combination: l.combination,
                     hz: l.hz,
-                    x_um: l.x_um,
-                    y_um: l.y_um,
+                    x_um: l.x_um.unwrap_or(f64::NAN),
+                    y_um: l.y_um.unwrap_or(f64::NAN),
                 })
                 .collect(),
         }

@@ -5,6 +5,7 @@
 
 mod common;
 use common::{assert_clean_error, motordyn, write_mat};
+use motordyn::analysis::Axis;
 use motordyn::measured::compare::analyze;
 use motordyn::measured::{load, Sidecar};
 use motordyn::{run, Config, ConfigBuilder, RunResult};
@@ -338,6 +339,44 @@ fn bad_records_give_clear_errors() {
         "--json",
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // Without a header the columns are t y [x]: a horizontal `--column x` is the one
+    // displacement column of `t v`, and a `t y x` record cannot say which of its two it means.
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let flags = Sidecar {
+        speed_rpm: Some(1196.0),
+        column: Some("x".into()),
+        unit: Some("um".into()),
+        ..Sidecar::default()
+    };
+    let record = load(Path::new(&bare), &flags).unwrap();
+    assert!(record.y.is_none() && record.x.is_some(), "{record:?}");
+    let a = analyze(&record, &Config::default(), None).unwrap();
+    assert_eq!(a.axis, Axis::X);
+    let fr = a.component("fr").unwrap();
+    // The same column read as x reads the same fr as read as y.
+    assert_eq!(
+        fr.x_um.unwrap(),
+        v["components"]["fr"]["y_um"].as_f64().unwrap()
+    );
+    assert!(fr.y_um.is_none());
+    let pairs: String = rows
+        .lines()
+        .map(|l| format!("{l},{}\n", l.split(',').nth(1).unwrap()))
+        .collect();
+    let three = file("three.csv", &pairs);
+    assert_clean_error(
+        &[
+            "analyze",
+            &three,
+            "--speed-rpm",
+            "1196",
+            "--unit",
+            "um",
+            "--column",
+            "x",
+        ],
+        &["three.csv", "without a header has 2", "give a header"],
+    );
 }
 
 #[test]
@@ -524,7 +563,15 @@ fn a_lone_line_is_read_as_fr_not_as_a_sideband_of_another_speed() {
         let record = load(&path, &Sidecar::default()).unwrap();
         let a = analyze(&record, &Config::default(), None).unwrap();
         let fr = a.component("fr").unwrap();
-        let amp = fr.y_um.or(fr.x_um).unwrap(); // the chosen column is the one analysed
+        // The chosen column is the one analysed, on its own axis.
+        let (axis, other) = if x {
+            (Axis::X, Axis::Y)
+        } else {
+            (Axis::Y, Axis::X)
+        };
+        assert_eq!(a.axis, axis);
+        assert!(fr.amplitude_um(other).is_none(), "{fr:?}");
+        let amp = fr.amplitude_um(axis).unwrap();
         println!(
             "{n} samples, 2fs {two_fs} µm, x {x}: {:.4} rpm, fr {amp:.6} µm, warnings {:?}",
             a.speed_rpm, a.warnings
@@ -661,8 +708,32 @@ fn compare_of_the_x_column_is_against_the_model_x() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["axis"], "x");
     // The model's own record: measured and simulated x agree.
-    let deviation = v["components"]["fr"]["deviation_pct"].as_f64().unwrap();
+    let fr = &v["components"]["fr"];
+    let deviation = fr["deviation_pct"].as_f64().unwrap();
     assert!(deviation.abs() < 0.1, "fr x deviates {deviation} %");
+    // The report's `y_um` is the analysed column (here x); there is no paired x.
+    assert!(fr["y_um"].is_number() && fr.get("x_um").is_none(), "{fr}");
+    assert!(fr["simulated"]["x_um"].is_null(), "{fr}");
+    // In the library the column sits on the x axis, the model's x beside it.
+    let flags = Sidecar {
+        speed_rpm: Some(1196.0),
+        column: Some("x".into()),
+        ..Sidecar::default()
+    };
+    let record = load(&csv, &flags).unwrap();
+    assert!(record.y.is_none(), "a horizontal column is x alone");
+    let a = analyze(&record, &Config::default(), None).unwrap();
+    let measured = a.component("fr").unwrap();
+    assert_eq!(measured.x_um, fr["y_um"].as_f64());
+    assert!(measured.y_um.is_none());
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let model_x = summary["components"]["fr"]["x_um"].as_f64().unwrap();
+    assert!(
+        (measured.x_um.unwrap() / model_x - 1.0).abs() < 1e-3,
+        "fr x {:?} µm vs the run's {model_x} µm",
+        measured.x_um
+    );
 }
 
 #[test]

@@ -23,8 +23,11 @@
 //!   case and prescribed temperatures over the defaults, and builds a [`Config`].
 //! - [`Case`]: the study case, coupled, ump-only, nbb-only or linear (§5).
 //! - [`run()`]: simulates and analyses one operating point and returns a [`RunResult`]: the
-//!   [`Summary`], the sampled [`run::Record`], the joint fit, the identified lines, the spectrum
-//!   and the integrator statistics.
+//!   [`Summary`], the sampled [`run::Record`], its [`analysis::record::Analysis`] (the joint fit,
+//!   the identified lines, the spectrum) and the integrator statistics.
+//! - [`analysis::record::analyze_record`]: the one analysis of a displacement record, simulated or
+//!   measured, from its signals by axis (x, y or both, always in that order); every spectral line
+//!   it reports is an [`analysis::lines::Line`].
 //! - [`Model`]: everything [`run()`] prepares before the integration ([`Model::prepare`]), and
 //!   the integration and analysis themselves ([`Model::simulate`]), for callers that inspect or
 //!   time the pieces.

@@ -1,17 +1,81 @@
 //! Signal analysis (docs/model.md §7): named component amplitudes by one joint least-squares fit,
-//! the single-sided amplitude spectrum, and orbit statistics.
+//! the single-sided amplitude spectrum, and orbit statistics. [`record::analyze_record`] is the
+//! one analysis of a displacement record, simulated or measured; the fit and spectrum functions
+//! here are its parts.
 
 pub mod envelope;
 pub mod lines;
+pub mod record;
 pub mod summary;
 
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 use realfft::RealFftPlanner;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 use crate::config::Window;
+
+/// A displacement axis of the fixed frame (docs/model.md §0): x horizontal, y vertical with
+/// positive up. Signals given by axis are always taken in the order x, y.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Axis {
+    /// Horizontal.
+    X,
+    /// Vertical, positive up.
+    Y,
+}
+
+impl Axis {
+    /// Both axes, in the order signals take them.
+    pub const BOTH: [Axis; 2] = [Axis::X, Axis::Y];
+
+    /// `x` or `y`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Axis::X => "x",
+            Axis::Y => "y",
+        }
+    }
+}
+
+impl std::fmt::Display for Axis {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// One value per displacement axis; `None` for an axis the record does not have.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct PerAxis<T> {
+    /// The value of x.
+    pub x: Option<T>,
+    /// The value of y.
+    pub y: Option<T>,
+}
+
+impl<T> PerAxis<T> {
+    /// The value of `axis`.
+    pub fn get(&self, axis: Axis) -> Option<&T> {
+        match axis {
+            Axis::X => self.x.as_ref(),
+            Axis::Y => self.y.as_ref(),
+        }
+    }
+
+    /// The values of `axes` (each at most once, in the order x, y) from `values`, one per axis.
+    pub(crate) fn from_axes(axes: &[Axis], values: impl IntoIterator<Item = T>) -> Self {
+        let mut out = PerAxis { x: None, y: None };
+        for (axis, v) in axes.iter().zip(values) {
+            match axis {
+                Axis::X => out.x = Some(v),
+                Axis::Y => out.y = Some(v),
+            }
+        }
+        out
+    }
+}
 
 /// A named spectral line to fit.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

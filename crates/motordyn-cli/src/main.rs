@@ -1045,7 +1045,7 @@ fn print_readings(a: &motordyn::measured::compare::RecordAnalysis) {
     // The analysed column in the first column whatever its axis, then x beside a vertical one.
     let axis = a.axis;
     let paired_x = |x: Option<f64>| if axis == Axis::Y { x } else { None };
-    out!("  name        f (Hz)     y (µm)     x (µm)   floor (µm)  above noise");
+    out!("  name        f (Hz)     {axis} (µm)     x (µm)   floor (µm)  above noise");
     for (c, floor) in a.components_with_floors() {
         let f = |v: Option<f64>| v.map_or("        —".into(), |v| format!("{v:9.5}"));
         out!(

@@ -75,7 +75,13 @@ fn bad_input_gives_a_clear_error() {
     // An operating --set that a speed flag or a sweep's points would replace is refused, not
     // dropped.
     assert_clean_error(
-        &["run", "--set", "operating.supply_frequency_hz=30", "--speed-rpm", "1000"],
+        &[
+            "run",
+            "--set",
+            "operating.supply_frequency_hz=30",
+            "--speed-rpm",
+            "1000",
+        ],
         &["operating.supply_frequency_hz", "operating point"],
     );
     assert_clean_error(

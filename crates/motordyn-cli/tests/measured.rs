@@ -711,9 +711,10 @@ fn compare_of_the_x_column_is_against_the_model_x() {
     let fr = &v["components"]["fr"];
     let deviation = fr["deviation_pct"].as_f64().unwrap();
     assert!(deviation.abs() < 0.1, "fr x deviates {deviation} %");
-    // The report's `y_um` is the analysed column (here x); there is no paired x.
-    assert!(fr["y_um"].is_number() && fr.get("x_um").is_none(), "{fr}");
-    assert!(fr["simulated"]["x_um"].is_null(), "{fr}");
+    // The report gives the column as x, with no y.
+    assert!(fr["x_um"].is_number() && fr["y_um"].is_null(), "{fr}");
+    assert!(fr["simulated"]["x_um"].is_number(), "{fr}");
+    assert!(fr["simulated"]["y_um"].is_null(), "{fr}");
     // In the library the column sits on the x axis, the model's x beside it.
     let flags = Sidecar {
         speed_rpm: Some(1196.0),
@@ -724,7 +725,7 @@ fn compare_of_the_x_column_is_against_the_model_x() {
     assert!(record.y.is_none(), "a horizontal column is x alone");
     let a = analyze(&record, &Config::default(), None).unwrap();
     let measured = a.component("fr").unwrap();
-    assert_eq!(measured.x_um, fr["y_um"].as_f64());
+    assert_eq!(measured.x_um, fr["x_um"].as_f64());
     assert!(measured.y_um.is_none());
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();

@@ -113,9 +113,8 @@ pub struct ResidualRow {
     pub record: String,
     /// The named line.
     pub component: String,
-    /// `y` for the analysed column (whatever its axis), `x` for the x column paired with a
-    /// vertical one.
-    pub axis: &'static str,
+    /// The axis of the amplitude: the analysed column's, or x beside a vertical one.
+    pub axis: Axis,
     /// Measured amplitude, in µm.
     pub measured_um: f64,
     /// Simulated amplitude at the initial values, in µm.
@@ -160,11 +159,11 @@ enum Reading {
 }
 
 impl Reading {
-    /// The reading's label in `residuals.csv`.
-    fn label(self) -> &'static str {
+    /// The reading's axis, for an analysed column on `analysed`.
+    fn axis(self, analysed: Axis) -> Axis {
         match self {
-            Reading::Analysed => "y",
-            Reading::PairedX => "x",
+            Reading::Analysed => analysed,
+            Reading::PairedX => Axis::X,
         }
     }
 }
@@ -534,7 +533,7 @@ pub fn calibrate(
             rows.push(ResidualRow {
                 record: t.record.path.display().to_string(),
                 component: name.clone(),
-                axis: reading.label(),
+                axis: reading.axis(t.analysis.axis),
                 measured_um: *measured,
                 before_um: simulated(before[k]),
                 after_um: simulated(after[k]),

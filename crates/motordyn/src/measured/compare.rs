@@ -586,8 +586,7 @@ pub fn compare_components(
 }
 
 /// Overlay plots: the spectra of the analysed column and of the model's same axis, the first half
-/// second of each, and the orbits where the record has both x and y. (The titles say y whatever
-/// the analysed axis.)
+/// second of each, and the orbits where the record has both x and y.
 pub(crate) fn overlay_plots(
     record: &MeasuredRecord,
     measured: &RecordAnalysis,
@@ -623,7 +622,7 @@ pub(crate) fn overlay_plots(
         .collect();
     let mut out = Vec::new();
     let spectra = Panel {
-        title: "amplitude spectra of y".into(),
+        title: format!("amplitude spectra of {axis}"),
         x_desc: "frequency f (Hz)".into(),
         y_desc: "amplitude (µm)".into(),
         series: vec![
@@ -646,9 +645,9 @@ pub(crate) fn overlay_plots(
         Axis::Y => &r.y,
     };
     let time = Panel {
-        title: "the first 0.5 s of y, each from its own start".into(),
+        title: format!("the first 0.5 s of {axis}, each from its own start"),
         x_desc: "time from the record's start (s)".into(),
-        y_desc: "y (µm)".into(),
+        y_desc: format!("{axis} (µm)"),
         series: vec![
             series(
                 "measured",

@@ -15,20 +15,19 @@ use crate::measured::MeasuredRecord;
 use crate::output::{create_dir, write_atomic, write_csv, write_json};
 use crate::run::RunResult;
 
-/// The simulated amplitudes beside a measured line, µm.
+/// The simulated amplitudes beside a measured line, on the axes the record has, µm.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SimulatedAmplitudes {
-    /// Simulated amplitude on the analysed column's axis, µm.
+    /// Simulated y amplitude, µm, when the record has y.
     pub y_um: Option<f64>,
-    /// Simulated x amplitude beside a vertical analysed column, µm.
+    /// Simulated x amplitude, µm, when the record has x.
     pub x_um: Option<f64>,
 }
 
 /// One line of `analysis.json` and `compare.json`: a named line (keyed by its name, with its
 /// noise floor, and in `compare.json` the model's amplitudes), an identified line (with its
-/// name) or an unidentified peak. Its `y_um` is the analysed column's amplitude, on the axis the
-/// report's `axis` gives (the key keeps its name for a horizontal column); its `x_um` that of the
-/// x column paired with a vertical one.
+/// name) or an unidentified peak, with its amplitudes on the axes the record has: a horizontal
+/// analysed column gives `x_um` only.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ReportLine {
     /// The identified line's name (named lines are keyed by theirs, peaks have none).
@@ -36,9 +35,9 @@ pub struct ReportLine {
     pub name: Option<String>,
     /// The line's frequency, Hz.
     pub hz: f64,
-    /// Measured amplitude of the analysed column, µm.
+    /// Measured y amplitude, µm (null for a record without y).
     pub y_um: Option<f64>,
-    /// Measured x amplitude beside a vertical analysed column, µm.
+    /// Measured x amplitude, µm, when the record has x.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub x_um: Option<f64>,
     /// Median spectrum amplitude near a named line, µm.
@@ -59,17 +58,13 @@ pub struct ReportLine {
 }
 
 impl ReportLine {
-    /// The amplitudes of the analysed column, on `axis`, and of x beside a vertical one.
-    fn amplitudes(axis: Axis, on: impl Fn(Axis) -> Option<f64>) -> (Option<f64>, Option<f64>) {
-        let paired_x = match axis {
-            Axis::Y => on(Axis::X),
-            Axis::X => None,
-        };
-        (on(axis), paired_x)
+    /// The amplitudes (y, x) on the axes the record has.
+    fn amplitudes(on: impl Fn(Axis) -> Option<f64>) -> (Option<f64>, Option<f64>) {
+        (on(Axis::Y), on(Axis::X))
     }
 
-    fn named(line: &Line, floor: &NoiseFloor, axis: Axis) -> Self {
-        let (y_um, x_um) = Self::amplitudes(axis, |a| line.amplitude_um(a));
+    fn named(line: &Line, floor: &NoiseFloor) -> Self {
+        let (y_um, x_um) = Self::amplitudes(|a| line.amplitude_um(a));
         ReportLine {
             name: None,
             hz: line.hz,
@@ -83,8 +78,8 @@ impl ReportLine {
         }
     }
 
-    fn identified(line: &Line, axis: Axis) -> Self {
-        let (y_um, x_um) = Self::amplitudes(axis, |a| line.amplitude_um(a));
+    fn identified(line: &Line) -> Self {
+        let (y_um, x_um) = Self::amplitudes(|a| line.amplitude_um(a));
         ReportLine {
             name: Some(line.name.clone()),
             y_um,
@@ -93,8 +88,8 @@ impl ReportLine {
         }
     }
 
-    fn peak(peak: &Peak, axis: Axis) -> Self {
-        let (y_um, x_um) = Self::amplitudes(axis, |a| peak.amplitude_um(a));
+    fn peak(peak: &Peak) -> Self {
+        let (y_um, x_um) = Self::amplitudes(|a| peak.amplitude_um(a));
         ReportLine {
             y_um,
             x_um,
@@ -182,19 +177,11 @@ impl<'a> AnalysisReport<'a> {
             warnings: &a.warnings,
             components: Keyed(
                 a.components_with_floors()
-                    .map(|(c, floor)| (c.name.clone(), ReportLine::named(c, floor, axis)))
+                    .map(|(c, floor)| (c.name.clone(), ReportLine::named(c, floor)))
                     .collect(),
             ),
-            lines: a
-                .lines()
-                .iter()
-                .map(|l| ReportLine::identified(l, axis))
-                .collect(),
-            unidentified: a
-                .unidentified()
-                .iter()
-                .map(|p| ReportLine::peak(p, axis))
-                .collect(),
+            lines: a.lines().iter().map(ReportLine::identified).collect(),
+            unidentified: a.unidentified().iter().map(ReportLine::peak).collect(),
         }
     }
 
@@ -203,9 +190,16 @@ impl<'a> AnalysisReport<'a> {
         let mut report = Self::of(a);
         for r in rows {
             if let Some((_, e)) = report.components.0.iter_mut().find(|(n, _)| *n == r.name) {
-                e.simulated = Some(SimulatedAmplitudes {
-                    y_um: r.simulated_um,
-                    x_um: r.simulated_x_um,
+                // By axis: the analysed one, and x beside a vertical one.
+                e.simulated = Some(match a.axis {
+                    Axis::Y => SimulatedAmplitudes {
+                        y_um: r.simulated_um,
+                        x_um: r.simulated_x_um,
+                    },
+                    Axis::X => SimulatedAmplitudes {
+                        y_um: None,
+                        x_um: r.simulated_um,
+                    },
                 });
                 e.deviation_pct = Some(r.deviation_pct);
             }
@@ -214,15 +208,16 @@ impl<'a> AnalysisReport<'a> {
     }
 }
 
-/// `analyze --out DIR`: `analysis.json` and `spectrum.csv` (f_hz, and y_um the analysed
-/// column's amplitude whatever its axis).
+/// `analyze --out DIR`: `analysis.json` and `spectrum.csv` (f_hz, and the analysed column's
+/// amplitude, `y_um` or `x_um` by its axis).
 pub fn write_analysis(dir: &Path, a: &RecordAnalysis) -> Result<Vec<PathBuf>, Error> {
     create_dir(dir)?;
     let (json, spectrum) = (dir.join("analysis.json"), dir.join("spectrum.csv"));
     write_json(&json, &AnalysisReport::of(a))?;
+    let column = format!("{}_um", a.axis);
     write_csv(
         &spectrum,
-        &["f_hz", "y_um"],
+        &["f_hz", column.as_str()],
         a.analysis
             .spectrum
             .frequency_hz
@@ -245,13 +240,17 @@ pub fn write_comparison(
     let (json, csv) = (dir.join("compare.json"), dir.join("compare.csv"));
     write_json(&json, &AnalysisReport::compared(measured, rows))?;
     let f = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
+    let (measured_column, simulated_column) = (
+        format!("measured_{}_um", measured.axis),
+        format!("simulated_{}_um", measured.axis),
+    );
     write_csv(
         &csv,
         &[
             "component",
             "hz",
-            "measured_y_um",
-            "simulated_y_um",
+            measured_column.as_str(),
+            simulated_column.as_str(),
             "deviation_pct",
             "above_noise",
         ],

@@ -141,6 +141,7 @@ pub(crate) fn spectrum_csv(result: &RunResult) -> Result<Vec<u8>, csv::Error> {
 
 /// Write every output of one run into `dir` (created if missing); returns the paths written.
 pub fn write_run(dir: &Path, result: &RunResult) -> Result<Vec<PathBuf>, Error> {
+    result.record.check().map_err(|e| Error::output(dir, e))?;
     create_dir(dir)?;
     let summary = serde_json::to_vec_pretty(&result.summary).map_err(|e| Error::output(dir, e))?;
     let files: Vec<(&str, Vec<u8>)> = vec![

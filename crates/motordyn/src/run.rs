@@ -86,6 +86,38 @@ pub struct Record {
 }
 
 impl Record {
+    /// Whether the record can be written and drawn: at least one sample, every column as long
+    /// as `t`, and every value finite; else what is wrong.
+    pub fn check(&self) -> Result<(), String> {
+        if self.t.is_empty() {
+            return Err("the record has no samples".into());
+        }
+        for (name, column) in [
+            ("t", &self.t),
+            ("x", &self.x),
+            ("y", &self.y),
+            ("bearing_x", &self.bearing_x),
+            ("bearing_y", &self.bearing_y),
+            ("ump_x", &self.ump_x),
+            ("ump_y", &self.ump_y),
+        ] {
+            if column.len() != self.t.len() {
+                return Err(format!(
+                    "the record's {name} has {} samples and t has {}",
+                    column.len(),
+                    self.t.len()
+                ));
+            }
+            if let Some(i) = column.iter().position(|v| !v.is_finite()) {
+                return Err(format!(
+                    "the record's {name} is {} at sample {i}",
+                    column[i]
+                ));
+            }
+        }
+        Ok(())
+    }
+
     fn with_capacity(n: usize, sample_rate_hz: f64) -> Self {
         let v = || Vec::with_capacity(n);
         Record {
@@ -121,10 +153,17 @@ impl RunResult {
         self.summary.component(name)
     }
 
-    /// The amplitude spectrum of x and y with another window, up to `max_hz` (default 5 f_s, as
-    /// the run's own spectrum) (§7.3).
+    /// The amplitude spectrum of x and y with another window, up to `max_hz` (§7.3): by default,
+    /// or for a bound that is no frequency ≥ 0 (NaN, negative), 5 f_s (the run's own spectrum's range
+    /// unless `analysis.spectrum_max_hz` set another); never beyond the Nyquist frequency.
     pub fn spectrum(&self, window: Window, max_hz: Option<f64>) -> Spectrum {
-        let max_hz = max_hz.unwrap_or(5.0 * self.summary.operating_point.supply_hz);
+        // Up to the Nyquist frequency at most (an infinite bound is no bound); a bound that is
+        // no frequency takes the default.
+        let nyquist = 0.5 * self.record.sample_rate_hz;
+        let max_hz = max_hz
+            .filter(|f| *f >= 0.0)
+            .unwrap_or(5.0 * self.summary.operating_point.supply_hz)
+            .min(nyquist);
         amplitude_spectrum(
             &[&self.record.x, &self.record.y],
             self.record.sample_rate_hz,

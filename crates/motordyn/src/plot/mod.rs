@@ -18,6 +18,10 @@ pub enum PlotError {
     /// The SVG could not be rendered to PNG.
     #[error("rendering: {0}")]
     Render(String),
+    /// The data cannot be drawn (an empty record, columns of unequal length, a value that is
+    /// not finite).
+    #[error("cannot draw: {0}")]
+    Data(String),
 }
 
 impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for PlotError {
@@ -82,6 +86,7 @@ pub(crate) fn render_sized(
 /// y over the first second of the record (or all of it if shorter).
 pub(crate) fn time_history_svg(result: &RunResult) -> PlotResult {
     let r = &result.record;
+    r.check().map_err(PlotError::Data)?;
     let t0 = r.t[0];
     let n =
         r.t.iter()
@@ -116,6 +121,7 @@ pub(crate) fn time_history_svg(result: &RunResult) -> PlotResult {
 /// The x-y orbit over the last 8,192 samples (or all), with equal axis scales.
 pub(crate) fn orbit_svg(result: &RunResult) -> PlotResult {
     let r = &result.record;
+    r.check().map_err(PlotError::Data)?;
     let start = r.x.len().saturating_sub(8192);
     let (x0, x1) = min_max(r.x[start..].iter().map(|v| v * 1e6));
     let (y0, y1) = min_max(r.y[start..].iter().map(|v| v * 1e6));
@@ -147,6 +153,11 @@ pub(crate) fn orbit_svg(result: &RunResult) -> PlotResult {
 /// Amplitude spectra of x and y with the named components and the identified lines marked.
 pub(crate) fn spectrum_svg(result: &RunResult) -> PlotResult {
     let s = &result.analysis.spectrum;
+    if s.amplitudes.iter().flatten().any(|a| !a.is_finite()) {
+        return Err(PlotError::Data(
+            "the spectrum holds a value that is not finite".into(),
+        ));
+    }
     let f_max = s.frequency_hz.last().copied().unwrap_or(1.0).max(1e-3);
     let peak = s
         .amplitudes

@@ -269,7 +269,11 @@ struct SpeedArgs {
     )]
     speeds_rpm: Option<Vec<f64>>,
     /// Supply frequencies FROM:TO:STEP in Hz (the speed follows from the slip).
-    #[arg(long = "supply-hz", value_name = "FROM:TO:STEP")]
+    #[arg(
+        long = "supply-hz",
+        value_name = "FROM:TO:STEP",
+        allow_hyphen_values = true
+    )]
     supply_hz: Option<String>,
     /// Output folder.
     #[arg(long, default_value = "sweep-speed")]
@@ -756,8 +760,8 @@ fn print_summary(result: &RunResult, wall_s: f64) {
         op.ball_pass_hz
     );
     out_inline!(
-        "  thermal ({:?})  bearing {:.2} °C, core {:.2} °C, clearance {:.3} µm per side, air gap {:.4} mm",
-        th.mode, th.bearing_temperature_c, th.core_temperature_c, th.clearance_per_side_um, th.air_gap_mm
+        "  thermal ({})  bearing {:.2} °C, core {:.2} °C, clearance {:.3} µm per side, air gap {:.4} mm",
+        th.mode.name(), th.bearing_temperature_c, th.core_temperature_c, th.clearance_per_side_um, th.air_gap_mm
     );
     if let Some(h) = th.bearing_heat_w {
         out_inline!(", bearing heat {h:.3} W");

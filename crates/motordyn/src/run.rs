@@ -186,13 +186,24 @@ fn newmark_plan(s: &crate::config::SolverConfig, fastest_hz: f64) -> Result<Inte
     let time_step = 1.0 / (s.sample_rate_hz * s.substeps as f64);
     let steps_per_period = 1.0 / (fastest_hz * time_step);
     if steps_per_period < MIN_STEPS_PER_PERIOD {
+        let needed = (MIN_STEPS_PER_PERIOD * fastest_hz / s.sample_rate_hz).ceil();
+        let max_substeps = crate::config::check_key_range("solver.substeps", "", needed).is_ok();
+        let remedy = if max_substeps {
+            format!("raise solver.substeps to {needed} or more")
+        } else {
+            // Beyond the key's range: the sample rate has to rise too, or the dop853 method
+            // (which needs no fixed step) be used.
+            format!(
+                "that needs {needed} substeps, beyond solver.substeps' range: raise \
+                 solver.sample_rate_hz as well, or use solver.method = \"dop853\""
+            )
+        };
         return Err(ConfigError::Inconsistent {
             keys: "solver.sample_rate_hz, solver.substeps".into(),
             message: format!(
                 "Δt = {time_step:.3e} s gives {steps_per_period:.1} steps per period of the fastest \
                  excitation or bearing mode ({fastest_hz:.1} Hz); at least {MIN_STEPS_PER_PERIOD} are \
-                 needed: raise solver.substeps to {} or more",
-                (MIN_STEPS_PER_PERIOD * fastest_hz / s.sample_rate_hz).ceil()
+                 needed: {remedy}"
             ),
         }
         .into());

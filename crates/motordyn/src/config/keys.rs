@@ -319,7 +319,7 @@ pub(crate) const KEYS: &[KeySpec] = &[
         initial: Initial::Number(0.55),
         range: Some(open_closed(0.0, 3.0)),
         unit: "T",
-        doc: "B0, held constant (V/f); or set mmf_a instead (not both)",
+        doc: "B0, held constant (V/f), the default when mmf_a is not given; or set mmf_a instead (not both)",
         field: Field::Maybe {
             get: |c| match c.motor.magnetisation {
                 Magnetisation::Flux(b0) => Some(b0),
@@ -401,9 +401,12 @@ pub fn init_text() -> String {
             out.push_str(&format!("\n[{group}]\n"));
         }
         let assignment = format!("{} = {}", k.name(), k.initial_text());
-        // The default speed is no given speed (§1): a file `init` wrote still takes a supply
-        // frequency alone as the operating point.
-        let implied = matches!(k.field, Field::Operating(OperatingKey::Speed));
+        // The default speed and flux density are not given ones (§1, §4.2): a file `init` wrote
+        // still takes a supply frequency alone as the operating point, and an MMF alone.
+        let implied = matches!(
+            k.path,
+            "operating.speed_rpm" | "motor.airgap_flux_density_t"
+        );
         let line = match k.initial {
             Initial::Unset { .. } => format!("# {assignment}"),
             _ if implied => format!("# {assignment}"),
@@ -530,6 +533,14 @@ impl KeySpec {
                 let value = match value {
                     Value::Float(f) if f.fract() == 0.0 && f.abs() < 9.0e15 => {
                         Value::Integer(f as i64)
+                    }
+                    // A number out of the count's range says so, with the range, whether or not
+                    // it is whole; NaN and infinities say that they are no number.
+                    Value::Float(f) => {
+                        if let Some(r) = self.range {
+                            r.check(self.path, f)?;
+                        }
+                        Value::Float(f)
                     }
                     v => v,
                 };

@@ -838,20 +838,28 @@ impl Config {
     }
 
     /// Prescribe `t_c` (°C) for both the bearing balls and the rotor core.
+    /// On an error nothing is changed.
     pub fn set_temperature(&mut self, t_c: f64) -> Result<(), ConfigError> {
-        self.thermal.mode = ThermalMode::Prescribed;
-        self.set("thermal.bearing_temperature_c", t_c)?;
-        self.set("thermal.core_temperature_c", t_c)
+        let mut next = self.clone();
+        next.thermal.mode = ThermalMode::Prescribed;
+        next.set("thermal.bearing_temperature_c", t_c)?;
+        next.set("thermal.core_temperature_c", t_c)?;
+        *self = next;
+        Ok(())
     }
 
     /// The mass unbalance: eccentricity e_u (µm) and phase φ_u (degrees).
+    /// On an error nothing is changed.
     pub fn set_unbalance(
         &mut self,
         eccentricity_um: f64,
         phase_deg: f64,
     ) -> Result<(), ConfigError> {
-        self.set("rotor.unbalance_eccentricity_um", eccentricity_um)?;
-        self.set("rotor.unbalance_phase_deg", phase_deg)
+        let mut next = self.clone();
+        next.set("rotor.unbalance_eccentricity_um", eccentricity_um)?;
+        next.set("rotor.unbalance_phase_deg", phase_deg)?;
+        *self = next;
+        Ok(())
     }
 
     /// Replace one operating key and apply §1 to the result, as a file giving that key does: a

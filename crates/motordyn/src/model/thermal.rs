@@ -394,6 +394,16 @@ impl ThermalState {
             motor.core_expansion_per_k,
             core_rise,
         );
+        // The hot clearance within the key's own range (a preload beyond it is no bearing the
+        // model was built for).
+        check_derived(
+            "bearing.radial_clearance_um",
+            2.0 * expansion.clearance_per_side * 1e6,
+            &format!(
+                "G_r at the ball temperature {:.2} °C",
+                t.reference_temperature_c + bearing_rise
+            ),
+        )?;
         let rotor_speed = 2.0 * PI * speed_rpm / 60.0;
         Ok(ThermalState {
             mode: t.mode,

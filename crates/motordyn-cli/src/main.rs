@@ -551,6 +551,8 @@ fn exit_code(e: &anyhow::Error) -> u8 {
         ErrorKind::Io => 1,
         ErrorKind::BadInput => 2,
         ErrorKind::Solve => 4,
+        // The command line never cancels (Ctrl-C ends the process); 128 + SIGINT, as a shell says.
+        ErrorKind::Cancelled => 130,
     }
 }
 

@@ -268,6 +268,8 @@ pub enum ErrorKind {
     BadInput,
     /// The solve failed (rub, divergence, no convergence).
     Solve,
+    /// The caller stopped the job (its progress observer's `cancelled`).
+    Cancelled,
 }
 
 impl ConfigError {
@@ -309,6 +311,7 @@ impl Error {
             | Error::Hertz { .. }
             | Error::Threads { .. }
             | Error::Calibration { .. } => ErrorKind::Solve,
+            Error::Cancelled { .. } => ErrorKind::Cancelled,
         }
     }
 }
@@ -347,6 +350,16 @@ pub enum Error {
     Calibration {
         /// What stopped it.
         message: String,
+    },
+    /// A sweep stopped at its caller's request (its progress observer's `cancelled`) before
+    /// every point ran. The finished points are kept in the sweep's folder, so that resuming
+    /// runs only the rest.
+    #[error("cancelled after {done} of {total} points (the finished ones are kept: resume runs the rest)")]
+    Cancelled {
+        /// Points finished, those resumed included.
+        done: usize,
+        /// Points of this sweep (of this shard).
+        total: usize,
     },
     /// A file or folder that cannot be written.
     #[error("cannot write {path}: {message}")]

@@ -1,6 +1,7 @@
 //! Progress of a long job (a sweep's points, a calibration's simulations), reported to an
 //! observer that the caller supplies: the library prints nothing itself. The command line shows a
-//! progress bar through it; a notebook or another program can log or ignore it.
+//! progress bar through it; a notebook or another program can log or ignore it, and can ask a
+//! sweep to stop ([`Progress::cancelled`]).
 
 use std::fmt;
 use std::sync::Arc;
@@ -23,6 +24,13 @@ pub trait Progress: Send + Sync {
     }
     /// The job is over (finished or failed).
     fn finish(&self) {}
+    /// Whether the caller asks the job to stop. A sweep asks before each point: once this is
+    /// true it starts no further point, lets the running ones finish (their files are kept, so
+    /// resuming continues from them) and returns `Error::Cancelled`. A notebook sets it on
+    /// Ctrl-C. The default never asks.
+    fn cancelled(&self) -> bool {
+        false
+    }
 }
 
 /// The observer that ignores everything.

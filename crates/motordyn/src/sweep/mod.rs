@@ -741,7 +741,10 @@ fn lock_folder(dir: &Path) -> Result<std::fs::File, Error> {
 }
 
 /// Run the points into `out`: `out/points/NNNNN.json` per finished point, then `sweep.csv` and
-/// `sweep.json` for this shard.
+/// `sweep.json` for this shard. When the progress observer asks to stop
+/// ([`crate::progress::Progress::cancelled`]), no further point starts, the running ones finish
+/// and are kept, and the sweep returns [`Error::Cancelled`] without its tables; `resume`
+/// then runs only the rest.
 pub fn run_sweep(
     base: &ConfigBuilder,
     points: &[SweepPoint],
@@ -856,6 +859,10 @@ pub fn run_sweep(
         todo.into_iter()
             .par_bridge()
             .map(|(p, hash)| {
+                // Once the caller cancels, no further point starts.
+                if bar.cancelled() {
+                    return None;
+                }
                 bar.working_on(&p.label());
                 // After an I/O error the remaining points are skipped: the sweep stops with it.
                 if first_io_error
@@ -886,6 +893,7 @@ pub fn run_sweep(
             })
             .collect::<Vec<Option<PointRecord>>>()
     });
+    let started_points = fresh.len();
     let fresh: Vec<PointRecord> = fresh.into_iter().flatten().collect();
     bar.finish();
     if let Some(e) = first_io_error
@@ -893,6 +901,13 @@ pub fn run_sweep(
         .expect("no panic holds the lock")
     {
         return Err(e);
+    }
+    // Without an I/O error, only a cancellation skips points.
+    if fresh.len() < started_points {
+        return Err(Error::Cancelled {
+            done: resumed + fresh.len(),
+            total: resumed + started_points,
+        });
     }
     let mut records = done;
     records.extend(fresh);
@@ -1244,4 +1259,68 @@ fn missing_points_message(
         ));
     }
     lines.join("\n")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::progress::Progress;
+    use std::sync::atomic::{AtomicU64, Ordering};
+
+    /// Asks to stop once `after` points are finished.
+    struct StopAfter {
+        after: u64,
+        finished: AtomicU64,
+    }
+
+    impl Progress for StopAfter {
+        fn advance(&self, units: u64) {
+            self.finished.fetch_add(units, Ordering::SeqCst);
+        }
+        fn cancelled(&self) -> bool {
+            self.finished.load(Ordering::SeqCst) >= self.after
+        }
+    }
+
+    #[test]
+    fn a_cancelled_sweep_keeps_its_finished_points_and_resumes_the_rest() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("s");
+        let base = ConfigBuilder::new().with_set("solver.samples=256").unwrap();
+        let points = speed_points(
+            &SpeedList::from_rpm(&[897.0, 1196.0, 1497.0, 2096.0]),
+            &[Case::Linear],
+        );
+        let stop = |after| SweepOptions {
+            threads: 1,
+            progress: Observer::new(StopAfter {
+                after,
+                finished: AtomicU64::new(0),
+            }),
+            ..SweepOptions::default()
+        };
+        let e = run_sweep(&base, &points, &out, &stop(1)).unwrap_err();
+        assert!(matches!(e, Error::Cancelled { done: 1, total: 4 }), "{e:?}");
+        assert_eq!(e.kind(), crate::error::ErrorKind::Cancelled);
+        assert_eq!(std::fs::read_dir(out.join("points")).unwrap().count(), 1);
+        assert!(
+            !out.join("sweep.csv").exists(),
+            "a cancelled sweep wrote its table"
+        );
+        let resumed = SweepOptions {
+            resume: true,
+            ..stop(u64::MAX)
+        };
+        let outcome = run_sweep(&base, &points, &out, &resumed).unwrap();
+        assert_eq!((outcome.records.len(), outcome.resumed), (4, 1));
+        // An observer that never asks leaves the sweep whole.
+        let whole = run_sweep(&base, &points, &dir.path().join("w"), &stop(u64::MAX)).unwrap();
+        let rows = |o: &SweepOutcome| -> Vec<_> {
+            o.records
+                .iter()
+                .map(|r| r.value(Column::FrYUm).map(f64::to_bits))
+                .collect()
+        };
+        assert_eq!(rows(&outcome), rows(&whole));
+    }
 }

@@ -1,0 +1,47 @@
+//! `motordyn._core`, the native module of the `motordyn` Python package. It is private: the
+//! package's Python modules (python/motordyn/) wrap it in the public API, with its docstrings,
+//! its pandas and matplotlib helpers and its exception classes.
+//!
+//! Every entry point calls the library the way the command line does, so that a run, a sweep, the
+//! bearing calculator and an analysis give the command line's numbers to the bit:
+//!
+//! - [`config::NativeConfig`]: a [`motordyn::Config`], set and read key by key.
+//! - [`run::run`]: one operating point, layered as `motordyn run` layers its flags
+//!   (`--config`, `--set`, the operating point, `--temperature-c`, `--case`), integrated with the
+//!   GIL released; [`run::NativeRun`] holds the result and hands out numpy arrays.
+//! - [`sweep::sweep`]: `motordyn sweep speed|temperature`, in parallel in Rust, with the GIL
+//!   released; Ctrl-C stops it through the library's cancellation hook.
+//! - [`measured::bearing`] and [`measured::analyze_file`] / [`measured::analyze_samples`]:
+//!   `motordyn bearing` and `motordyn analyze`.
+//!
+//! Errors become the package's exceptions ([`errors`]): `ConfigError` names the key, the value and
+//! the allowed range, `SolveError` the time and the state. A panic is caught at the boundary and
+//! raised as `InternalError`; it never unwinds into Python.
+
+use pyo3::prelude::*;
+
+mod config;
+mod errors;
+mod measured;
+mod run;
+mod sweep;
+
+/// The native core of the motordyn package; use the `motordyn` package, not this module.
+#[pymodule(name = "_core")]
+mod core {
+    #[pymodule_export]
+    use crate::config::NativeConfig;
+    #[pymodule_export]
+    use crate::measured::{analyze_file, analyze_samples, bearing, NativeAnalysis};
+    #[pymodule_export]
+    use crate::run::{run, runs_in_progress, time_library_run, NativeRun};
+    #[pymodule_export]
+    use crate::sweep::sweep;
+
+    use pyo3::prelude::*;
+
+    #[pymodule_init]
+    fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
+        m.add("__version__", env!("CARGO_PKG_VERSION"))
+    }
+}

@@ -1,0 +1,277 @@
+//! The bearing calculator ([`bearing`], `motordyn bearing`) and the analysis of measured records
+//! ([`analyze_file`] and [`analyze_samples`], `motordyn analyze`).
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use motordyn::error::RecordError;
+use motordyn::measured::compare::RecordAnalysis;
+use motordyn::measured::files::AnalysisReport;
+use motordyn::measured::Sidecar;
+use motordyn::model::bearing::{static_deflection, BearingGeometry};
+use motordyn::{Config, ConfigError};
+use numpy::{PyArray1, PyReadonlyArray1};
+use pyo3::prelude::*;
+use serde::Serialize;
+
+use crate::config::NativeConfig;
+use crate::errors::{guarded, Failure, IntoPyResult};
+
+/// The configuration a call uses: the given one, validated as `--config` is, or the default.
+fn config_or_default(config: Option<PyRef<'_, NativeConfig>>) -> Result<Config, ConfigError> {
+    match config {
+        Some(c) => {
+            c.0.validate()?;
+            Ok(c.0.clone())
+        }
+        None => Ok(Config::default()),
+    }
+}
+
+/// `motordyn bearing --json`, field for field.
+#[derive(Serialize)]
+struct BearingReport {
+    designation: String,
+    contact_stiffness_n_per_m1_5: f64,
+    hertz_constant_from_geometry_n_per_m1_5: f64,
+    inner_ellipticity: f64,
+    outer_ellipticity: f64,
+    cage_ratio: f64,
+    ball_pass_ratio: f64,
+    load_n: f64,
+    clearance_per_side_um: f64,
+    deflection_um: f64,
+    stiffness_n_per_m: f64,
+}
+
+/// Loads above this (ten thousand times a 6205's static rating) are refused, as by the command
+/// line: the Hertz law has long stopped meaning anything there.
+const MAX_LOAD_N: f64 = 1e8;
+
+/// The bearing calculator: the Hertz constant, the kinematic ratios, and the static deflection
+/// and stiffness under `load_n` on one bearing (default m g / n_brg), as the JSON of
+/// `motordyn bearing --json`.
+#[pyfunction]
+#[pyo3(signature = (config=None, load_n=None))]
+pub fn bearing(
+    py: Python<'_>,
+    config: Option<PyRef<'_, NativeConfig>>,
+    load_n: Option<f64>,
+) -> PyResult<String> {
+    let config = config_or_default(config).or_raise(py)?;
+    py.detach(move || {
+        guarded(|| {
+            let b = &config.bearing;
+            let geometry = BearingGeometry::from_config(b)?;
+            let load =
+                load_n.unwrap_or(config.rotor.mass_kg * config.rotor.gravity_m_s2 / b.count as f64);
+            if !(load.is_finite() && load > 0.0 && load <= MAX_LOAD_N) {
+                return Err(match load_n {
+                    Some(v) if !v.is_finite() => ConfigError::NotFinite {
+                        key: "load_n".into(),
+                        value: v,
+                    },
+                    Some(v) => ConfigError::OutOfRange {
+                        key: "load_n".into(),
+                        value: v,
+                        allowed: "(0, 1e8] N".into(),
+                    },
+                    None => ConfigError::Invalid {
+                        key: "load_n".into(),
+                        value: motordyn::error::number(load),
+                        message: format!(
+                            "the default load m g / n_brg is not positive (rotor.gravity_m_s2 = \
+                             {}): give load_n",
+                            config.rotor.gravity_m_s2
+                        ),
+                    },
+                }
+                .into());
+            }
+            let clearance = b.radial_clearance_um * 1e-6 / 2.0;
+            let d = static_deflection(b.balls, geometry.contact_stiffness, clearance, load)?;
+            let report = BearingReport {
+                designation: b.designation.clone(),
+                contact_stiffness_n_per_m1_5: geometry.contact_stiffness,
+                hertz_constant_from_geometry_n_per_m1_5: geometry.hertz_constant,
+                inner_ellipticity: geometry.inner.ellipticity,
+                outer_ellipticity: geometry.outer.ellipticity,
+                cage_ratio: geometry.cage_ratio(),
+                ball_pass_ratio: geometry.ball_pass_ratio(),
+                load_n: load,
+                clearance_per_side_um: clearance * 1e6,
+                deflection_um: d.deflection_m * 1e6,
+                stiffness_n_per_m: d.stiffness_n_per_m,
+            };
+            serde_json::to_string(&report).map_err(|e| Failure::Internal(e.to_string()))
+        })
+    })
+    .or_raise(py)
+}
+
+/// An analysed record.
+#[pyclass(module = "motordyn._core", name = "NativeAnalysis", frozen)]
+pub struct NativeAnalysis {
+    analysis: RecordAnalysis,
+    report_json: String,
+}
+
+impl NativeAnalysis {
+    fn of(analysis: RecordAnalysis) -> Result<Self, Failure> {
+        let report_json = serde_json::to_string(&AnalysisReport::of(&analysis))
+            .map_err(|e| Failure::Internal(e.to_string()))?;
+        Ok(NativeAnalysis {
+            analysis,
+            report_json,
+        })
+    }
+}
+
+#[pymethods]
+impl NativeAnalysis {
+    /// The analysis as `analysis.json` (and `motordyn analyze --json`), compact.
+    fn report_json(&self) -> &str {
+        &self.report_json
+    }
+
+    /// The amplitude spectrum: f in Hz, the analysed column in µm, and x in µm when the record
+    /// has x (else `None`).
+    #[allow(clippy::type_complexity)]
+    fn spectrum<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<f64>>,
+        Option<Bound<'py, PyArray1<f64>>>,
+    ) {
+        let s = &self.analysis.spectrum;
+        let um = |v: &Vec<f64>| PyArray1::from_vec(py, v.iter().map(|a| a * 1e6).collect());
+        (
+            PyArray1::from_slice(py, &s.frequency_hz),
+            um(&s.amplitudes[0]),
+            s.amplitudes.get(1).map(um),
+        )
+    }
+}
+
+/// The sidecar fields a call gives, overriding the record's own sidecar as the flags do.
+fn flags(
+    sample_rate_hz: Option<f64>,
+    speed_rpm: Option<f64>,
+    supply_hz: Option<f64>,
+    column: Option<String>,
+    unit: Option<String>,
+) -> Sidecar {
+    Sidecar {
+        speed_rpm,
+        supply_frequency_hz: supply_hz,
+        temperature_c: None,
+        sample_rate_hz,
+        column,
+        unit,
+    }
+}
+
+/// `motordyn analyze FILE` with its flags: the record (CSV/TSV or MATLAB .mat, with its sidecar
+/// FILE.toml) analysed as a simulated one.
+#[pyfunction]
+#[pyo3(signature = (path, config=None, sample_rate_hz=None, speed_rpm=None, supply_hz=None, column=None, unit=None, resolution_hz=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn analyze_file(
+    py: Python<'_>,
+    path: PathBuf,
+    config: Option<PyRef<'_, NativeConfig>>,
+    sample_rate_hz: Option<f64>,
+    speed_rpm: Option<f64>,
+    supply_hz: Option<f64>,
+    column: Option<String>,
+    unit: Option<String>,
+    resolution_hz: Option<f64>,
+) -> PyResult<NativeAnalysis> {
+    let config = config_or_default(config).or_raise(py)?;
+    let flags = flags(sample_rate_hz, speed_rpm, supply_hz, column, unit);
+    py.detach(move || {
+        guarded(|| {
+            let record = motordyn::measured::load(&path, &flags)?;
+            NativeAnalysis::of(motordyn::measured::compare::analyze(
+                &record,
+                &config,
+                resolution_hz,
+            )?)
+        })
+    })
+    .or_raise(py)
+}
+
+/// The name samples given as arrays go by in messages.
+const SAMPLES: &str = "<array>";
+
+/// Samples as the text of a record with the header `y[,x]`: each number in its shortest
+/// round-trip form, so that the record reads back to the bit.
+fn record_text(y: &[f64], x: Option<&[f64]>) -> Vec<u8> {
+    let mut text = String::with_capacity(24 * y.len() * if x.is_some() { 2 } else { 1 });
+    text.push_str(if x.is_some() { "y,x\n" } else { "y\n" });
+    for (i, v) in y.iter().enumerate() {
+        let _ = write!(text, "{v}");
+        if let Some(x) = x {
+            let _ = write!(text, ",{}", x[i]);
+        }
+        text.push('\n');
+    }
+    text.into_bytes()
+}
+
+/// `motordyn analyze` on samples given as arrays: `y` (and `x`) in `unit`, at `sample_rate_hz`.
+/// They go through the record reader's checks (finite, varying, below a metre, equally long) and
+/// then the same analysis as a file.
+#[pyfunction]
+#[pyo3(signature = (y, x=None, unit="um", config=None, sample_rate_hz=None, speed_rpm=None, supply_hz=None, resolution_hz=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn analyze_samples(
+    py: Python<'_>,
+    y: PyReadonlyArray1<'_, f64>,
+    x: Option<PyReadonlyArray1<'_, f64>>,
+    unit: &str,
+    config: Option<PyRef<'_, NativeConfig>>,
+    sample_rate_hz: Option<f64>,
+    speed_rpm: Option<f64>,
+    supply_hz: Option<f64>,
+    resolution_hz: Option<f64>,
+) -> PyResult<NativeAnalysis> {
+    let config = config_or_default(config).or_raise(py)?;
+    let y: Vec<f64> = y.as_array().iter().copied().collect();
+    let x: Option<Vec<f64>> = x.map(|x| x.as_array().iter().copied().collect());
+    let flags = flags(
+        sample_rate_hz,
+        speed_rpm,
+        supply_hz,
+        None,
+        Some(unit.into()),
+    );
+    py.detach(move || {
+        guarded(|| {
+            if let Some(x) = &x {
+                if x.len() != y.len() {
+                    return Err(RecordError::Format {
+                        path: SAMPLES.into(),
+                        message: format!(
+                            "x has {} samples and y {}: the columns must be equally long",
+                            x.len(),
+                            y.len()
+                        ),
+                    }
+                    .into());
+                }
+            }
+            let bytes = record_text(&y, x.as_deref());
+            let record = motordyn::measured::parse(Path::new(SAMPLES), &bytes, &flags)?;
+            NativeAnalysis::of(motordyn::measured::compare::analyze(
+                &record,
+                &config,
+                resolution_hz,
+            )?)
+        })
+    })
+    .or_raise(py)
+}

@@ -1,0 +1,82 @@
+"""Type stubs of motordyn._core, the package's native module (crates/motordyn-py). Private:
+use the motordyn package."""
+
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+Array = npt.NDArray[np.float64]
+
+class NativeConfig:
+    def __init__(self) -> None: ...
+    @staticmethod
+    def from_toml(text: str, origin: str) -> NativeConfig: ...
+    def set(self, key: str, value: Any) -> None: ...
+    def get(self, key: str) -> Any: ...
+    def validate(self) -> None: ...
+    def to_toml(self) -> str: ...
+    def to_dict(self) -> Dict[str, Dict[str, Any]]: ...
+    def copy(self) -> NativeConfig: ...
+    def __eq__(self, other: object) -> bool: ...
+
+class NativeRun:
+    @property
+    def sample_rate_hz(self) -> float: ...
+    def summary_json(self) -> str: ...
+    def arrays(self) -> Tuple[Array, Array, Array]: ...
+    def forces(self) -> Tuple[Array, Array, Array, Array]: ...
+    def spectrum(self, window_name: str, max_hz: Optional[float] = None) -> Tuple[Array, Array, Array]: ...
+
+class NativeAnalysis:
+    def report_json(self) -> str: ...
+    def spectrum(self) -> Tuple[Array, Array, Optional[Array]]: ...
+
+def run(
+    config: Optional[NativeConfig] = None,
+    case: Optional[str] = None,
+    speed_rpm: Optional[float] = None,
+    supply_hz: Optional[float] = None,
+    slip: Optional[float] = None,
+    temperature_c: Optional[float] = None,
+    set: Sequence[Tuple[str, Any]] = ...,
+) -> NativeRun: ...
+def runs_in_progress() -> int: ...
+def time_library_run(config: NativeConfig, repeats: int) -> List[float]: ...
+def sweep(
+    kind: str,
+    out: str,
+    config: Optional[NativeConfig] = None,
+    set: Sequence[Tuple[str, Any]] = ...,
+    cases: Optional[Sequence[str]] = None,
+    speeds_rpm: Optional[Sequence[float]] = None,
+    supply_hz: Optional[Sequence[float]] = None,
+    temperatures_c: Optional[Sequence[float]] = None,
+    which: str = "both",
+    threads: int = 0,
+    resume: bool = False,
+    progress: Optional[Callable[[int, int], Any]] = None,
+) -> Tuple[int, int, int, float]: ...
+def bearing(config: Optional[NativeConfig] = None, load_n: Optional[float] = None) -> str: ...
+def analyze_file(
+    path: str,
+    config: Optional[NativeConfig] = None,
+    sample_rate_hz: Optional[float] = None,
+    speed_rpm: Optional[float] = None,
+    supply_hz: Optional[float] = None,
+    column: Optional[str] = None,
+    unit: Optional[str] = None,
+    resolution_hz: Optional[float] = None,
+) -> NativeAnalysis: ...
+def analyze_samples(
+    y: Array,
+    x: Optional[Array] = None,
+    unit: str = "um",
+    config: Optional[NativeConfig] = None,
+    sample_rate_hz: Optional[float] = None,
+    speed_rpm: Optional[float] = None,
+    supply_hz: Optional[float] = None,
+    resolution_hz: Optional[float] = None,
+) -> NativeAnalysis: ...

@@ -1,0 +1,181 @@
+"""motordyn.analyze: measured records analysed as simulated ones are."""
+
+from __future__ import annotations
+
+import json
+import os
+from typing import Any, Dict, List, Optional, Tuple, Union
+
+import numpy as np
+
+from . import _core
+from ._config import Config, native
+from ._errors import ConfigError, RecordError
+from ._run import optional
+
+__all__ = ["Analysis", "analyze"]
+
+
+class Analysis:
+    """A measured record analysed as a simulated one, as :func:`analyze` returns it.
+
+    :attr:`report` is the document ``motordyn analyze --json`` prints (and ``analysis.json``):
+    the running speed found in the record, the named lines with their noise floors, the
+    identified lines, the unidentified peaks and the warnings. Its fields are also attributes.
+    """
+
+    __slots__ = ("_native",)
+
+    def __init__(self, native_analysis: _core.NativeAnalysis) -> None:
+        self._native = native_analysis
+
+    @property
+    def report(self) -> Dict[str, Any]:
+        """The whole analysis as ``motordyn analyze --json`` prints it."""
+        return json.loads(self._native.report_json())
+
+    @property
+    def components(self) -> Dict[str, Dict[str, Any]]:
+        """The named lines by name: ``hz``, ``y_um`` (the analysed column), ``x_um`` (when the
+        record has x), ``noise_floor_um``, ``above_noise`` (and ``merged_into``)."""
+        return self.report["components"]
+
+    @property
+    def lines(self) -> List[Dict[str, Any]]:
+        """The identified lines beyond the named set: ``name``, ``hz``, ``y_um`` (``x_um``)."""
+        return self.report["lines"]
+
+    @property
+    def unidentified(self) -> List[Dict[str, Any]]:
+        """Peaks above the threshold that no combination names."""
+        return self.report["unidentified"]
+
+    @property
+    def warnings(self) -> List[str]:
+        """What limits this record's analysis (lines beyond Nyquist, aliasing, lines barely
+        separated)."""
+        return self.report["warnings"]
+
+    @property
+    def speed_rpm(self) -> float:
+        """The running speed found in the record, rpm (the largest y peak within ±3 % of the
+        nominal f_r, refined by the fit)."""
+        return self.report["speed_rpm"]
+
+    @property
+    def nominal_speed_rpm(self) -> float:
+        """The speed the record's settings give, rpm."""
+        return self.report["nominal_speed_rpm"]
+
+    @property
+    def rotor_hz(self) -> float:
+        """The running rotor frequency f_r, Hz."""
+        return self.report["rotor_hz"]
+
+    @property
+    def supply_hz(self) -> float:
+        """The supply frequency f_s, Hz."""
+        return self.report["supply_hz"]
+
+    @property
+    def sample_rate_hz(self) -> float:
+        """The record's sample rate, Hz."""
+        return self.report["sample_rate_hz"]
+
+    @property
+    def samples(self) -> int:
+        """Samples analysed."""
+        return self.report["samples"]
+
+    @property
+    def noise_floor_um(self) -> float:
+        """Median amplitude of the y spectrum up to 5 f_s, µm."""
+        return self.report["noise_floor_um"]
+
+    def spectrum(self) -> Tuple[np.ndarray, np.ndarray, Optional[np.ndarray]]:
+        """The amplitude spectrum the analysis used: ``(f_hz, y_um, x_um)``, where ``y_um`` is
+        the analysed column and ``x_um`` is ``None`` when the record has no x."""
+        return self._native.spectrum()
+
+    def to_pandas(self) -> Any:
+        """The named lines as a pandas DataFrame indexed by name. Needs pandas."""
+        pd = optional("pandas", "Analysis.to_pandas()")
+        return pd.DataFrame.from_dict(self.components, orient="index")
+
+    def __repr__(self) -> str:
+        fr = self.components.get("fr", {})
+        return (
+            f"<motordyn.Analysis {self.samples} samples at {self.sample_rate_hz:g} Hz: running "
+            f"speed {self.speed_rpm:.3f} rpm, fr y {fr.get('y_um')} µm>"
+        )
+
+
+def _samples(name: str, values: Any) -> np.ndarray:
+    a = np.ascontiguousarray(values, dtype=np.float64)
+    if a.ndim != 1:
+        raise RecordError(
+            f"<array>: {name} must be a 1-D array of samples, not of shape {a.shape}", path="<array>"
+        )
+    return a
+
+
+def analyze(
+    record: Union[str, "os.PathLike[str]", Any],
+    sample_rate_hz: Optional[float] = None,
+    speed_rpm: Optional[float] = None,
+    *,
+    supply_hz: Optional[float] = None,
+    x: Any = None,
+    unit: Optional[str] = None,
+    column: Optional[str] = None,
+    resolution_hz: Optional[float] = None,
+    cfg: Optional[Config] = None,
+) -> Analysis:
+    """Analyse a measured displacement record as a simulated one is analysed, as
+    ``motordyn analyze`` does: the mean removed, the amplitude spectrum, the running speed found
+    within ±3 % of the nominal one, and the joint fit of the named lines and the identified
+    ones.
+
+    Args:
+        record: a file (CSV/TSV with or without a header, or MATLAB .mat; a sidecar
+            ``FILE.toml`` beside it may give ``speed_rpm``, ``supply_frequency_hz``,
+            ``sample_rate_hz``, ``column`` and ``unit``, which the arguments override), or the
+            vertical displacement as a 1-D array of samples.
+        sample_rate_hz: the sample rate, Hz (needed for an array, and for a file without a
+            time column).
+        speed_rpm: the nominal rotor speed, rpm (or give ``supply_hz``).
+        supply_hz: the supply frequency, Hz.
+        x: for an array record, the horizontal displacement, as long as ``record``.
+        unit: the displacement unit, ``"um"``, ``"mm"`` or ``"m"`` (an array's default is
+            ``"um"``; a file's column name may carry it, as ``y_um``).
+        column: for a file, the displacement column (default ``y``).
+        resolution_hz: the line spacing the record must resolve, Hz (default 2 s f_s; 0: none).
+        cfg: the configuration (its pole pairs and bearing give the named lines); ``None`` is
+            ``Config()``.
+
+    Returns:
+        The :class:`Analysis`.
+
+    Raises:
+        RecordError: the record cannot be read or analysed (the message says why and which
+            setting would fix it).
+        OSError: the file cannot be read.
+        ConfigError: a refused configuration, or an argument that does not apply.
+    """
+    if isinstance(record, (str, os.PathLike)):
+        if x is not None:
+            raise ConfigError("`x` is for an array record; a file's x is its x column", key="x")
+        return Analysis(
+            _core.analyze_file(
+                os.fspath(record), native(cfg), sample_rate_hz, speed_rpm, supply_hz, column, unit, resolution_hz
+            )
+        )
+    if column is not None:
+        raise ConfigError("`column` is for a file; an array is the displacement itself", key="column")
+    y = _samples("the record", record)
+    xs = None if x is None else _samples("x", x)
+    return Analysis(
+        _core.analyze_samples(
+            y, xs, "um" if unit is None else unit, native(cfg), sample_rate_hz, speed_rpm, supply_hz, resolution_hz
+        )
+    )

@@ -1,0 +1,59 @@
+"""analyze recovers known lines from synthetic records, from arrays and from files."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import motordyn
+
+FS = 2049.0
+SPEED_RPM = 1196.0
+FR = SPEED_RPM / 60.0
+
+
+def tone(n=20_000, amplitude_um=3.0, phase=0.4, noise_um=0.01, seed=7):
+    t = np.arange(n) / FS
+    rng = np.random.default_rng(seed)
+    return amplitude_um * np.cos(2 * np.pi * FR * t + phase) + noise_um * rng.standard_normal(n)
+
+
+def test_a_sinusoid_at_the_rotor_frequency_is_read_back_at_its_amplitude():
+    a = motordyn.analyze(tone(), sample_rate_hz=FS, speed_rpm=SPEED_RPM)
+    fr = a.components["fr"]
+    assert fr["y_um"] == pytest.approx(3.0, rel=1e-3)
+    assert fr["hz"] == pytest.approx(FR, rel=1e-5)
+    assert fr["above_noise"] is True
+    assert a.speed_rpm == pytest.approx(SPEED_RPM, rel=1e-5)
+    assert a.samples == 20_000 and a.sample_rate_hz == FS
+    # The other named lines are at the noise level.
+    assert a.components["fvc"]["y_um"] < 0.01
+
+
+def test_x_and_the_unit_are_taken_into_account():
+    y = tone(amplitude_um=3.0)
+    x = tone(amplitude_um=1.5, phase=2.0, seed=8)
+    a = motordyn.analyze(y / 1000.0, sample_rate_hz=FS, speed_rpm=SPEED_RPM, x=x / 1000.0, unit="mm")
+    assert a.components["fr"]["y_um"] == pytest.approx(3.0, rel=1e-3)
+    assert a.components["fr"]["x_um"] == pytest.approx(1.5, rel=1e-3)
+    f, sy, sx = a.spectrum()
+    assert sx is not None and f.shape == sy.shape == sx.shape
+    assert abs(f[np.argmax(sy)] - FR) < 2 * FS / 20_000
+
+
+def test_a_file_with_a_time_column_and_a_sidecar_reads_as_the_array_does(tmp_path):
+    y = tone()
+    path = tmp_path / "rig.csv"
+    t = np.arange(len(y)) / FS
+    np.savetxt(path, np.column_stack([t, y]), delimiter=",", header="t_s,y_um", comments="")
+    (tmp_path / "rig.toml").write_text(f"speed_rpm = {SPEED_RPM}\n", encoding="utf-8")
+    a = motordyn.analyze(path)
+    assert a.components["fr"]["y_um"] == pytest.approx(3.0, rel=1e-3)
+    assert a.sample_rate_hz == pytest.approx(FS, rel=1e-9)
+    assert a.nominal_speed_rpm == SPEED_RPM
+
+
+def test_to_pandas_lists_the_named_lines():
+    pytest.importorskip("pandas")
+    df = motordyn.analyze(tone(), sample_rate_hz=FS, speed_rpm=SPEED_RPM).to_pandas()
+    assert "fr" in df.index and df.loc["fr", "y_um"] == pytest.approx(3.0, rel=1e-3)

@@ -222,11 +222,12 @@ class Result:
         a_spec.plot(f, sy, lw=0.8, label="y")
         a_spec.plot(f, sx, lw=0.8, label="x")
         top = max(float(np.max(sy, initial=0.0)), float(np.max(sx, initial=0.0)))
-        for name, c in self.components.items():
-            if c.get("merged_into") or c.get("y_um") is None or c["hz"] > f[-1]:
-                continue
-            a_spec.axvline(c["hz"], color="0.7", lw=0.6, ls=":")
-            a_spec.annotate(name, (c["hz"], top), rotation=90, va="top", ha="right", fontsize=7)
+        marked = [(c["hz"], name) for name, c in self.components.items()
+                  if not c.get("merged_into") and c.get("y_um") is not None and c["hz"] <= f[-1]]
+        for i, (hz, name) in enumerate(sorted(marked)):
+            a_spec.axvline(hz, color="0.7", lw=0.6, ls=":")
+            # Staggered, so that the names of neighbouring lines stay apart.
+            a_spec.annotate(name, (hz, top * (1.0 - 0.14 * (i % 3))), rotation=90, va="top", ha="right", fontsize=7)
         a_spec.set(xlabel="f (Hz)", ylabel="amplitude (µm)", title="spectrum")
         a_spec.legend(loc="upper right")
         n = max(1, min(int(orbit_samples), len(x)))

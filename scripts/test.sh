@@ -20,7 +20,10 @@ py="$tmp/venv/bin/python"
 "$py" -m pip wheel --quiet --no-deps --wheel-dir "$tmp/wheels" ./python
 wheel=$(ls "$tmp"/wheels/motordyn-*.whl)
 "$py" -m pip install --quiet "$wheel" pytest numpy
+# The optional dependencies too, so that to_pandas() and plot() are tested (without them those
+# tests skip, and the ImportError that names them is tested either way).
+"$py" -m pip install --quiet pandas matplotlib
 export MOTORDYN_CLI="$CARGO_TARGET_DIR/release/motordyn" MOTORDYN_WHEEL="$wheel"
 # From the temporary folder, so that the installed package is imported, not the source tree.
 cd "$tmp"
-"$tmp/venv/bin/pytest" "$root/python/tests" -p no:cacheprovider
+MPLBACKEND=Agg "$tmp/venv/bin/pytest" "$root/python/tests" -p no:cacheprovider

@@ -50,3 +50,18 @@ def test_two_runs_in_two_threads_are_both_inside_the_core_at_once():
         t.join()
     assert both.is_set(), "the two runs were never integrating at the same time"
     assert results[0].summary["components"] == results[1].summary["components"]
+
+
+def test_a_config_can_change_while_a_run_made_from_it_integrates():
+    cfg = motordyn.Config().with_(LONG)
+    results = []
+    worker = threading.Thread(target=lambda: results.append(motordyn.run(cfg)))
+    worker.start()
+    while _core.runs_in_progress() == 0 and worker.is_alive():
+        pass
+    inside = _core.runs_in_progress() > 0
+    cfg.set("rotor.mass_kg", 6.0)  # the run holds its own resolved copy, not this Config
+    worker.join()
+    assert inside, "the run ended before the Config was changed"
+    assert len(results) == 1 and len(results[0].t_s) == LONG["solver.samples"]
+    assert cfg.get("rotor.mass_kg") == 6.0

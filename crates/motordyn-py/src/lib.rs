@@ -5,16 +5,16 @@
 //! Every entry point calls the library the way the command line does, so that a run, a sweep, the
 //! bearing calculator and an analysis give the command line's numbers to the bit:
 //!
-//! - [`config::NativeConfig`]: a [`motordyn::Config`], set and read key by key.
-//! - [`run::run`]: one operating point, layered as `motordyn run` layers its flags
+//! - `config.rs`, `NativeConfig`: a [`motordyn::Config`], set and read key by key.
+//! - `run.rs`, `run`: one operating point, layered as `motordyn run` layers its flags
 //!   (`--config`, `--set`, the operating point, `--temperature-c`, `--case`), integrated with the
-//!   GIL released; [`run::NativeRun`] holds the result and hands out numpy arrays.
-//! - [`sweep::sweep`]: `motordyn sweep speed|temperature`, in parallel in Rust, with the GIL
+//!   GIL released; `NativeRun` holds the result and hands out numpy arrays.
+//! - `sweep.rs`, `sweep`: `motordyn sweep speed|temperature`, in parallel in Rust, with the GIL
 //!   released; Ctrl-C stops it through the library's cancellation hook.
-//! - [`measured::bearing`] and [`measured::analyze_file`] / [`measured::analyze_samples`]:
+//! - `measured.rs`, `bearing`, `analyze_file` and `analyze_samples`:
 //!   `motordyn bearing` and `motordyn analyze`.
 //!
-//! Errors become the package's exceptions ([`errors`]): `ConfigError` names the key, the value and
+//! Errors become the package's exceptions (`errors.rs`): `ConfigError` names the key, the value and
 //! the allowed range, `SolveError` the time and the state. A panic is caught at the boundary and
 //! raised as `InternalError`; it never unwinds into Python.
 

@@ -180,6 +180,8 @@ pub fn run(
         b.build()
     })()
     .or_raise(py)?;
+    // The Config is free again while this one runs: another thread may change it meanwhile.
+    drop(config);
     run_config(py, built)
 }
 

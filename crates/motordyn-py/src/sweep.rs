@@ -164,6 +164,7 @@ pub fn sweep(
     }
     .builder()
     .or_raise(py)?;
+    drop(config);
     let watch = Arc::new(Watch::default());
     let options = SweepOptions {
         threads,

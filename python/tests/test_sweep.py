@@ -93,8 +93,12 @@ def test_an_exception_from_the_progress_callback_stops_the_sweep(tmp_path):
 
 CTRL_C = textwrap.dedent(
     """
-    import json, os, sys
+    import json, os, signal, sys
     import motordyn
+    # Python leaves SIGINT ignored when it starts with SIGINT ignored (a background job of a
+    # script): take the default handler, which raises KeyboardInterrupt, as a terminal or a
+    # notebook kernel has it.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     out = sys.argv[1]
     points = dict(speeds_rpm=list(range(600, 2700, 50)), cases=["linear", "coupled"],
                   set={"solver.samples": 4098}, threads=2, out=out)

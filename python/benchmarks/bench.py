@@ -81,8 +81,7 @@ def arrays(repeats: int) -> None:
 
 
 def threads(repeats: int) -> None:
-    print("3. two runs in two threads against one run")
-    one = [timed(motordyn.run) for _ in range(repeats)]
+    print("3. two runs in two threads against one run (interleaved, so that both see the same load)")
 
     def pair() -> None:
         ts = [threading.Thread(target=motordyn.run) for _ in range(2)]
@@ -91,10 +90,15 @@ def threads(repeats: int) -> None:
         for t in ts:
             t.join()
 
-    two = [timed(pair) for _ in range(repeats)]
+    one, two = [], []
+    for _ in range(repeats):
+        one.append(timed(motordyn.run))
+        two.append(timed(pair))
     a = summary("one run, one thread", one)
     b = summary("two runs, two threads", two)
-    print(f"  ratio {b / a:.2f} × one run (target < 1.6 ×; 2.0 × if the GIL were held)")
+    ratios = sorted(y / x for x, y in zip(one, two))
+    print(f"  ratio of the medians {b / a:.2f} × one run; per pair: median {statistics.median(ratios):.2f}, "
+          f"best {ratios[0]:.2f}, worst {ratios[-1]:.2f} (target < 1.6 ×; 2.0 × if the GIL were held)")
 
 
 def main() -> None:

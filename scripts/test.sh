@@ -1,12 +1,16 @@
 #!/usr/bin/env bash
 # The whole test suite, as CI runs it (.ci/run calls this script): the Rust workspace's tests,
-# then the Python package built from python/ into a fresh virtualenv and its pytest suite.
+# the library's examples, then the Python package built from python/ into a fresh virtualenv and its pytest suite.
 # Needs the Rust toolchain, python3 (3.9 or newer, with venv and pip) and the package registries.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
 
 cargo test --release
+# The library's examples, each run as a user runs it (cargo test only builds them).
+for example in run_one sweep_speeds analyze_csv; do
+  cargo run --release --quiet -p motordyn --example "$example" >/dev/null
+done
 
 # The package's build (maturin, fetched by pip) shares the target folder of the cargo build above,
 # so it compiles only the native module and pyo3 again, not the library.

@@ -51,8 +51,3 @@ fn main() -> Result<(), Error> {
     }
     Ok(())
 }
-
-#[test]
-fn the_example_runs() {
-    main().unwrap();
-}

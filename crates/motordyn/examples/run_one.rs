@@ -34,8 +34,3 @@ fn main() -> Result<(), Error> {
     }
     Ok(())
 }
-
-#[test]
-fn the_example_runs() {
-    main().unwrap();
-}

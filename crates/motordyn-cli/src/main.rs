@@ -5,13 +5,12 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::{Args, Parser, Subcommand};
-use serde::Serialize;
 
 use motordyn::analysis::Axis;
 use motordyn::config::{OperatingOverride, SolverMethod, Window};
 use motordyn::measured::files::{AnalysisReport, CalibrationReport};
 use motordyn::measured::Sidecar;
-use motordyn::model::bearing::{static_deflection, BearingGeometry};
+use motordyn::model::bearing::BearingReport;
 use motordyn::output::check_folder;
 use motordyn::sweep::{
     inclusive_range, run_sweep, speed_points, temperature_points, Heated, SpeedList, SweepOptions,
@@ -827,57 +826,16 @@ fn print_summary(result: &RunResult, wall_s: f64) {
     out!("  wall time        {wall_s:.3} s");
 }
 
-#[derive(Serialize)]
-struct BearingReport {
-    designation: String,
-    contact_stiffness_n_per_m1_5: f64,
-    hertz_constant_from_geometry_n_per_m1_5: f64,
-    inner_ellipticity: f64,
-    outer_ellipticity: f64,
-    cage_ratio: f64,
-    ball_pass_ratio: f64,
-    load_n: f64,
-    clearance_per_side_um: f64,
-    deflection_um: f64,
-    stiffness_n_per_m: f64,
-}
-
 fn bearing(args: BearingArgs) -> anyhow::Result<()> {
     let config: Config = args.config.builder()?.build()?;
     let b = &config.bearing;
-    let geometry = BearingGeometry::from_config(b)?;
-    let load = args
-        .load_n
-        .unwrap_or(config.rotor.mass_kg * config.rotor.gravity_m_s2 / b.count as f64);
-    // Above 1e8 N (ten thousand times a 6205's static rating) the Hertz law has long stopped
-    // meaning anything, and the deflection solve would lose its bracket.
-    if !(load.is_finite() && load > 0.0 && load <= 1e8) {
-        match args.load_n {
-            Some(_) => anyhow::bail!(
-                "--load-n = {} is outside the allowed range (0, 1e8] N",
-                motordyn::error::number(load)
-            ),
-            None => anyhow::bail!(
-                "the default load m g / n_brg is {load} N (rotor.gravity_m_s2 = {}): give --load-n",
-                config.rotor.gravity_m_s2
-            ),
+    let report = BearingReport::of(&config, args.load_n).map_err(|e| match e {
+        // The load is the flag's.
+        motordyn::Error::Config(c) if args.load_n.is_some() => {
+            anyhow::anyhow!("{}", c.to_string().replace("`load_n`", "--load-n"))
         }
-    }
-    let clearance = b.radial_clearance_um * 1e-6 / 2.0;
-    let d = static_deflection(b.balls, geometry.contact_stiffness, clearance, load)?;
-    let report = BearingReport {
-        designation: b.designation.clone(),
-        contact_stiffness_n_per_m1_5: geometry.contact_stiffness,
-        hertz_constant_from_geometry_n_per_m1_5: geometry.hertz_constant,
-        inner_ellipticity: geometry.inner.ellipticity,
-        outer_ellipticity: geometry.outer.ellipticity,
-        cage_ratio: geometry.cage_ratio(),
-        ball_pass_ratio: geometry.ball_pass_ratio(),
-        load_n: load,
-        clearance_per_side_um: clearance * 1e6,
-        deflection_um: d.deflection_m * 1e6,
-        stiffness_n_per_m: d.stiffness_n_per_m,
-    };
+        e => e.into(),
+    })?;
     if args.json {
         out!("{}", serde_json::to_string_pretty(&report)?);
     } else {

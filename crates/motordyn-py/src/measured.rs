@@ -9,11 +9,10 @@ use motordyn::error::RecordError;
 use motordyn::measured::compare::RecordAnalysis;
 use motordyn::measured::files::AnalysisReport;
 use motordyn::measured::Sidecar;
-use motordyn::model::bearing::{static_deflection, BearingGeometry};
+use motordyn::model::bearing::BearingReport;
 use motordyn::{Config, ConfigError};
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
-use serde::Serialize;
 
 use crate::config::NativeConfig;
 use crate::errors::{guarded, Failure, IntoPyResult};
@@ -29,26 +28,6 @@ fn config_or_default(config: Option<PyRef<'_, NativeConfig>>) -> Result<Config, 
     }
 }
 
-/// `motordyn bearing --json`, field for field.
-#[derive(Serialize)]
-struct BearingReport {
-    designation: String,
-    contact_stiffness_n_per_m1_5: f64,
-    hertz_constant_from_geometry_n_per_m1_5: f64,
-    inner_ellipticity: f64,
-    outer_ellipticity: f64,
-    cage_ratio: f64,
-    ball_pass_ratio: f64,
-    load_n: f64,
-    clearance_per_side_um: f64,
-    deflection_um: f64,
-    stiffness_n_per_m: f64,
-}
-
-/// Loads above this (ten thousand times a 6205's static rating) are refused, as by the command
-/// line: the Hertz law has long stopped meaning anything there.
-const MAX_LOAD_N: f64 = 1e8;
-
 /// The bearing calculator: the Hertz constant, the kinematic ratios, and the static deflection
 /// and stiffness under `load_n` on one bearing (default m g / n_brg), as the JSON of
 /// `motordyn bearing --json`.
@@ -62,48 +41,7 @@ pub fn bearing(
     let config = config_or_default(config).or_raise(py)?;
     py.detach(move || {
         guarded(|| {
-            let b = &config.bearing;
-            let geometry = BearingGeometry::from_config(b)?;
-            let load =
-                load_n.unwrap_or(config.rotor.mass_kg * config.rotor.gravity_m_s2 / b.count as f64);
-            if !(load.is_finite() && load > 0.0 && load <= MAX_LOAD_N) {
-                return Err(match load_n {
-                    Some(v) if !v.is_finite() => ConfigError::NotFinite {
-                        key: "load_n".into(),
-                        value: v,
-                    },
-                    Some(v) => ConfigError::OutOfRange {
-                        key: "load_n".into(),
-                        value: v,
-                        allowed: "(0, 1e8] N".into(),
-                    },
-                    None => ConfigError::Invalid {
-                        key: "load_n".into(),
-                        value: motordyn::error::number(load),
-                        message: format!(
-                            "the default load m g / n_brg is not positive (rotor.gravity_m_s2 = \
-                             {}): give load_n",
-                            config.rotor.gravity_m_s2
-                        ),
-                    },
-                }
-                .into());
-            }
-            let clearance = b.radial_clearance_um * 1e-6 / 2.0;
-            let d = static_deflection(b.balls, geometry.contact_stiffness, clearance, load)?;
-            let report = BearingReport {
-                designation: b.designation.clone(),
-                contact_stiffness_n_per_m1_5: geometry.contact_stiffness,
-                hertz_constant_from_geometry_n_per_m1_5: geometry.hertz_constant,
-                inner_ellipticity: geometry.inner.ellipticity,
-                outer_ellipticity: geometry.outer.ellipticity,
-                cage_ratio: geometry.cage_ratio(),
-                ball_pass_ratio: geometry.ball_pass_ratio(),
-                load_n: load,
-                clearance_per_side_um: clearance * 1e6,
-                deflection_um: d.deflection_m * 1e6,
-                stiffness_n_per_m: d.stiffness_n_per_m,
-            };
+            let report = BearingReport::of(&config, load_n)?;
             serde_json::to_string(&report).map_err(|e| Failure::Internal(e.to_string()))
         })
     })

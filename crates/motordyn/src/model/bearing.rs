@@ -758,3 +758,85 @@ mod tests {
         );
     }
 }
+
+/// Loads above this (ten thousand times a 6205's static rating) are refused: the Hertz law has
+/// long stopped meaning anything there, and the deflection solve would lose its bracket.
+pub const MAX_CALCULATOR_LOAD_N: f64 = 1e8;
+
+/// The bearing calculator (docs/model.md §9.3): the Hertz constant, the kinematic ratios, and
+/// the static deflection and stiffness of one bearing under a radial load.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BearingReport {
+    /// `bearing.designation`.
+    pub designation: String,
+    /// K_n in use, N/m^1.5.
+    pub contact_stiffness_n_per_m1_5: f64,
+    /// K_n from the geometry, N/m^1.5.
+    pub hertz_constant_from_geometry_n_per_m1_5: f64,
+    /// Ellipticity of the inner contact.
+    pub inner_ellipticity: f64,
+    /// Ellipticity of the outer contact.
+    pub outer_ellipticity: f64,
+    /// f_c / f_r.
+    pub cage_ratio: f64,
+    /// f_vc / f_r.
+    pub ball_pass_ratio: f64,
+    /// The radial load on the bearing, N.
+    pub load_n: f64,
+    /// Clearance per side at the reference temperature, µm.
+    pub clearance_per_side_um: f64,
+    /// Deflection along the load, µm.
+    pub deflection_um: f64,
+    /// dF/dδ there, N/m.
+    pub stiffness_n_per_m: f64,
+}
+
+impl BearingReport {
+    /// The report for the configuration's bearing under `load_n` (N, on one bearing; default
+    /// m g / n_brg). A load outside (0, [`MAX_CALCULATOR_LOAD_N`]] is refused under the key
+    /// `load_n`.
+    pub fn of(config: &crate::config::Config, load_n: Option<f64>) -> Result<Self, Error> {
+        let b = &config.bearing;
+        let geometry = BearingGeometry::from_config(b)?;
+        let load =
+            load_n.unwrap_or(config.rotor.mass_kg * config.rotor.gravity_m_s2 / b.count as f64);
+        if !(load.is_finite() && load > 0.0 && load <= MAX_CALCULATOR_LOAD_N) {
+            return Err(match load_n {
+                Some(v) if !v.is_finite() => ConfigError::NotFinite {
+                    key: "load_n".into(),
+                    value: v,
+                },
+                Some(v) => ConfigError::OutOfRange {
+                    key: "load_n".into(),
+                    value: v,
+                    allowed: "(0, 1e8] N".into(),
+                },
+                None => ConfigError::Invalid {
+                    key: "load_n".into(),
+                    value: crate::error::number(load),
+                    message: format!(
+                        "the default load m g / n_brg is not positive (rotor.gravity_m_s2 = {}): \
+                         give a load",
+                        config.rotor.gravity_m_s2
+                    ),
+                },
+            }
+            .into());
+        }
+        let clearance = b.radial_clearance_um * 1e-6 / 2.0;
+        let d = static_deflection(b.balls, geometry.contact_stiffness, clearance, load)?;
+        Ok(BearingReport {
+            designation: b.designation.clone(),
+            contact_stiffness_n_per_m1_5: geometry.contact_stiffness,
+            hertz_constant_from_geometry_n_per_m1_5: geometry.hertz_constant,
+            inner_ellipticity: geometry.inner.ellipticity,
+            outer_ellipticity: geometry.outer.ellipticity,
+            cage_ratio: geometry.cage_ratio(),
+            ball_pass_ratio: geometry.ball_pass_ratio(),
+            load_n: load,
+            clearance_per_side_um: clearance * 1e6,
+            deflection_um: d.deflection_m * 1e6,
+            stiffness_n_per_m: d.stiffness_n_per_m,
+        })
+    }
+}

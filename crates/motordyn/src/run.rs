@@ -8,8 +8,8 @@ use std::time::Instant;
 use crate::analysis::lines::{Line, LineBasis};
 use crate::analysis::record::{analyze_record, Analysis, AnalysisSettings, Displacements};
 use crate::analysis::summary::{
-    BearingSummary, ForceSummary, OperatingSummary, RunParts, SolverSummary, StaticSummary,
-    Summary, ThermalSummary, UmpSummary,
+    BearingSummary, FaultFrequencies, ForceSummary, OperatingSummary, RunParts, SolverSummary,
+    StaticSummary, Summary, ThermalSummary, UmpSummary,
 };
 use crate::analysis::{amplitude_spectrum, NamedFrequency, SignalStats, Spectrum};
 use crate::config::{Config, SolverMethod, UmpModelKind, Window};
@@ -586,6 +586,15 @@ impl Model {
                 pole_pairs: op.pole_pairs,
                 cage_hz: self.cage_hz(),
                 ball_pass_hz: self.ball_pass_hz(),
+                faults: {
+                    let r = self.geometry.fault_ratios();
+                    FaultFrequencies {
+                        bpfo_hz: r.bpfo * op.rotor_hz,
+                        bpfi_hz: r.bpfi * op.rotor_hz,
+                        bsf_hz: r.bsf * op.rotor_hz,
+                        ftf_hz: r.ftf * op.rotor_hz,
+                    }
+                },
             },
             thermal: ThermalSummary {
                 mode: th.mode,

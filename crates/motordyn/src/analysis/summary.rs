@@ -71,6 +71,24 @@ pub struct OperatingSummary {
     pub cage_hz: f64,
     /// Ball-pass (varying-compliance) frequency f_vc, in Hz.
     pub ball_pass_hz: f64,
+    /// Fault frequencies (§3.1), in Hz: BPFO (= f_vc), BPFI, BSF (a ball defect strikes at
+    /// 2 BSF) and FTF (= f_c).
+    #[serde(flatten, default)]
+    pub faults: FaultFrequencies,
+}
+
+/// The fault frequencies of a localized bearing defect at the operating point (docs/model.md
+/// §3.1), in Hz.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct FaultFrequencies {
+    /// Ball-pass frequency of the outer race.
+    pub bpfo_hz: f64,
+    /// Ball-pass frequency of the inner race.
+    pub bpfi_hz: f64,
+    /// Ball spin frequency.
+    pub bsf_hz: f64,
+    /// Fundamental train (cage) frequency.
+    pub ftf_hz: f64,
 }
 
 /// The thermal state (docs/model.md §2): temperatures, the expanded geometry and, in computed mode,

@@ -781,6 +781,8 @@ pub struct BearingReport {
     pub cage_ratio: f64,
     /// f_vc / f_r.
     pub ball_pass_ratio: f64,
+    /// The fault frequencies per unit rotor frequency (§3.1): `bpfo`, `bpfi`, `bsf`, `ftf`.
+    pub fault_ratios: FaultRatios,
     /// The radial load on the bearing, N.
     pub load_n: f64,
     /// Clearance per side at the reference temperature, µm.
@@ -833,6 +835,7 @@ impl BearingReport {
             outer_ellipticity: geometry.outer.ellipticity,
             cage_ratio: geometry.cage_ratio(),
             ball_pass_ratio: geometry.ball_pass_ratio(),
+            fault_ratios: geometry.fault_ratios(),
             load_n: load,
             clearance_per_side_um: clearance * 1e6,
             deflection_um: d.deflection_m * 1e6,

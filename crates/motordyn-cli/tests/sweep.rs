@@ -675,3 +675,97 @@ fn a_study_whose_points_fail_checks_nothing_and_names_no_missing_figure() {
         }
     }
 }
+
+/// Two short ump-only points, for the library's sweep.
+fn two_points() -> (motordyn::ConfigBuilder, Vec<motordyn::sweep::SweepPoint>) {
+    use motordyn::sweep::{speed_points, SpeedList};
+    let base = motordyn::ConfigBuilder::new()
+        .with_set("solver.samples=2049")
+        .unwrap();
+    let points = speed_points(
+        &SpeedList::from_rpm(&[597.0, 1196.0]),
+        &[motordyn::Case::UmpOnly],
+    );
+    (base, points)
+}
+
+#[test]
+fn a_shard_that_is_none_is_refused_before_a_folder_is_made() {
+    use motordyn::error::{ErrorKind, Setting};
+    use motordyn::sweep::{run_sweep, SweepOptions};
+    let dir = tempfile::tempdir().unwrap();
+    let (base, points) = two_points();
+    for (i, n) in [(0, 0), (5, 2), (2, 2), (3, 0)] {
+        let out = dir.path().join(format!("s-{i}-{n}"));
+        let options = SweepOptions {
+            shard: Some((i, n)),
+            ..SweepOptions::default()
+        };
+        let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            run_sweep(&base, &points, &out, &options)
+        }));
+        let err = outcome
+            .unwrap_or_else(|_| panic!("shard {i}/{n} panicked"))
+            .expect_err("an invalid shard is refused");
+        assert!(
+            matches!(err, motordyn::Error::Shard { index, count } if (index, count) == (i, n)),
+            "{err}"
+        );
+        assert!(
+            err.to_string().contains(&format!("shard = {i}/{n}")),
+            "{err}"
+        );
+        assert_eq!(err.kind(), ErrorKind::BadInput);
+        assert_eq!(err.settings(), [Setting::Shard]);
+        assert!(!out.exists(), "shard {i}/{n} made {out:?}");
+    }
+}
+
+#[test]
+fn more_threads_than_a_sweep_takes_are_refused_before_a_folder_is_made() {
+    use motordyn::error::ErrorKind;
+    use motordyn::sweep::{run_sweep, SweepOptions, MAX_THREADS};
+    let dir = tempfile::tempdir().unwrap();
+    let (base, points) = two_points();
+    let out = dir.path().join("s");
+    for threads in [MAX_THREADS + 1, 1_000_000] {
+        let options = SweepOptions {
+            threads,
+            ..SweepOptions::default()
+        };
+        let err = run_sweep(&base, &points, &out, &options).expect_err("refused");
+        assert!(
+            matches!(err, motordyn::Error::TooManyThreads { threads: t, max: 1024 } if t == threads),
+            "{err}"
+        );
+        assert!(err.to_string().contains(&threads.to_string()), "{err}");
+        assert_eq!(err.kind(), ErrorKind::BadInput);
+        assert!(!out.exists());
+    }
+    // The cap itself is taken.
+    let capped = SweepOptions {
+        threads: MAX_THREADS,
+        ..SweepOptions::default()
+    };
+    assert!(capped.check().is_ok());
+}
+
+#[test]
+fn a_merge_of_a_manifest_naming_no_shard_is_refused_not_a_panic() {
+    let dir = tempfile::tempdir().unwrap();
+    let part = dir.path().join("part");
+    let o = speed_sweep(&part, &["--shard", "0/2"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let manifest = part.join("sweep-manifest.json");
+    let mut m: Value = serde_json::from_str(&std::fs::read_to_string(&manifest).unwrap()).unwrap();
+    m["shard"] = serde_json::json!([0, 0]);
+    std::fs::write(&manifest, m.to_string()).unwrap();
+    let o = merge(&[&part], &dir.path().join("m"));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("sweep-manifest.json") && err.contains("shard 0/0"),
+        "{err}"
+    );
+}

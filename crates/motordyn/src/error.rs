@@ -286,6 +286,7 @@ impl Error {
         match self {
             Error::Output { .. } => vec![Setting::OutputFolder],
             Error::SweepFolder { settings, .. } => settings.clone(),
+            Error::Shard { .. } => vec![Setting::Shard],
             Error::Record(r) => r.settings(),
             _ => Vec::new(),
         }
@@ -305,7 +306,9 @@ impl Error {
             Error::Output { .. } | Error::Input { .. } | Error::SweepFolder { .. } => ErrorKind::Io,
             Error::Config(c) => c.kind(),
             Error::Record(r) => r.kind(),
-            Error::Analysis { .. } => ErrorKind::BadInput,
+            Error::Analysis { .. } | Error::Shard { .. } | Error::TooManyThreads { .. } => {
+                ErrorKind::BadInput
+            }
             Error::Solver(_)
             | Error::Hertz { .. }
             | Error::Threads { .. }
@@ -343,6 +346,16 @@ pub enum Error {
         /// The operating system's message.
         message: String,
     },
+    /// More worker threads than a sweep, a study or a calibration takes.
+    #[error(
+        "threads = {threads} is more than the {max} worker threads a job takes (0: one per core)"
+    )]
+    TooManyThreads {
+        /// Threads asked for.
+        threads: usize,
+        /// The most a job takes.
+        max: usize,
+    },
     /// A calibration that cannot go on: too few lines to fit, or a simulation that failed.
     #[error("calibration: {message}")]
     Calibration {
@@ -371,6 +384,17 @@ pub enum Error {
         path: String,
         /// Why it cannot be read.
         message: String,
+    },
+    /// A shard I/N that is none: N is 0, or I is not below N.
+    #[error(
+        "shard = {index}/{count} is not a shard: a sweep splits into N ≥ 1 shards, numbered \
+         0 ≤ I < N"
+    )]
+    Shard {
+        /// I, the shard asked for.
+        index: usize,
+        /// N, the number of shards.
+        count: usize,
     },
     /// A sweep folder that cannot be used as asked (another sweep in it, a different sweep,
     /// another shard, missing points).

@@ -650,6 +650,36 @@ pub struct SweepOptions {
     pub progress: Observer,
 }
 
+impl SweepOptions {
+    /// Refuse options that cannot run, before anything is written: a shard I/N that is none
+    /// (N = 0 or I ≥ N), or more than [`MAX_THREADS`] threads.
+    pub fn check(&self) -> Result<(), Error> {
+        check_shard(self.shard)?;
+        check_threads(self.threads)
+    }
+}
+
+/// The most worker threads a sweep, a study or a convergence check takes.
+pub const MAX_THREADS: usize = 1024;
+
+fn check_threads(threads: usize) -> Result<(), Error> {
+    if threads > MAX_THREADS {
+        return Err(Error::TooManyThreads {
+            threads,
+            max: MAX_THREADS,
+        });
+    }
+    Ok(())
+}
+
+/// A shard I/N must have N ≥ 1 and I < N.
+fn check_shard(shard: Option<(usize, usize)>) -> Result<(), Error> {
+    match shard {
+        Some((index, count)) if index >= count => Err(Error::Shard { index, count }),
+        _ => Ok(()),
+    }
+}
+
 /// The sweep's definition, written beside its points so that `--resume` and `merge` can check
 /// that they continue the same sweep.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -751,6 +781,7 @@ pub fn run_sweep(
     options: &SweepOptions,
 ) -> Result<SweepOutcome, Error> {
     let started = Instant::now();
+    options.check()?;
     let base_config = base.clone().build()?.to_toml_string();
     let configs: Vec<_> = points.iter().map(|p| p.builder(base).build()).collect();
     // A sweep none of whose points has a valid configuration is bad input: refused with the
@@ -909,8 +940,9 @@ pub fn run_sweep(
     })
 }
 
-/// A pool of `threads` workers (0: one per core).
+/// A pool of `threads` workers (0: one per core), at most [`MAX_THREADS`].
 pub(crate) fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, Error> {
+    check_threads(threads)?;
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -1043,6 +1075,16 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
         }
         let mut m: Manifest = read_json(&manifest_path)?;
         let shard = m.shard.take();
+        if let Some((i, n)) = shard.filter(|_| check_shard(shard).is_err()) {
+            return Err(Error::SweepFolder {
+                path: manifest_path.display().to_string(),
+                message: format!(
+                    "names shard {i}/{n}, which is not a shard (N ≥ 1, 0 ≤ I < N): the manifest \
+                     is damaged"
+                ),
+                settings: Vec::new(),
+            });
+        }
         match &manifest {
             Some(first) if !same_json(first, &m) => {
                 return Err(Error::SweepFolder {

@@ -769,3 +769,72 @@ fn a_merge_of_a_manifest_naming_no_shard_is_refused_not_a_panic() {
         "{err}"
     );
 }
+
+#[test]
+fn a_new_sweep_in_a_sweep_folder_leaves_nothing_of_the_earlier_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s");
+    let o = speed_sweep(&out, &["--keep-records"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.join("records").join("00001-ump-only.csv").is_file());
+    // What a study there wrote, and files of the user's.
+    let write = |name: &str| {
+        let path = out.join(name);
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(path, name).unwrap();
+    };
+    let earlier = [
+        "index.html",
+        "findings.json",
+        "findings.md",
+        "figures/lines_vs_speed.svg",
+        "figures/lines_vs_speed.png",
+        "figures/.tmpAbC123",
+        "tables/lines.csv",
+    ];
+    let users = ["notes.txt", "records/notes.txt", "figures/notes.txt"];
+    for name in earlier.iter().chain(&users) {
+        write(name);
+    }
+    // The new sweep (one point) stops at its first point: a folder where its record must go.
+    let obstacle = out.join("records").join("00000-ump-only.csv");
+    std::fs::remove_file(&obstacle).unwrap();
+    std::fs::create_dir(&obstacle).unwrap();
+    let o = speed_sweep_at("1196", &out, &["--keep-records", "--threads", "1"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    for gone in earlier.iter().chain(&[
+        "sweep.csv",
+        "sweep.json",
+        "tables",
+        "points/00001.json",
+        "records/00001-ump-only.csv",
+    ]) {
+        assert!(
+            !out.join(gone).exists(),
+            "{gone} of the earlier sweep is left"
+        );
+    }
+    for kept in users {
+        assert_eq!(std::fs::read_to_string(out.join(kept)).unwrap(), kept);
+    }
+    assert!(obstacle.is_dir(), "a folder the sweep did not make is kept");
+    let manifest: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("sweep-manifest.json")).unwrap())
+            .unwrap();
+    assert_eq!(manifest["points"].as_array().unwrap().len(), 1);
+    // A merge into the folder replaces its sweep too: no record or report of the earlier one.
+    std::fs::remove_dir(&obstacle).unwrap();
+    write("records/00001-ump-only.csv");
+    write("index.html");
+    let whole = dir.path().join("w");
+    assert!(speed_sweep(&whole, &[]).status.success());
+    let o = merge(&[&whole], &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!out.join("records").join("00001-ump-only.csv").exists());
+    assert!(!out.join("index.html").exists());
+    assert_eq!(rows(&out).len(), 2);
+    for kept in users {
+        assert_eq!(std::fs::read_to_string(out.join(kept)).unwrap(), kept);
+    }
+}

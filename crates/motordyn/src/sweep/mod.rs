@@ -713,6 +713,70 @@ fn point_path(dir: &Path, index: usize) -> PathBuf {
     dir.join("points").join(format!("{index:05}.json"))
 }
 
+/// `records/NNNNN-case.csv`: a point's whole record, when [`SweepOptions::keep_records`] asks.
+fn record_path(dir: &Path, index: usize, case: Case) -> PathBuf {
+    dir.join("records").join(format!("{index:05}-{case}.csv"))
+}
+
+/// Whether `name` is one that [`record_path`] gives.
+fn is_record_name(name: &str) -> bool {
+    let Some((index, rest)) = name.split_once('-') else {
+        return false;
+    };
+    index.len() >= 5
+        && index.bytes().all(|b| b.is_ascii_digit())
+        && rest
+            .strip_suffix(".csv")
+            .is_some_and(|case| Case::ALL.iter().any(|c| c.name() == case))
+}
+
+/// What a sweep and a study write at the top of their folder besides the manifest and
+/// `points/`: the tables, and the study's findings and report.
+const OUTPUT_FILES: [&str; 5] = [
+    "sweep.csv",
+    "sweep.json",
+    "findings.json",
+    "findings.md",
+    "index.html",
+];
+
+/// Remove from `dir` what an earlier sweep or study there wrote, except its manifest and
+/// `points/`: the files of [`OUTPUT_FILES`] other than `keep`, the records, and the study's
+/// figures and tables, so that none of them stands beside a new sweep's points. Only the names
+/// they write go (in `records/`, `figures/` and `tables/` also a temporary file a killed write
+/// left); any other file stays, and a folder only once it is empty.
+fn remove_earlier_outputs(dir: &Path, keep: &[&str]) -> Result<(), Error> {
+    let remove = |path: &Path| match std::fs::symlink_metadata(path) {
+        Ok(m) if !m.is_dir() => std::fs::remove_file(path).map_err(|e| Error::output(path, e)),
+        _ => Ok(()),
+    };
+    for name in OUTPUT_FILES.iter().filter(|n| !keep.contains(n)) {
+        remove(&dir.join(name))?;
+    }
+    // The names written in each folder: a record's, and a figure's or a table's by type.
+    let written = |folder: &str, name: &str| match folder {
+        "records" => is_record_name(name),
+        "figures" => name.ends_with(".svg") || name.ends_with(".png"),
+        _ => name.ends_with(".csv"),
+    };
+    for folder in ["records", "figures", "tables"] {
+        let path = dir.join(folder);
+        let Ok(entries) = std::fs::read_dir(&path) else {
+            continue; // absent, or not a folder
+        };
+        for entry in entries.flatten() {
+            let name = entry.file_name();
+            let name = name.to_string_lossy();
+            if written(folder, &name) || name.starts_with(".tmp") {
+                remove(&entry.path())?;
+            }
+        }
+        // Kept when it holds anything else.
+        let _ = std::fs::remove_dir(&path);
+    }
+    Ok(())
+}
+
 fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T, Error> {
     let input_error = |e: &dyn std::fmt::Display| Error::Input {
         path: path.display().to_string(),
@@ -835,8 +899,14 @@ pub fn run_sweep(
                 settings: vec![Setting::Resume, Setting::Shard],
             });
         }
-    } else if points_dir.exists() {
-        std::fs::remove_dir_all(&points_dir).map_err(|e| Error::output(&points_dir, e))?;
+    } else {
+        // A new sweep replaces the one in its folder (refuse_foreign_folder let only a sweep's
+        // folder through): its points and everything made from them go before the new manifest
+        // is written, so that no earlier row stands beside it.
+        remove_earlier_outputs(out, &[])?;
+        if points_dir.exists() {
+            std::fs::remove_dir_all(&points_dir).map_err(|e| Error::output(&points_dir, e))?;
+        }
     }
     crate::output::create_dir(&points_dir)?;
     // A killed run may leave the temporary file of a point it was writing.
@@ -987,9 +1057,7 @@ fn run_point(
         Err(e) => return Ok(failed(e)),
     };
     if options.keep_records {
-        let path = out
-            .join("records")
-            .join(format!("{:05}-{}.csv", p.index, p.case));
+        let path = record_path(out, p.index, p.case);
         let bytes = response_csv(&result).map_err(|e| Error::output(&path, e))?;
         write_atomic(&path, &bytes)?;
     }
@@ -1205,6 +1273,8 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
         std::fs::rename(stage.join(name), out.join(name))
             .map_err(|e| Error::output(&out.join(name), e))?;
     }
+    // The merged sweep has no records, figures or report: an earlier sweep's are removed.
+    remove_earlier_outputs(out, &["sweep.csv", "sweep.json"])?;
     let failed = records.iter().filter(|r| r.error.is_some()).count();
     Ok(SweepOutcome {
         records,

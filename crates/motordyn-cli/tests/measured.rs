@@ -779,3 +779,141 @@ fn errors_name_the_file_line_past_comments_blank_lines_and_a_bom() {
         );
     }
 }
+
+/// A double array to write: its name, (rows, columns), real part and imaginary part if complex.
+type MatArray<'a> = (&'a str, [i32; 2], &'a [f64], Option<&'a [f64]>);
+
+/// A MATLAB v5 file of double arrays, each with its dimensions (rows, columns) and, for a
+/// complex one, its imaginary part.
+fn write_mat_arrays(path: &Path, arrays: &[MatArray]) {
+    let mut out = Vec::new();
+    let mut header = b"MATLAB 5.0 MAT-file, written by the motordyn tests".to_vec();
+    header.resize(116, b' ');
+    out.extend(header);
+    out.extend([0u8; 8]);
+    out.extend(0x0100u16.to_le_bytes());
+    out.extend(b"IM");
+    let tag = |ty: u32, n: usize, b: &mut Vec<u8>| {
+        b.extend(ty.to_le_bytes());
+        b.extend((n as u32).to_le_bytes());
+    };
+    for (name, [rows, columns], real, imag) in arrays {
+        let mut body = Vec::new();
+        tag(6, 8, &mut body); // array flags, miUINT32: mxDOUBLE_CLASS, complex bit 0x0800
+        body.extend((6u32 | if imag.is_some() { 0x0800 } else { 0 }).to_le_bytes());
+        body.extend(0u32.to_le_bytes());
+        tag(5, 8, &mut body); // dimensions, miINT32
+        body.extend(rows.to_le_bytes());
+        body.extend(columns.to_le_bytes());
+        tag(1, name.len(), &mut body); // name, miINT8
+        body.extend(name.as_bytes());
+        body.resize(body.len().div_ceil(8) * 8, 0);
+        for part in std::iter::once(*real).chain(*imag) {
+            tag(9, part.len() * 8, &mut body); // miDOUBLE
+            for v in part {
+                body.extend(v.to_le_bytes());
+            }
+        }
+        tag(14, body.len(), &mut out); // miMATRIX
+        out.extend(body);
+    }
+    std::fs::write(path, out).unwrap();
+}
+
+/// A short record's time (s) and two displacement columns (µm) at 2,049 Hz.
+fn short_columns() -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let t: Vec<f64> = (0..4096).map(|i| i as f64 / 2049.0).collect();
+    let y = t.iter().map(|t| 5.0 * (125.2 * t).sin()).collect();
+    let x = t.iter().map(|t| 3.0 * (125.2 * t).cos()).collect();
+    (t, y, x)
+}
+
+#[test]
+fn a_column_or_array_named_twice_or_a_complex_array_is_refused_by_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let (t, y, x) = short_columns();
+    let error = |path: &Path| load(path, &Sidecar::default()).unwrap_err().to_string();
+    let sidecar = |path: &Path| std::fs::write(path.with_extension("toml"), "speed_rpm = 1196.0\n");
+    // A header naming a column twice, also in another spelling.
+    for (file, header, says) in [
+        (
+            "twice.csv",
+            "t_s,y_um,y_um",
+            "columns 2 (`y_um`) and 3 (`y_um`) have the same name",
+        ),
+        (
+            "spelt.csv",
+            "t_s,y (um),Y_um",
+            "columns 2 (`y (um)`) and 3 (`Y_um`) have the same name",
+        ),
+    ] {
+        let path = dir.path().join(file);
+        let mut text = format!("{header}\n");
+        for i in 0..t.len() {
+            text.push_str(&format!("{},{},{}\n", t[i], y[i], x[i]));
+        }
+        std::fs::write(&path, text).unwrap();
+        sidecar(&path).unwrap();
+        let err = error(&path);
+        assert!(err.contains(file) && err.contains(says), "{err}");
+        assert_clean_error(&["analyze", path.to_str().unwrap()], &[file, says]);
+    }
+    // Two columns that are each the asked column with a unit.
+    let path = dir.path().join("units.csv");
+    let mut text = String::from("t_s,y_um,y_mm\n");
+    for i in 0..t.len() {
+        text.push_str(&format!("{},{},{}\n", t[i], y[i], y[i] * 1e-3));
+    }
+    std::fs::write(&path, text).unwrap();
+    let err = error(&path);
+    assert!(
+        err.contains("units.csv") && err.contains("`y` could be `y_um` or `y_mm`"),
+        "{err}"
+    );
+    // Two arrays of one name, and a matrix column named like another array.
+    let path = dir.path().join("twice.mat");
+    write_mat(&path, &[("t", &t), ("y_um", &y), ("y_um", &x)]);
+    let err = error(&path);
+    assert!(
+        err.contains("twice.mat") && err.contains("two arrays are named `y_um`"),
+        "{err}"
+    );
+    let path = dir.path().join("matrix.mat");
+    let both: Vec<f64> = y.iter().chain(&x).copied().collect();
+    let n = t.len() as i32;
+    write_mat_arrays(
+        &path,
+        &[
+            ("t", [n, 1], &t, None),
+            ("y", [n, 2], &both, None),
+            ("y_1", [n, 1], &x, None),
+        ],
+    );
+    let err = error(&path);
+    assert!(
+        err.contains("matrix.mat") && err.contains("`y_1` and `y_1` name the same column"),
+        "{err}"
+    );
+    // A complex array: its imaginary part is not dropped.
+    let path = dir.path().join("complex.mat");
+    write_mat_arrays(
+        &path,
+        &[("t", [n, 1], &t, None), ("y_um", [n, 1], &y, Some(&x))],
+    );
+    sidecar(&path).unwrap();
+    let err = error(&path);
+    assert!(
+        err.contains("complex.mat") && err.contains("array `y_um` is complex"),
+        "{err}"
+    );
+    assert_clean_error(
+        &["analyze", path.to_str().unwrap()],
+        &["complex.mat", "`y_um` is complex"],
+    );
+    // The same arrays, real, read.
+    write_mat_arrays(
+        &path,
+        &[("t", [n, 1], &t, None), ("y_um", [n, 1], &y, None)],
+    );
+    assert!(load(&path, &Sidecar::default()).is_ok());
+}

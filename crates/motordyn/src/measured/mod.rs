@@ -51,12 +51,15 @@ impl LengthUnit {
     fn from_name(name: &str) -> Option<Self> {
         let n = normalized(name);
         let (_, suffix) = n.rsplit_once('_')?;
-        ["um", "µm", "mm", "m"]
+        UNIT_SUFFIXES
             .contains(&suffix)
             .then(|| Self::parse(suffix).ok())
             .flatten()
     }
 }
+
+/// The units a column's name may end with (`y_um`).
+const UNIT_SUFFIXES: [&str; 4] = ["um", "µm", "mm", "m"];
 
 /// Metadata beside a record: `FILE.csv` pairs with `FILE.toml`.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -309,6 +312,20 @@ fn parse_delimited(
         .iter()
         .any(|f| !numeric(f) && !["nan", "inf", "-inf"].contains(&f.to_ascii_lowercase().as_str()));
     let names = has_header.then(|| head.clone());
+    if let Some(names) = &names {
+        if let Some((i, j)) = same_names(names) {
+            return Err(RecordError::Format {
+                path: p(),
+                message: format!(
+                    "columns {} (`{}`) and {} (`{}`) have the same name: name each column once",
+                    i + 1,
+                    crate::error::echo(&names[i]),
+                    j + 1,
+                    crate::error::echo(&names[j])
+                ),
+            });
+        }
+    }
     let width = head.len();
     // One allocation per column of the right size: growing by doubling would hold up to twice
     // the record. (Built one by one: a cloned Vec does not keep its capacity.)
@@ -383,10 +400,41 @@ fn parse_mat(path: &Path, bytes: &[u8]) -> Result<Table, RecordError> {
         path: p(),
         message: format!("not a MATLAB v5 file: {e:?}"),
     })?;
+    let array_names: Vec<String> = mat.arrays().iter().map(|a| a.name().to_string()).collect();
+    if let Some((i, j)) = same_names(&array_names) {
+        return Err(RecordError::Format {
+            path: p(),
+            message: if array_names[i] == array_names[j] {
+                format!(
+                    "two arrays are named `{}`: name each array once",
+                    crate::error::echo(&array_names[i])
+                )
+            } else {
+                format!(
+                    "arrays `{}` and `{}` name the same column (names are read without case): \
+                     rename one",
+                    crate::error::echo(&array_names[i]),
+                    crate::error::echo(&array_names[j])
+                )
+            },
+        });
+    }
     let mut names = Vec::new();
     let mut columns = Vec::new();
     for array in mat.arrays() {
+        let complex = || RecordError::Format {
+            path: p(),
+            message: format!(
+                "array `{}` is complex: a displacement record takes real values; save its real \
+                 part (or its magnitude) instead",
+                crate::error::echo(array.name())
+            ),
+        };
         let values: Vec<f64> = match array.data() {
+            matfile::NumericData::Double { imag: Some(_), .. }
+            | matfile::NumericData::Single { imag: Some(_), .. }
+            | matfile::NumericData::Int16 { imag: Some(_), .. }
+            | matfile::NumericData::Int32 { imag: Some(_), .. } => return Err(complex()),
             matfile::NumericData::Double { real, .. } => real.clone(),
             matfile::NumericData::Single { real, .. } => real.iter().map(|&v| v as f64).collect(),
             matfile::NumericData::Int16 { real, .. } => real.iter().map(|&v| v as f64).collect(),
@@ -429,6 +477,18 @@ fn parse_mat(path: &Path, bytes: &[u8]) -> Result<Table, RecordError> {
             message: "no numeric arrays in the file".into(),
         });
     }
+    // A matrix's columns are named NAME_1, NAME_2, …: one of them may be another array's name.
+    if let Some((i, j)) = same_names(&names) {
+        return Err(RecordError::Format {
+            path: p(),
+            message: format!(
+                "`{}` and `{}` name the same column (a matrix's column c is read as NAME_c, and \
+                 names are read without case): rename one array",
+                crate::error::echo(&names[i]),
+                crate::error::echo(&names[j])
+            ),
+        });
+    }
     for (name, column) in names.iter().zip(&columns) {
         if let Some(row) = column.iter().position(|v| !v.is_finite()) {
             return Err(RecordError::NotFinite {
@@ -443,6 +503,18 @@ fn parse_mat(path: &Path, bytes: &[u8]) -> Result<Table, RecordError> {
         names: Some(names),
         columns,
         row_lines: vec![(0, 1)],
+    })
+}
+
+/// The first two names that are one column's (equal once [`normalized`]), as (first, second)
+/// positions; blank names (unnamed columns) are never looked up and may repeat.
+fn same_names(names: &[String]) -> Option<(usize, usize)> {
+    let n: Vec<String> = names.iter().map(|s| normalized(s)).collect();
+    (1..n.len()).find_map(|j| {
+        (!n[j].is_empty())
+            .then(|| n[..j].iter().position(|c| *c == n[j]))
+            .flatten()
+            .map(|i| (i, j))
     })
 }
 
@@ -517,17 +589,46 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
     let (t, analysed, paired, unit) = match &names {
         Some(names) => {
             let n: Vec<String> = names.iter().map(|s| normalized(s)).collect();
-            let find = |want: &str| {
+            // The column of that name; else the one that is it with a unit (`y` finds `y_um`);
+            // else one whose name begins with it and ends with a unit (`y_probe_um`). Two of
+            // the same kind are ambiguous.
+            let find = |want: &str| -> Result<Option<usize>, RecordError> {
                 let want = normalized(want);
-                n.iter().position(|c| *c == want).or_else(|| {
-                    n.iter().position(|c| {
-                        c.strip_prefix(&want).is_some_and(|rest| {
-                            rest.starts_with('_') && LengthUnit::from_name(c).is_some()
-                        })
+                if let Some(i) = n.iter().position(|c| *c == want) {
+                    return Ok(Some(i));
+                }
+                let with_unit = |i: &usize| {
+                    n[*i].strip_prefix(&want).is_some_and(|rest| {
+                        rest.strip_prefix('_')
+                            .is_some_and(|u| UNIT_SUFFIXES.contains(&u))
                     })
-                })
+                };
+                let prefixed = |i: &usize| {
+                    n[*i].strip_prefix(&want).is_some_and(|rest| {
+                        rest.starts_with('_') && LengthUnit::from_name(&n[*i]).is_some()
+                    })
+                };
+                for kind in [&with_unit as &dyn Fn(&usize) -> bool, &prefixed] {
+                    let found: Vec<usize> = (0..n.len()).filter(kind).collect();
+                    match found[..] {
+                        [] => continue,
+                        [i] => return Ok(Some(i)),
+                        [i, j, ..] => {
+                            return Err(RecordError::Format {
+                                path: p(),
+                                message: format!(
+                                    "column `{}` could be `{}` or `{}`: give its whole name",
+                                    crate::error::echo(&want),
+                                    crate::error::echo(&names[i]),
+                                    crate::error::echo(&names[j])
+                                ),
+                            })
+                        }
+                    }
+                }
+                Ok(None)
             };
-            let yi = find(&wanted).ok_or_else(|| RecordError::MissingColumn {
+            let yi = find(&wanted)?.ok_or_else(|| RecordError::MissingColumn {
                 path: p(),
                 column: wanted.clone(),
                 available: crate::error::echo(&names.join(", ")),
@@ -537,7 +638,20 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
             let xi = y_name
                 .strip_prefix('y')
                 .and_then(|rest| n.iter().position(|c| *c == format!("x{rest}")));
-            let ti = n.iter().position(|c| TIME_NAMES.contains(&c.as_str()));
+            let times: Vec<usize> = (0..n.len())
+                .filter(|&i| TIME_NAMES.contains(&n[i].as_str()))
+                .collect();
+            if let [i, j, ..] = times[..] {
+                return Err(RecordError::Format {
+                    path: p(),
+                    message: format!(
+                        "two time columns, `{}` and `{}`: keep one",
+                        crate::error::echo(&names[i]),
+                        crate::error::echo(&names[j])
+                    ),
+                });
+            }
+            let ti = times.first().copied();
             if ti == Some(yi) {
                 return Err(RecordError::Format {
                     path: p(),

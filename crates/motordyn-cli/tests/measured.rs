@@ -917,3 +917,69 @@ fn a_column_or_array_named_twice_or_a_complex_array_is_refused_by_name() {
     );
     assert!(load(&path, &Sidecar::default()).is_ok());
 }
+
+#[test]
+fn a_mat_file_that_does_not_parse_or_holds_an_empty_array_is_told_in_words() {
+    let dir = tempfile::tempdir().unwrap();
+    let (t, y, _) = short_columns();
+    let error = |path: &Path| load(path, &Sidecar::default()).unwrap_err().to_string();
+    let debug_text = ["ParseError", "Failure", "Error {", "code:"];
+    let valid = dir.path().join("valid.mat");
+    write_mat(&valid, &[("t", &t), ("y_um", &y)]);
+    let bytes = std::fs::read(&valid).unwrap();
+    // A damaged array-flags tag (its type, miUINT32, made miINT64), a text file, a short file.
+    let mut damaged = bytes.clone();
+    damaged[128 + 8] = 12;
+    let mut text = b"t_s,y_um\n".to_vec();
+    for i in 0..100 {
+        text.extend(format!("{},{}\n", t[i], y[i]).bytes());
+    }
+    for (file, contents, says) in [
+        (
+            "damaged.mat",
+            damaged,
+            "a MATLAB v5 file with a damaged data element",
+        ),
+        (
+            "text.mat",
+            text,
+            "not a MATLAB v5 file: its header has no byte-order mark",
+        ),
+        (
+            "short.mat",
+            bytes[..60].to_vec(),
+            "not a MATLAB v5 file: 60 bytes",
+        ),
+    ] {
+        let path = dir.path().join(file);
+        std::fs::write(&path, contents).unwrap();
+        let err = error(&path);
+        assert!(err.contains(file) && err.contains(says), "{err}");
+        for d in debug_text {
+            assert!(!err.contains(d), "Debug text in {err}");
+        }
+    }
+    // A 0×0 array, as MATLAB saves `[]`.
+    let n = t.len() as i32;
+    for (file, arrays, empty) in [
+        (
+            "no-time.mat",
+            [("t", [0, 0], &[][..], None), ("y_um", [n, 1], &y[..], None)],
+            "t",
+        ),
+        (
+            "no-y.mat",
+            [("t", [n, 1], &t[..], None), ("y_um", [0, 0], &[][..], None)],
+            "y_um",
+        ),
+    ] {
+        let path = dir.path().join(file);
+        write_mat_arrays(&path, &arrays);
+        let err = error(&path);
+        assert!(
+            err.contains(file) && err.contains(&format!("column `{empty}` is empty")),
+            "{err}"
+        );
+        assert!(!err.contains("one sample"), "{err}");
+    }
+}

@@ -398,7 +398,7 @@ fn parse_mat(path: &Path, bytes: &[u8]) -> Result<Table, RecordError> {
     let p = || path.display().to_string();
     let mat = matfile::MatFile::parse(bytes).map_err(|e| RecordError::Format {
         path: p(),
-        message: format!("not a MATLAB v5 file: {e:?}"),
+        message: mat_parse_message(bytes, &e),
     })?;
     let array_names: Vec<String> = mat.arrays().iter().map(|a| a.name().to_string()).collect();
     if let Some((i, j)) = same_names(&array_names) {
@@ -516,6 +516,55 @@ fn same_names(names: &[String]) -> Option<(usize, usize)> {
             .flatten()
             .map(|i| (i, j))
     })
+}
+
+/// Why `bytes` did not parse as MATLAB v5, in words: from the header where it tells (too short,
+/// another format or version), else from the reader's error.
+fn mat_parse_message(bytes: &[u8], e: &matfile::Error) -> String {
+    const HEADER: usize = 128;
+    if bytes.len() < HEADER {
+        return format!(
+            "not a MATLAB v5 file: {} bytes, shorter than the format's {HEADER}-byte header",
+            bytes.len()
+        );
+    }
+    if bytes[..4].contains(&0) {
+        return "not a MATLAB v5 file: it does not start with a text header (a MATLAB v4 file? \
+                save it with save(..., '-v7'))"
+            .into();
+    }
+    let version = match &bytes[126..128] {
+        b"IM" => u16::from_le_bytes([bytes[124], bytes[125]]),
+        b"MI" => u16::from_be_bytes([bytes[124], bytes[125]]),
+        _ => {
+            return "not a MATLAB v5 file: its header has no byte-order mark (IM or MI at bytes \
+                    127-128)"
+                .into()
+        }
+    };
+    match version {
+        0x0100 => {}
+        0x0200 => {
+            return "a MATLAB v7.3 (HDF5) file, which is not read: save it with save(..., '-v7')"
+                .into()
+        }
+        v => return format!("not a MATLAB v5 file: header version {v:#06x}, not 0x0100"),
+    }
+    match e {
+        matfile::Error::ParseError(p) if p.is_incomplete() => {
+            "a MATLAB v5 file that ends inside a data element (truncated?)".into()
+        }
+        matfile::Error::ParseError(_) => "a MATLAB v5 file with a damaged data element (its tag, \
+             type, flags, dimensions or name do not parse)"
+            .into(),
+        matfile::Error::ConversionError => "a MATLAB v5 file with an array whose stored number \
+             type does not convert to its class"
+            .into(),
+        matfile::Error::IOError(io) => format!("a MATLAB v5 file that cannot be read: {io}"),
+        matfile::Error::InternalError => {
+            "a MATLAB v5 file whose arrays the reader cannot take (an unsupported storage)".into()
+        }
+    }
 }
 
 const TIME_NAMES: [&str; 6] = ["t", "t_s", "time", "time_s", "t_ms", "time_ms"];
@@ -656,6 +705,20 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
                 return Err(RecordError::Format {
                     path: p(),
                     message: format!("`{}` is the time column, not a displacement", names[yi]),
+                });
+            }
+            // (A MATLAB array may be empty, 0×0.)
+            if let Some(i) = [ti, Some(yi), xi]
+                .into_iter()
+                .flatten()
+                .find(|&i| table.columns[i].is_empty())
+            {
+                return Err(RecordError::TooShort {
+                    path: p(),
+                    message: format!(
+                        "column `{}` is empty: it holds no samples",
+                        crate::error::echo(&names[i])
+                    ),
                 });
             }
             let unit = LengthUnit::from_name(&names[yi]).or(flag_unit);

@@ -983,3 +983,26 @@ fn a_mat_file_that_does_not_parse_or_holds_an_empty_array_is_told_in_words() {
         assert!(!err.contains("one sample"), "{err}");
     }
 }
+
+#[test]
+fn calibrate_refuses_too_few_lines_above_the_noise_as_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    // One line, fr, above the noise.
+    let path = sine_record(dir.path(), 8192, 0.0, false);
+    let out = dir.path().join("cal");
+    let (record, out_arg) = (path.to_str().unwrap(), out.to_str().unwrap());
+    assert_clean_error(
+        &[
+            "calibrate",
+            record,
+            "--fit",
+            "rotor.unbalance_eccentricity_um,rotor.damping_ns_per_m",
+            "--out",
+            out_arg,
+        ],
+        &[
+            "only 1 line stands above the noise floor",
+            "too few to fit 2 parameters",
+        ],
+    );
+}

@@ -306,9 +306,10 @@ impl Error {
             Error::Output { .. } | Error::Input { .. } | Error::SweepFolder { .. } => ErrorKind::Io,
             Error::Config(c) => c.kind(),
             Error::Record(r) => r.kind(),
-            Error::Analysis { .. } | Error::Shard { .. } | Error::TooManyThreads { .. } => {
-                ErrorKind::BadInput
-            }
+            Error::Analysis { .. }
+            | Error::Shard { .. }
+            | Error::TooManyThreads { .. }
+            | Error::TooFewLines { .. } => ErrorKind::BadInput,
             Error::Solver(_)
             | Error::Hertz { .. }
             | Error::Threads { .. }
@@ -361,6 +362,20 @@ pub enum Error {
     Calibration {
         /// What stopped it.
         message: String,
+    },
+    /// Records with fewer lines above their noise floor than parameters to fit: bad input, and
+    /// no simulation is run.
+    #[error(
+        "calibration: only {lines} {} above the noise floor in these records: too few to fit \
+         {parameters} {}",
+        if *.lines == 1 { "line stands" } else { "lines stand" },
+        if *.parameters == 1 { "parameter" } else { "parameters" }
+    )]
+    TooFewLines {
+        /// Lines above the noise floor, over every record.
+        lines: usize,
+        /// Parameters to fit.
+        parameters: usize,
     },
     /// Displacement signals that cannot be analysed (docs/model.md §7): no axis, signals of
     /// unequal length, too few samples or a bad sample rate.

@@ -415,12 +415,9 @@ pub fn calibrate(
     }
     let m: usize = targets.iter().map(|t| t.lines.len()).sum();
     if m < parameters.len() {
-        return Err(Error::Calibration {
-            message: format!(
-                "only {m} lines stand above the noise floor in these records: too few to fit {} \
-                 parameters",
-                parameters.len()
-            ),
+        return Err(Error::TooFewLines {
+            lines: m,
+            parameters: parameters.len(),
         });
     }
     let bar = progress;

@@ -1006,3 +1006,36 @@ fn calibrate_refuses_too_few_lines_above_the_noise_as_bad_input() {
         ],
     );
 }
+
+#[test]
+fn calibrate_json_says_in_words_why_the_fit_stopped() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = sine_record(dir.path(), 8192, 0.0, false);
+    let out = dir.path().join("cal");
+    let (record, out_arg) = (path.to_str().unwrap(), out.to_str().unwrap());
+    let o = motordyn(&[
+        "calibrate",
+        record,
+        "--fit",
+        "rotor.unbalance_eccentricity_um",
+        "--json",
+        "--out",
+        out_arg,
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let printed: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let written: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("calibrate.json")).unwrap())
+            .unwrap();
+    for v in [printed, written] {
+        let termination = v["termination"].as_str().unwrap();
+        assert!(
+            termination.starts_with("converged") || termination.starts_with("stopped: "),
+            "{termination}"
+        );
+        assert!(
+            !termination.contains(['{', '}']),
+            "Debug text: {termination}"
+        );
+    }
+}

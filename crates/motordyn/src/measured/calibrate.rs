@@ -548,9 +548,39 @@ pub fn calibrate(
         iterations: report.number_of_evaluations,
         simulations,
         rows,
-        termination: format!("{:?}", report.termination),
+        termination: termination_phrase(&report.termination),
         wall_s: started.elapsed().as_secs_f64(),
     })
+}
+
+/// Why the Levenberg-Marquardt solver stopped, as a phrase: "converged (xtol)", "stopped: …".
+fn termination_phrase(reason: &levenberg_marquardt::TerminationReason) -> String {
+    use levenberg_marquardt::TerminationReason as R;
+    match reason {
+        R::Converged { ftol, xtol } => {
+            let tests: Vec<&str> = [(*ftol, "ftol"), (*xtol, "xtol")]
+                .into_iter()
+                .filter_map(|(met, name)| met.then_some(name))
+                .collect();
+            match tests[..] {
+                [] => "converged".into(),
+                _ => format!("converged ({})", tests.join(" and ")),
+            }
+        }
+        R::ResidualsZero => "converged (the residuals are zero)".into(),
+        R::Orthogonal => {
+            "converged (gtol: the residuals are orthogonal to the Jacobian's columns)".into()
+        }
+        R::User(what) => format!("stopped: the {what} could not be computed (a simulation failed)"),
+        R::Numerical(what) => format!("stopped: a non-finite number in the {what}"),
+        R::NoImprovementPossible(what) => {
+            format!("stopped: the {what} tolerance is tighter than machine precision can meet")
+        }
+        R::LostPatience => "stopped: the evaluation budget ran out before convergence".into(),
+        R::NoParameters => "stopped: no parameters to fit".into(),
+        R::NoResiduals => "stopped: no lines to fit".into(),
+        R::WrongDimensions(what) => format!("stopped: the {what} has the wrong dimensions"),
+    }
 }
 
 /// The base configuration with the fitted values, as TOML.

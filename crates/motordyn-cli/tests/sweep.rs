@@ -838,3 +838,43 @@ fn a_new_sweep_in_a_sweep_folder_leaves_nothing_of_the_earlier_one() {
         assert_eq!(std::fs::read_to_string(out.join(kept)).unwrap(), kept);
     }
 }
+
+#[test]
+fn a_resume_of_another_shard_or_sweep_is_a_typed_error_without_script_hints() {
+    use motordyn::sweep::{run_sweep, SweepOptions};
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("part");
+    let (base, points) = two_points();
+    let shard = |shard| SweepOptions {
+        shard,
+        resume: true,
+        ..SweepOptions::default()
+    };
+    run_sweep(&base, &points, &out, &shard(Some((1, 2)))).unwrap();
+    let script_words = ["slurm", "MOTORDYN_", "scripts/", "--"];
+    for (asked, says) in [
+        (Some((1, 4)), "resume it as shard 1/2, not as shard 1/4"),
+        (None, "resume it as shard 1/2, not as the whole sweep"),
+    ] {
+        let err = run_sweep(&base, &points, &out, &shard(asked)).unwrap_err();
+        assert!(
+            matches!(
+                &err,
+                motordyn::Error::ShardMismatch { started: (1, 2), asked: a, .. } if *a == asked
+            ),
+            "{err}"
+        );
+        let text = err.to_string();
+        assert!(text.contains(says) && text.contains("N = 2"), "{text}");
+        for word in script_words {
+            assert!(!text.contains(word), "{text}");
+        }
+    }
+    let err = run_sweep(&base, &points[..1], &out, &shard(Some((1, 2)))).unwrap_err();
+    assert!(matches!(err, motordyn::Error::OtherSweep { .. }), "{err}");
+    let text = err.to_string();
+    assert!(text.contains("holds a different sweep"), "{text}");
+    for word in script_words {
+        assert!(!text.contains(word), "{text}");
+    }
+}

@@ -287,6 +287,9 @@ impl Error {
             Error::Output { .. } => vec![Setting::OutputFolder],
             Error::SweepFolder { settings, .. } => settings.clone(),
             Error::Shard { .. } => vec![Setting::Shard],
+            Error::ShardMismatch { .. } | Error::OtherSweep { .. } => {
+                vec![Setting::Resume, Setting::Shard]
+            }
             Error::Record(r) => r.settings(),
             _ => Vec::new(),
         }
@@ -303,7 +306,11 @@ impl Error {
     /// The kind of failure, from which the command line's exit code follows.
     pub fn kind(&self) -> ErrorKind {
         match self {
-            Error::Output { .. } | Error::Input { .. } | Error::SweepFolder { .. } => ErrorKind::Io,
+            Error::Output { .. }
+            | Error::Input { .. }
+            | Error::SweepFolder { .. }
+            | Error::ShardMismatch { .. }
+            | Error::OtherSweep { .. } => ErrorKind::Io,
             Error::Config(c) => c.kind(),
             Error::Record(r) => r.kind(),
             Error::Analysis { .. }
@@ -410,6 +417,35 @@ pub enum Error {
         index: usize,
         /// N, the number of shards.
         count: usize,
+    },
+    /// A sweep folder, started as one shard, resumed as another (or as the whole sweep).
+    #[error(
+        "{path}: resume: this folder was started as shard {}/{}; resume it as shard {}/{}, not \
+         as {} (a rerun of one shard keeps the sweep's number of shards, N = {})",
+        .started.0, .started.1, .started.0, .started.1,
+        match .asked {
+            Some((i, n)) => format!("shard {i}/{n}"),
+            None => "the whole sweep".to_string(),
+        },
+        .started.1
+    )]
+    ShardMismatch {
+        /// The folder.
+        path: String,
+        /// The shard (I, N) the folder was started as.
+        started: (usize, usize),
+        /// The shard asked for now (`None`: the whole sweep).
+        asked: Option<(usize, usize)>,
+    },
+    /// A sweep folder resumed with other points, another configuration or another shard than
+    /// those it was started with.
+    #[error(
+        "{path}: resume: this folder holds a different sweep (points, configuration or shard); \
+         run it without resume to start over, or choose another output folder"
+    )]
+    OtherSweep {
+        /// The folder.
+        path: String,
     },
     /// A sweep folder that cannot be used as asked (another sweep in it, a different sweep,
     /// another shard, missing points).

@@ -875,28 +875,20 @@ pub fn run_sweep(
     if options.resume && manifest_path.exists() {
         let old: Manifest = read_json(&manifest_path)?;
         if !same_json(&old, &manifest) {
-            let message = match (old.shard, manifest.shard) {
-                (Some((i, n)), asked)
-                    if asked != Some((i, n))
+            let path = out.display().to_string();
+            return Err(match old.shard {
+                Some(started)
+                    if manifest.shard != Some(started)
                         && old.points == manifest.points
                         && old.base_config == manifest.base_config =>
                 {
-                    format!(
-                        "resume: this folder was started as shard {i}/{n}; resume it as shard {i}/{n} \
-                         (a rerun of one array task must keep the array's N; with \
-                         scripts/slurm-sweep.sh, set MOTORDYN_SHARDS={n})"
-                    )
+                    Error::ShardMismatch {
+                        path,
+                        started,
+                        asked: manifest.shard,
+                    }
                 }
-                _ => "resume: this folder holds a different sweep (points, configuration or shard); \
-                      run it without resume to start over (with scripts/slurm-sweep.sh, which always \
-                      resumes: delete this folder, or submit from another folder or with another \
-                      MOTORDYN_PARTS)"
-                    .into(),
-            };
-            return Err(Error::SweepFolder {
-                path: out.display().to_string(),
-                message,
-                settings: vec![Setting::Resume, Setting::Shard],
+                _ => Error::OtherSweep { path },
             });
         }
     } else {
@@ -1124,7 +1116,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
                 path: dir.display().to_string(),
                 message: if dir.exists() {
                     "not a sweep folder (it has no sweep-manifest.json); pass only the shards' output \
-                     folders, and keep log files out of their glob"
+                     folders"
                 } else {
                     "no such folder"
                 }

@@ -675,3 +675,206 @@ fn a_study_whose_points_fail_checks_nothing_and_names_no_missing_figure() {
         }
     }
 }
+
+/// Two short ump-only points, for the library's sweep.
+fn two_points() -> (motordyn::ConfigBuilder, Vec<motordyn::sweep::SweepPoint>) {
+    use motordyn::sweep::{speed_points, SpeedList};
+    let base = motordyn::ConfigBuilder::new()
+        .with_set("solver.samples=2049")
+        .unwrap();
+    let points = speed_points(
+        &SpeedList::from_rpm(&[597.0, 1196.0]),
+        &[motordyn::Case::UmpOnly],
+    );
+    (base, points)
+}
+
+#[test]
+fn a_shard_that_is_none_is_refused_before_a_folder_is_made() {
+    use motordyn::error::{ErrorKind, Setting};
+    use motordyn::sweep::{run_sweep, SweepOptions};
+    let dir = tempfile::tempdir().unwrap();
+    let (base, points) = two_points();
+    for (i, n) in [(0, 0), (5, 2), (2, 2), (3, 0)] {
+        let out = dir.path().join(format!("s-{i}-{n}"));
+        let options = SweepOptions {
+            shard: Some((i, n)),
+            ..SweepOptions::default()
+        };
+        let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            run_sweep(&base, &points, &out, &options)
+        }));
+        let err = outcome
+            .unwrap_or_else(|_| panic!("shard {i}/{n} panicked"))
+            .expect_err("an invalid shard is refused");
+        assert!(
+            matches!(err, motordyn::Error::Shard { index, count } if (index, count) == (i, n)),
+            "{err}"
+        );
+        assert!(
+            err.to_string().contains(&format!("shard = {i}/{n}")),
+            "{err}"
+        );
+        assert_eq!(err.kind(), ErrorKind::BadInput);
+        assert_eq!(err.settings(), [Setting::Shard]);
+        assert!(!out.exists(), "shard {i}/{n} made {out:?}");
+    }
+}
+
+#[test]
+fn more_threads_than_a_sweep_takes_are_refused_before_a_folder_is_made() {
+    use motordyn::error::ErrorKind;
+    use motordyn::sweep::{run_sweep, SweepOptions, MAX_THREADS};
+    let dir = tempfile::tempdir().unwrap();
+    let (base, points) = two_points();
+    let out = dir.path().join("s");
+    for threads in [MAX_THREADS + 1, 1_000_000] {
+        let options = SweepOptions {
+            threads,
+            ..SweepOptions::default()
+        };
+        let err = run_sweep(&base, &points, &out, &options).expect_err("refused");
+        assert!(
+            matches!(err, motordyn::Error::TooManyThreads { threads: t, max: 1024 } if t == threads),
+            "{err}"
+        );
+        assert!(err.to_string().contains(&threads.to_string()), "{err}");
+        assert_eq!(err.kind(), ErrorKind::BadInput);
+        assert!(!out.exists());
+    }
+    // The cap itself is taken.
+    let capped = SweepOptions {
+        threads: MAX_THREADS,
+        ..SweepOptions::default()
+    };
+    assert!(capped.check().is_ok());
+}
+
+#[test]
+fn a_merge_of_a_manifest_naming_no_shard_is_refused_not_a_panic() {
+    let dir = tempfile::tempdir().unwrap();
+    let part = dir.path().join("part");
+    let o = speed_sweep(&part, &["--shard", "0/2"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let manifest = part.join("sweep-manifest.json");
+    let mut m: Value = serde_json::from_str(&std::fs::read_to_string(&manifest).unwrap()).unwrap();
+    m["shard"] = serde_json::json!([0, 0]);
+    std::fs::write(&manifest, m.to_string()).unwrap();
+    let o = merge(&[&part], &dir.path().join("m"));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("sweep-manifest.json") && err.contains("shard 0/0"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_new_sweep_in_a_sweep_folder_leaves_nothing_of_the_earlier_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s");
+    let o = speed_sweep(&out, &["--keep-records"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.join("records").join("00001-ump-only.csv").is_file());
+    // What a study there wrote, and files of the user's.
+    let write = |name: &str| {
+        let path = out.join(name);
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(path, name).unwrap();
+    };
+    let earlier = [
+        "index.html",
+        "findings.json",
+        "findings.md",
+        "figures/lines_vs_speed.svg",
+        "figures/lines_vs_speed.png",
+        "figures/.tmpAbC123",
+        "tables/lines.csv",
+    ];
+    let users = ["notes.txt", "records/notes.txt", "figures/notes.txt"];
+    for name in earlier.iter().chain(&users) {
+        write(name);
+    }
+    // The new sweep (one point) stops at its first point: a folder where its record must go.
+    let obstacle = out.join("records").join("00000-ump-only.csv");
+    std::fs::remove_file(&obstacle).unwrap();
+    std::fs::create_dir(&obstacle).unwrap();
+    let o = speed_sweep_at("1196", &out, &["--keep-records", "--threads", "1"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    for gone in earlier.iter().chain(&[
+        "sweep.csv",
+        "sweep.json",
+        "tables",
+        "points/00001.json",
+        "records/00001-ump-only.csv",
+    ]) {
+        assert!(
+            !out.join(gone).exists(),
+            "{gone} of the earlier sweep is left"
+        );
+    }
+    for kept in users {
+        assert_eq!(std::fs::read_to_string(out.join(kept)).unwrap(), kept);
+    }
+    assert!(obstacle.is_dir(), "a folder the sweep did not make is kept");
+    let manifest: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("sweep-manifest.json")).unwrap())
+            .unwrap();
+    assert_eq!(manifest["points"].as_array().unwrap().len(), 1);
+    // A merge into the folder replaces its sweep too: no record or report of the earlier one.
+    std::fs::remove_dir(&obstacle).unwrap();
+    write("records/00001-ump-only.csv");
+    write("index.html");
+    let whole = dir.path().join("w");
+    assert!(speed_sweep(&whole, &[]).status.success());
+    let o = merge(&[&whole], &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!out.join("records").join("00001-ump-only.csv").exists());
+    assert!(!out.join("index.html").exists());
+    assert_eq!(rows(&out).len(), 2);
+    for kept in users {
+        assert_eq!(std::fs::read_to_string(out.join(kept)).unwrap(), kept);
+    }
+}
+
+#[test]
+fn a_resume_of_another_shard_or_sweep_is_a_typed_error_without_script_hints() {
+    use motordyn::sweep::{run_sweep, SweepOptions};
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("part");
+    let (base, points) = two_points();
+    let shard = |shard| SweepOptions {
+        shard,
+        resume: true,
+        ..SweepOptions::default()
+    };
+    run_sweep(&base, &points, &out, &shard(Some((1, 2)))).unwrap();
+    let script_words = ["slurm", "MOTORDYN_", "scripts/", "--"];
+    for (asked, says) in [
+        (Some((1, 4)), "resume it as shard 1/2, not as shard 1/4"),
+        (None, "resume it as shard 1/2, not as the whole sweep"),
+    ] {
+        let err = run_sweep(&base, &points, &out, &shard(asked)).unwrap_err();
+        assert!(
+            matches!(
+                &err,
+                motordyn::Error::ShardMismatch { started: (1, 2), asked: a, .. } if *a == asked
+            ),
+            "{err}"
+        );
+        let text = err.to_string();
+        assert!(text.contains(says) && text.contains("N = 2"), "{text}");
+        for word in script_words {
+            assert!(!text.contains(word), "{text}");
+        }
+    }
+    let err = run_sweep(&base, &points[..1], &out, &shard(Some((1, 2)))).unwrap_err();
+    assert!(matches!(err, motordyn::Error::OtherSweep { .. }), "{err}");
+    let text = err.to_string();
+    assert!(text.contains("holds a different sweep"), "{text}");
+    for word in script_words {
+        assert!(!text.contains(word), "{text}");
+    }
+}

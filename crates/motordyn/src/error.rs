@@ -288,6 +288,10 @@ impl Error {
         match self {
             Error::Output { .. } => vec![Setting::OutputFolder],
             Error::SweepFolder { settings, .. } => settings.clone(),
+            Error::Shard { .. } => vec![Setting::Shard],
+            Error::ShardMismatch { .. } | Error::OtherSweep { .. } => {
+                vec![Setting::Resume, Setting::Shard]
+            }
             Error::Record(r) => r.settings(),
             _ => Vec::new(),
         }
@@ -304,10 +308,17 @@ impl Error {
     /// The kind of failure, from which the command line's exit code follows.
     pub fn kind(&self) -> ErrorKind {
         match self {
-            Error::Output { .. } | Error::Input { .. } | Error::SweepFolder { .. } => ErrorKind::Io,
+            Error::Output { .. }
+            | Error::Input { .. }
+            | Error::SweepFolder { .. }
+            | Error::ShardMismatch { .. }
+            | Error::OtherSweep { .. } => ErrorKind::Io,
             Error::Config(c) => c.kind(),
             Error::Record(r) => r.kind(),
-            Error::Analysis { .. } => ErrorKind::BadInput,
+            Error::Analysis { .. }
+            | Error::Shard { .. }
+            | Error::TooManyThreads { .. }
+            | Error::TooFewLines { .. } => ErrorKind::BadInput,
             Error::Solver(_)
             | Error::Hertz { .. }
             | Error::Threads { .. }
@@ -346,11 +357,35 @@ pub enum Error {
         /// The operating system's message.
         message: String,
     },
+    /// More worker threads than a sweep, a study or a calibration takes.
+    #[error(
+        "threads = {threads} is more than the {max} worker threads a job takes (0: one per core)"
+    )]
+    TooManyThreads {
+        /// Threads asked for.
+        threads: usize,
+        /// The most a job takes.
+        max: usize,
+    },
     /// A calibration that cannot go on: too few lines to fit, or a simulation that failed.
     #[error("calibration: {message}")]
     Calibration {
         /// What stopped it.
         message: String,
+    },
+    /// Records with fewer lines above their noise floor than parameters to fit: bad input, and
+    /// no simulation is run.
+    #[error(
+        "calibration: only {lines} {} above the noise floor in these records: too few to fit \
+         {parameters} {}",
+        if *.lines == 1 { "line stands" } else { "lines stand" },
+        if *.parameters == 1 { "parameter" } else { "parameters" }
+    )]
+    TooFewLines {
+        /// Lines above the noise floor, over every record.
+        lines: usize,
+        /// Parameters to fit.
+        parameters: usize,
     },
     /// Displacement signals that cannot be analysed (docs/model.md §7): no axis, signals of
     /// unequal length, too few samples or a bad sample rate.
@@ -384,6 +419,46 @@ pub enum Error {
         path: String,
         /// Why it cannot be read.
         message: String,
+    },
+    /// A shard I/N that is none: N is 0, or I is not below N.
+    #[error(
+        "shard = {index}/{count} is not a shard: a sweep splits into N ≥ 1 shards, numbered \
+         0 ≤ I < N"
+    )]
+    Shard {
+        /// I, the shard asked for.
+        index: usize,
+        /// N, the number of shards.
+        count: usize,
+    },
+    /// A sweep folder, started as one shard, resumed as another (or as the whole sweep).
+    #[error(
+        "{path}: resume: this folder was started as shard {}/{}; resume it as shard {}/{}, not \
+         as {} (a rerun of one shard keeps the sweep's number of shards, N = {})",
+        .started.0, .started.1, .started.0, .started.1,
+        match .asked {
+            Some((i, n)) => format!("shard {i}/{n}"),
+            None => "the whole sweep".to_string(),
+        },
+        .started.1
+    )]
+    ShardMismatch {
+        /// The folder.
+        path: String,
+        /// The shard (I, N) the folder was started as.
+        started: (usize, usize),
+        /// The shard asked for now (`None`: the whole sweep).
+        asked: Option<(usize, usize)>,
+    },
+    /// A sweep folder resumed with other points, another configuration or another shard than
+    /// those it was started with.
+    #[error(
+        "{path}: resume: this folder holds a different sweep (points, configuration or shard); \
+         run it without resume to start over, or choose another output folder"
+    )]
+    OtherSweep {
+        /// The folder.
+        path: String,
     },
     /// A sweep folder that cannot be used as asked (another sweep in it, a different sweep,
     /// another shard, missing points).

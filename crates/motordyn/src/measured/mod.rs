@@ -51,12 +51,15 @@ impl LengthUnit {
     fn from_name(name: &str) -> Option<Self> {
         let n = normalized(name);
         let (_, suffix) = n.rsplit_once('_')?;
-        ["um", "µm", "mm", "m"]
+        UNIT_SUFFIXES
             .contains(&suffix)
             .then(|| Self::parse(suffix).ok())
             .flatten()
     }
 }
+
+/// The units a column's name may end with (`y_um`).
+const UNIT_SUFFIXES: [&str; 4] = ["um", "µm", "mm", "m"];
 
 /// Metadata beside a record: `FILE.csv` pairs with `FILE.toml`.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -309,6 +312,20 @@ fn parse_delimited(
         .iter()
         .any(|f| !numeric(f) && !["nan", "inf", "-inf"].contains(&f.to_ascii_lowercase().as_str()));
     let names = has_header.then(|| head.clone());
+    if let Some(names) = &names {
+        if let Some((i, j)) = same_names(names) {
+            return Err(RecordError::Format {
+                path: p(),
+                message: format!(
+                    "columns {} (`{}`) and {} (`{}`) have the same name: name each column once",
+                    i + 1,
+                    crate::error::echo(&names[i]),
+                    j + 1,
+                    crate::error::echo(&names[j])
+                ),
+            });
+        }
+    }
     let width = head.len();
     // One allocation per column of the right size: growing by doubling would hold up to twice
     // the record. (Built one by one: a cloned Vec does not keep its capacity.)
@@ -381,12 +398,43 @@ fn parse_mat(path: &Path, bytes: &[u8]) -> Result<Table, RecordError> {
     let p = || path.display().to_string();
     let mat = matfile::MatFile::parse(bytes).map_err(|e| RecordError::Format {
         path: p(),
-        message: format!("not a MATLAB v5 file: {e:?}"),
+        message: mat_parse_message(bytes, &e),
     })?;
+    let array_names: Vec<String> = mat.arrays().iter().map(|a| a.name().to_string()).collect();
+    if let Some((i, j)) = same_names(&array_names) {
+        return Err(RecordError::Format {
+            path: p(),
+            message: if array_names[i] == array_names[j] {
+                format!(
+                    "two arrays are named `{}`: name each array once",
+                    crate::error::echo(&array_names[i])
+                )
+            } else {
+                format!(
+                    "arrays `{}` and `{}` name the same column (names are read without case): \
+                     rename one",
+                    crate::error::echo(&array_names[i]),
+                    crate::error::echo(&array_names[j])
+                )
+            },
+        });
+    }
     let mut names = Vec::new();
     let mut columns = Vec::new();
     for array in mat.arrays() {
+        let complex = || RecordError::Format {
+            path: p(),
+            message: format!(
+                "array `{}` is complex: a displacement record takes real values; save its real \
+                 part (or its magnitude) instead",
+                crate::error::echo(array.name())
+            ),
+        };
         let values: Vec<f64> = match array.data() {
+            matfile::NumericData::Double { imag: Some(_), .. }
+            | matfile::NumericData::Single { imag: Some(_), .. }
+            | matfile::NumericData::Int16 { imag: Some(_), .. }
+            | matfile::NumericData::Int32 { imag: Some(_), .. } => return Err(complex()),
             matfile::NumericData::Double { real, .. } => real.clone(),
             matfile::NumericData::Single { real, .. } => real.iter().map(|&v| v as f64).collect(),
             matfile::NumericData::Int16 { real, .. } => real.iter().map(|&v| v as f64).collect(),
@@ -429,6 +477,18 @@ fn parse_mat(path: &Path, bytes: &[u8]) -> Result<Table, RecordError> {
             message: "no numeric arrays in the file".into(),
         });
     }
+    // A matrix's columns are named NAME_1, NAME_2, …: one of them may be another array's name.
+    if let Some((i, j)) = same_names(&names) {
+        return Err(RecordError::Format {
+            path: p(),
+            message: format!(
+                "`{}` and `{}` name the same column (a matrix's column c is read as NAME_c, and \
+                 names are read without case): rename one array",
+                crate::error::echo(&names[i]),
+                crate::error::echo(&names[j])
+            ),
+        });
+    }
     for (name, column) in names.iter().zip(&columns) {
         if let Some(row) = column.iter().position(|v| !v.is_finite()) {
             return Err(RecordError::NotFinite {
@@ -444,6 +504,67 @@ fn parse_mat(path: &Path, bytes: &[u8]) -> Result<Table, RecordError> {
         columns,
         row_lines: vec![(0, 1)],
     })
+}
+
+/// The first two names that are one column's (equal once [`normalized`]), as (first, second)
+/// positions; blank names (unnamed columns) are never looked up and may repeat.
+fn same_names(names: &[String]) -> Option<(usize, usize)> {
+    let n: Vec<String> = names.iter().map(|s| normalized(s)).collect();
+    (1..n.len()).find_map(|j| {
+        (!n[j].is_empty())
+            .then(|| n[..j].iter().position(|c| *c == n[j]))
+            .flatten()
+            .map(|i| (i, j))
+    })
+}
+
+/// Why `bytes` did not parse as MATLAB v5, in words: from the header where it tells (too short,
+/// another format or version), else from the reader's error.
+fn mat_parse_message(bytes: &[u8], e: &matfile::Error) -> String {
+    const HEADER: usize = 128;
+    if bytes.len() < HEADER {
+        return format!(
+            "not a MATLAB v5 file: {} bytes, shorter than the format's {HEADER}-byte header",
+            bytes.len()
+        );
+    }
+    if bytes[..4].contains(&0) {
+        return "not a MATLAB v5 file: it does not start with a text header (a MATLAB v4 file? \
+                save it with save(..., '-v7'))"
+            .into();
+    }
+    let version = match &bytes[126..128] {
+        b"IM" => u16::from_le_bytes([bytes[124], bytes[125]]),
+        b"MI" => u16::from_be_bytes([bytes[124], bytes[125]]),
+        _ => {
+            return "not a MATLAB v5 file: its header has no byte-order mark (IM or MI at bytes \
+                    127-128)"
+                .into()
+        }
+    };
+    match version {
+        0x0100 => {}
+        0x0200 => {
+            return "a MATLAB v7.3 (HDF5) file, which is not read: save it with save(..., '-v7')"
+                .into()
+        }
+        v => return format!("not a MATLAB v5 file: header version {v:#06x}, not 0x0100"),
+    }
+    match e {
+        matfile::Error::ParseError(p) if p.is_incomplete() => {
+            "a MATLAB v5 file that ends inside a data element (truncated?)".into()
+        }
+        matfile::Error::ParseError(_) => "a MATLAB v5 file with a damaged data element (its tag, \
+             type, flags, dimensions or name do not parse)"
+            .into(),
+        matfile::Error::ConversionError => "a MATLAB v5 file with an array whose stored number \
+             type does not convert to its class"
+            .into(),
+        matfile::Error::IOError(io) => format!("a MATLAB v5 file that cannot be read: {io}"),
+        matfile::Error::InternalError => {
+            "a MATLAB v5 file whose arrays the reader cannot take (an unsupported storage)".into()
+        }
+    }
 }
 
 const TIME_NAMES: [&str; 6] = ["t", "t_s", "time", "time_s", "t_ms", "time_ms"];
@@ -517,17 +638,46 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
     let (t, analysed, paired, unit) = match &names {
         Some(names) => {
             let n: Vec<String> = names.iter().map(|s| normalized(s)).collect();
-            let find = |want: &str| {
+            // The column of that name; else the one that is it with a unit (`y` finds `y_um`);
+            // else one whose name begins with it and ends with a unit (`y_probe_um`). Two of
+            // the same kind are ambiguous.
+            let find = |want: &str| -> Result<Option<usize>, RecordError> {
                 let want = normalized(want);
-                n.iter().position(|c| *c == want).or_else(|| {
-                    n.iter().position(|c| {
-                        c.strip_prefix(&want).is_some_and(|rest| {
-                            rest.starts_with('_') && LengthUnit::from_name(c).is_some()
-                        })
+                if let Some(i) = n.iter().position(|c| *c == want) {
+                    return Ok(Some(i));
+                }
+                let with_unit = |i: &usize| {
+                    n[*i].strip_prefix(&want).is_some_and(|rest| {
+                        rest.strip_prefix('_')
+                            .is_some_and(|u| UNIT_SUFFIXES.contains(&u))
                     })
-                })
+                };
+                let prefixed = |i: &usize| {
+                    n[*i].strip_prefix(&want).is_some_and(|rest| {
+                        rest.starts_with('_') && LengthUnit::from_name(&n[*i]).is_some()
+                    })
+                };
+                for kind in [&with_unit as &dyn Fn(&usize) -> bool, &prefixed] {
+                    let found: Vec<usize> = (0..n.len()).filter(kind).collect();
+                    match found[..] {
+                        [] => continue,
+                        [i] => return Ok(Some(i)),
+                        [i, j, ..] => {
+                            return Err(RecordError::Format {
+                                path: p(),
+                                message: format!(
+                                    "column `{}` could be `{}` or `{}`: give its whole name",
+                                    crate::error::echo(&want),
+                                    crate::error::echo(&names[i]),
+                                    crate::error::echo(&names[j])
+                                ),
+                            })
+                        }
+                    }
+                }
+                Ok(None)
             };
-            let yi = find(&wanted).ok_or_else(|| RecordError::MissingColumn {
+            let yi = find(&wanted)?.ok_or_else(|| RecordError::MissingColumn {
                 path: p(),
                 column: wanted.clone(),
                 available: crate::error::echo(&names.join(", ")),
@@ -537,11 +687,38 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
             let xi = y_name
                 .strip_prefix('y')
                 .and_then(|rest| n.iter().position(|c| *c == format!("x{rest}")));
-            let ti = n.iter().position(|c| TIME_NAMES.contains(&c.as_str()));
+            let times: Vec<usize> = (0..n.len())
+                .filter(|&i| TIME_NAMES.contains(&n[i].as_str()))
+                .collect();
+            if let [i, j, ..] = times[..] {
+                return Err(RecordError::Format {
+                    path: p(),
+                    message: format!(
+                        "two time columns, `{}` and `{}`: keep one",
+                        crate::error::echo(&names[i]),
+                        crate::error::echo(&names[j])
+                    ),
+                });
+            }
+            let ti = times.first().copied();
             if ti == Some(yi) {
                 return Err(RecordError::Format {
                     path: p(),
                     message: format!("`{}` is the time column, not a displacement", names[yi]),
+                });
+            }
+            // (A MATLAB array may be empty, 0×0.)
+            if let Some(i) = [ti, Some(yi), xi]
+                .into_iter()
+                .flatten()
+                .find(|&i| table.columns[i].is_empty())
+            {
+                return Err(RecordError::TooShort {
+                    path: p(),
+                    message: format!(
+                        "column `{}` is empty: it holds no samples",
+                        crate::error::echo(&names[i])
+                    ),
                 });
             }
             let unit = LengthUnit::from_name(&names[yi]).or(flag_unit);

@@ -650,6 +650,36 @@ pub struct SweepOptions {
     pub progress: Observer,
 }
 
+impl SweepOptions {
+    /// Refuse options that cannot run, before anything is written: a shard I/N that is none
+    /// (N = 0 or I ≥ N), or more than [`MAX_THREADS`] threads.
+    pub fn check(&self) -> Result<(), Error> {
+        check_shard(self.shard)?;
+        check_threads(self.threads)
+    }
+}
+
+/// The most worker threads a sweep, a study or a convergence check takes.
+pub const MAX_THREADS: usize = 1024;
+
+fn check_threads(threads: usize) -> Result<(), Error> {
+    if threads > MAX_THREADS {
+        return Err(Error::TooManyThreads {
+            threads,
+            max: MAX_THREADS,
+        });
+    }
+    Ok(())
+}
+
+/// A shard I/N must have N ≥ 1 and I < N.
+fn check_shard(shard: Option<(usize, usize)>) -> Result<(), Error> {
+    match shard {
+        Some((index, count)) if index >= count => Err(Error::Shard { index, count }),
+        _ => Ok(()),
+    }
+}
+
 /// The sweep's definition, written beside its points so that `--resume` and `merge` can check
 /// that they continue the same sweep.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -681,6 +711,70 @@ pub struct SweepOutcome {
 
 fn point_path(dir: &Path, index: usize) -> PathBuf {
     dir.join("points").join(format!("{index:05}.json"))
+}
+
+/// `records/NNNNN-case.csv`: a point's whole record, when [`SweepOptions::keep_records`] asks.
+fn record_path(dir: &Path, index: usize, case: Case) -> PathBuf {
+    dir.join("records").join(format!("{index:05}-{case}.csv"))
+}
+
+/// Whether `name` is one that [`record_path`] gives.
+fn is_record_name(name: &str) -> bool {
+    let Some((index, rest)) = name.split_once('-') else {
+        return false;
+    };
+    index.len() >= 5
+        && index.bytes().all(|b| b.is_ascii_digit())
+        && rest
+            .strip_suffix(".csv")
+            .is_some_and(|case| Case::ALL.iter().any(|c| c.name() == case))
+}
+
+/// What a sweep and a study write at the top of their folder besides the manifest and
+/// `points/`: the tables, and the study's findings and report.
+const OUTPUT_FILES: [&str; 5] = [
+    "sweep.csv",
+    "sweep.json",
+    "findings.json",
+    "findings.md",
+    "index.html",
+];
+
+/// Remove from `dir` what an earlier sweep or study there wrote, except its manifest and
+/// `points/`: the files of [`OUTPUT_FILES`] other than `keep`, the records, and the study's
+/// figures and tables, so that none of them stands beside a new sweep's points. Only the names
+/// they write go (in `records/`, `figures/` and `tables/` also a temporary file a killed write
+/// left); any other file stays, and a folder only once it is empty.
+fn remove_earlier_outputs(dir: &Path, keep: &[&str]) -> Result<(), Error> {
+    let remove = |path: &Path| match std::fs::symlink_metadata(path) {
+        Ok(m) if !m.is_dir() => std::fs::remove_file(path).map_err(|e| Error::output(path, e)),
+        _ => Ok(()),
+    };
+    for name in OUTPUT_FILES.iter().filter(|n| !keep.contains(n)) {
+        remove(&dir.join(name))?;
+    }
+    // The names written in each folder: a record's, and a figure's or a table's by type.
+    let written = |folder: &str, name: &str| match folder {
+        "records" => is_record_name(name),
+        "figures" => name.ends_with(".svg") || name.ends_with(".png"),
+        _ => name.ends_with(".csv"),
+    };
+    for folder in ["records", "figures", "tables"] {
+        let path = dir.join(folder);
+        let Ok(entries) = std::fs::read_dir(&path) else {
+            continue; // absent, or not a folder
+        };
+        for entry in entries.flatten() {
+            let name = entry.file_name();
+            let name = name.to_string_lossy();
+            if written(folder, &name) || name.starts_with(".tmp") {
+                remove(&entry.path())?;
+            }
+        }
+        // Kept when it holds anything else.
+        let _ = std::fs::remove_dir(&path);
+    }
+    Ok(())
 }
 
 fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T, Error> {
@@ -754,6 +848,7 @@ pub fn run_sweep(
     options: &SweepOptions,
 ) -> Result<SweepOutcome, Error> {
     let started = Instant::now();
+    options.check()?;
     let base_config = base.clone().build()?.to_toml_string();
     let configs: Vec<_> = points.iter().map(|p| p.builder(base).build()).collect();
     // A sweep none of whose points has a valid configuration is bad input: refused with the
@@ -783,32 +878,30 @@ pub fn run_sweep(
     if options.resume && manifest_path.exists() {
         let old: Manifest = read_json(&manifest_path)?;
         if !same_json(&old, &manifest) {
-            let message = match (old.shard, manifest.shard) {
-                (Some((i, n)), asked)
-                    if asked != Some((i, n))
+            let path = out.display().to_string();
+            return Err(match old.shard {
+                Some(started)
+                    if manifest.shard != Some(started)
                         && old.points == manifest.points
                         && old.base_config == manifest.base_config =>
                 {
-                    format!(
-                        "resume: this folder was started as shard {i}/{n}; resume it as shard {i}/{n} \
-                         (a rerun of one array task must keep the array's N; with \
-                         scripts/slurm-sweep.sh, set MOTORDYN_SHARDS={n})"
-                    )
+                    Error::ShardMismatch {
+                        path,
+                        started,
+                        asked: manifest.shard,
+                    }
                 }
-                _ => "resume: this folder holds a different sweep (points, configuration or shard); \
-                      run it without resume to start over (with scripts/slurm-sweep.sh, which always \
-                      resumes: delete this folder, or submit from another folder or with another \
-                      MOTORDYN_PARTS)"
-                    .into(),
-            };
-            return Err(Error::SweepFolder {
-                path: out.display().to_string(),
-                message,
-                settings: vec![Setting::Resume, Setting::Shard],
+                _ => Error::OtherSweep { path },
             });
         }
-    } else if points_dir.exists() {
-        std::fs::remove_dir_all(&points_dir).map_err(|e| Error::output(&points_dir, e))?;
+    } else {
+        // A new sweep replaces the one in its folder (refuse_foreign_folder let only a sweep's
+        // folder through): its points and everything made from them go before the new manifest
+        // is written, so that no earlier row stands beside it.
+        remove_earlier_outputs(out, &[])?;
+        if points_dir.exists() {
+            std::fs::remove_dir_all(&points_dir).map_err(|e| Error::output(&points_dir, e))?;
+        }
     }
     crate::output::create_dir(&points_dir)?;
     // A killed run may leave the temporary file of a point it was writing.
@@ -924,8 +1017,9 @@ pub fn run_sweep(
     })
 }
 
-/// A pool of `threads` workers (0: one per core).
+/// A pool of `threads` workers (0: one per core), at most [`MAX_THREADS`].
 pub(crate) fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, Error> {
+    check_threads(threads)?;
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -970,9 +1064,7 @@ fn run_point(
         Err(e) => return Ok(failed(e)),
     };
     if options.keep_records {
-        let path = out
-            .join("records")
-            .join(format!("{:05}-{}.csv", p.index, p.case));
+        let path = record_path(out, p.index, p.case);
         let bytes = response_csv(&result).map_err(|e| Error::output(&path, e))?;
         write_atomic(&path, &bytes)?;
     }
@@ -1039,7 +1131,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
                 path: dir.display().to_string(),
                 message: if dir.exists() {
                     "not a sweep folder (it has no sweep-manifest.json); pass only the shards' output \
-                     folders, and keep log files out of their glob"
+                     folders"
                 } else {
                     "no such folder"
                 }
@@ -1058,6 +1150,16 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
         }
         let mut m: Manifest = read_json(&manifest_path)?;
         let shard = m.shard.take();
+        if let Some((i, n)) = shard.filter(|_| check_shard(shard).is_err()) {
+            return Err(Error::SweepFolder {
+                path: manifest_path.display().to_string(),
+                message: format!(
+                    "names shard {i}/{n}, which is not a shard (N ≥ 1, 0 ≤ I < N): the manifest \
+                     is damaged"
+                ),
+                settings: Vec::new(),
+            });
+        }
         match &manifest {
             Some(first) if !same_json(first, &m) => {
                 return Err(Error::SweepFolder {
@@ -1178,6 +1280,8 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
         std::fs::rename(stage.join(name), out.join(name))
             .map_err(|e| Error::output(&out.join(name), e))?;
     }
+    // The merged sweep has no records, figures or report: an earlier sweep's are removed.
+    remove_earlier_outputs(out, &["sweep.csv", "sweep.json"])?;
     let failed = records.iter().filter(|r| r.error.is_some()).count();
     Ok(SweepOutcome {
         records,

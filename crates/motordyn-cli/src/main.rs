@@ -117,7 +117,7 @@ struct ConvergenceArgs {
     #[arg(long, default_value_t = motordyn::convergence::RELATIVE_BOUND, allow_hyphen_values = true)]
     relative_bound: f64,
     /// Worker threads (0: $SLURM_CPUS_PER_TASK under Slurm, else one per core). Results do not depend on it.
-    #[arg(long, default_value_t = 0, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(0..=1024))]
+    #[arg(long, default_value_t = 0, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(0..=motordyn::sweep::MAX_THREADS as u64))]
     threads: usize,
 }
 
@@ -242,7 +242,7 @@ struct SweepArgs {
     )]
     cases: Vec<Case>,
     /// Worker threads (0: $SLURM_CPUS_PER_TASK under Slurm, else one per core). Results do not depend on it.
-    #[arg(long, default_value_t = 0, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(0..=1024))]
+    #[arg(long, default_value_t = 0, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(0..=motordyn::sweep::MAX_THREADS as u64))]
     threads: usize,
     /// Continue a killed sweep in the same --out folder, skipping finished points.
     #[arg(long)]
@@ -326,7 +326,7 @@ struct StudyArgs {
     #[arg(long, default_value = "study")]
     out: PathBuf,
     /// Worker threads (0: $SLURM_CPUS_PER_TASK under Slurm, else one per core).
-    #[arg(long, default_value_t = 0, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(0..=1024))]
+    #[arg(long, default_value_t = 0, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(0..=motordyn::sweep::MAX_THREADS as u64))]
     threads: usize,
     /// Continue a killed study in the same --out folder.
     #[arg(long)]
@@ -463,6 +463,9 @@ fn main() -> ExitCode {
             if let Some(hint) = flag_hint(&e, flags) {
                 eprintln!("{hint}");
             }
+            if let Some(hint) = script_hint(&e) {
+                eprintln!("{hint}");
+            }
             ExitCode::from(exit_code(&e))
         }
     }
@@ -536,6 +539,24 @@ fn flag_hint(e: &anyhow::Error, flags: &[motordyn::error::Setting]) -> Option<St
         ));
     }
     (!parts.is_empty()).then(|| format!("hint: {}", parts.join("; ")))
+}
+
+/// "hint: …" for scripts/slurm-sweep.sh (which resumes every array task) on a sweep folder it
+/// cannot resume.
+fn script_hint(e: &anyhow::Error) -> Option<String> {
+    match e.downcast_ref::<motordyn::Error>()? {
+        motordyn::Error::ShardMismatch {
+            started: (_, n), ..
+        } => Some(format!(
+            "hint: with scripts/slurm-sweep.sh, set MOTORDYN_SHARDS={n}"
+        )),
+        motordyn::Error::OtherSweep { .. } => Some(
+            "hint: scripts/slurm-sweep.sh always resumes: delete this folder, or submit from \
+             another folder or with another MOTORDYN_PARTS"
+                .into(),
+        ),
+        _ => None,
+    }
 }
 
 /// The exit code of a failure (also in `--help` and the README): 1 an input or output file,
@@ -904,7 +925,7 @@ fn worker_threads(asked: usize) -> usize {
         0 => std::env::var("SLURM_CPUS_PER_TASK")
             .ok()
             .and_then(|v| v.trim().parse::<usize>().ok())
-            .filter(|&n| (1..=1024).contains(&n))
+            .filter(|&n| (1..=motordyn::sweep::MAX_THREADS).contains(&n))
             .unwrap_or(0),
         n => n,
     }

@@ -15,7 +15,9 @@ use std::panic::AssertUnwindSafe;
 
 use motordyn::error::{RecordError, StateSnapshot};
 use motordyn::{ConfigError, Error, SolverError};
-use pyo3::exceptions::{PyFileNotFoundError, PyKeyboardInterrupt, PyOSError, PyRuntimeError};
+use pyo3::exceptions::{
+    PyFileNotFoundError, PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyValueError,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -223,6 +225,12 @@ impl Failure {
                 Error::Threads { .. } => PyRuntimeError::new_err(e.to_string()),
                 Error::Cancelled { .. } => PyKeyboardInterrupt::new_err(e.to_string()),
                 Error::Analysis { .. } => raise(py, "RecordError", e.to_string(), |_| Ok(())),
+                Error::TooFewLines { .. } | Error::TooManyThreads { .. } | Error::Shard { .. } => {
+                    PyValueError::new_err(e.to_string())
+                }
+                Error::ShardMismatch { .. } | Error::OtherSweep { .. } => {
+                    PyOSError::new_err(e.to_string())
+                }
             },
         }
     }

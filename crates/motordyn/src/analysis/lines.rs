@@ -16,7 +16,7 @@
 //! combination names as a [`Peak`].
 
 use num_complex::Complex64;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 use crate::analysis::{
@@ -57,7 +57,7 @@ impl LineBasis {
 /// beyond the named set (§7.2), simulated or measured. Amplitudes are in µm and phases are cosine
 /// phases in degrees (the angle of the phasor X of Re(X e^{i2πft}), t the absolute time); an axis
 /// the record does not have, or a line the record cannot resolve, has none.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Line {
     /// The line's name: `fr`, `2fs`, … for a named one, the combination's for an identified one
     /// (`4fs`, `fvc-2fs`).

@@ -8,11 +8,11 @@ use serde::Serialize;
 use std::sync::Arc;
 
 use super::{StudyData, SweepPart, TEMPERATURE_SPEEDS_RPM};
-use crate::analysis::lines::LineBasis;
+use crate::analysis::lines::{Line, LineBasis};
 use crate::analysis::record::{analyze_record, AnalysisSettings, Displacements};
 use crate::config::{Case, Config, ConfigBuilder, Window};
 use crate::error::Error;
-use crate::sweep::{LineAmplitude, PointRecord, PointSummary, Trace};
+use crate::sweep::{PointRecord, PointSummary, Trace};
 
 /// The interaction signal at one speed and temperature.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -38,7 +38,7 @@ pub(crate) struct Interaction {
     /// B (2fr and 2fs in quadrature) of the interaction in y, in µm.
     pub band_y_um: f64,
     /// The interaction's five largest lines in y, named and identified.
-    pub largest_lines: Vec<LineAmplitude>,
+    pub largest_lines: Vec<Line>,
 }
 
 fn rms_about_mean(v: &[f64]) -> f64 {
@@ -156,34 +156,17 @@ fn interaction(
             lines_max_hz: band,
         },
     );
-    let amplitude = |a: Option<f64>| a.unwrap_or(0.0);
-    let mut lines: Vec<LineAmplitude> = analysis
+    let y_of = |l: &Line| l.y_um.unwrap_or(0.0);
+    let mut lines: Vec<Line> = analysis
         .components
         .iter()
         .filter(|c| c.is_fitted())
-        .map(|c| LineAmplitude {
-            name: c.name.clone(),
-            combination: None,
-            hz: c.hz,
-            x_um: amplitude(c.x_um),
-            y_um: amplitude(c.y_um),
-        })
+        .cloned()
         .collect();
-    let named_y = |name: &str| {
-        lines
-            .iter()
-            .find(|l| l.name == name)
-            .map_or(0.0, |l| l.y_um)
-    };
+    let named_y = |name: &str| lines.iter().find(|l| l.name == name).map_or(0.0, y_of);
     let (fr_y_um, band_y_um) = (named_y("fr"), named_y("2fr").hypot(named_y("2fs")));
-    lines.extend(analysis.lines.iter().map(|l| LineAmplitude {
-        name: l.name.clone(),
-        combination: l.combination,
-        hz: l.hz,
-        x_um: amplitude(l.x_um),
-        y_um: amplitude(l.y_um),
-    }));
-    lines.sort_by(|a, b| b.y_um.total_cmp(&a.y_um));
+    lines.extend(analysis.lines.iter().cloned());
+    lines.sort_by(|a, b| y_of(b).total_cmp(&y_of(a)));
     lines.truncate(5);
     let um = |v: f64| 1e6 * v;
     Ok(Interaction {

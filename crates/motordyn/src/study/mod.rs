@@ -220,7 +220,7 @@ pub(crate) fn line_y(r: &PointRecord, name: &str) -> Option<f64> {
         .identified
         .iter()
         .find(|l| l.name == name)
-        .map(|l| l.y_um)
+        .map(|l| l.y_um.unwrap_or(f64::NAN))
 }
 
 /// A named line has its own fitted column at this point: it is not merged into an earlier name
@@ -253,7 +253,11 @@ pub(crate) fn all_lines_y(r: &PointRecord) -> Vec<(String, f64)> {
         }
     }
     if let Some(plot) = &r.plot {
-        out.extend(plot.identified.iter().map(|l| (l.name.clone(), l.y_um)));
+        out.extend(
+            plot.identified
+                .iter()
+                .map(|l| (l.name.clone(), l.y_um.unwrap_or(f64::NAN))),
+        );
     }
     out.sort_by(|a, b| b.1.total_cmp(&a.1));
     out

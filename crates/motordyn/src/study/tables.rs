@@ -212,7 +212,7 @@ fn interaction_table(interactions: &[Interaction]) -> Table {
                 let lines = i
                     .largest_lines
                     .iter()
-                    .map(|l| format!("{} {}", l.name, fmt(Some(l.y_um))))
+                    .map(|l| format!("{} {}", l.name, fmt(Some(l.y_um.unwrap_or(0.0)))))
                     .collect::<Vec<_>>()
                     .join("; ");
                 vec![

@@ -7,6 +7,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
 
+use crate::analysis::lines::Line;
 use crate::analysis::summary::{
     BearingSummary, FitSummary, ForceSummary, OperatingSummary, ResponseSummary, SolverSummary,
     StaticSummary, Summary, ThermalSummary, UmpSummary,
@@ -253,23 +254,7 @@ pub struct PlotData {
     pub lines: Vec<(String, f64)>,
     /// The identified lines beyond the named set (§7), with their fitted amplitudes.
     #[serde(default)]
-    pub identified: Vec<LineAmplitude>,
-}
-
-/// One identified line of a point: its name, frequency and fitted amplitudes.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct LineAmplitude {
-    /// The line's name.
-    pub name: String,
-    /// The combination an identified line is (`None` for a named line).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub combination: Option<crate::analysis::lines::Combination>,
-    /// Frequency, Hz.
-    pub hz: f64,
-    /// Fitted amplitude in x, in µm.
-    pub x_um: f64,
-    /// Fitted amplitude in y, in µm.
-    pub y_um: f64,
+    pub identified: Vec<Line>,
 }
 
 /// A point's whole displacement record, kept in memory for the study's interaction signal.
@@ -327,31 +312,9 @@ impl PlotData {
                 .filter(|c| c.status == crate::analysis::FitStatus::Fitted)
                 .map(|c| (c.name.to_string(), c.hz))
                 .collect(),
-            identified: result
-                .summary
-                .lines
-                .iter()
-                .map(|l| LineAmplitude {
-                    name: l.name.clone(),
-                    combination: l.combination,
-                    hz: l.hz,
-                    x_um: l.x_um.unwrap_or(f64::NAN),
-                    y_um: l.y_um.unwrap_or(f64::NAN),
-                })
-                .collect(),
+            identified: result.summary.lines.clone(),
         }
     }
-}
-
-/// A named component's amplitudes in a sweep row, µm (`None` where it was not resolved).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ComponentAmplitudes {
-    /// The component's name (`fr`, `2fs`, …, docs/model.md §7).
-    pub name: String,
-    /// Amplitude in y, µm.
-    pub y_um: Option<f64>,
-    /// Amplitude in x, µm.
-    pub x_um: Option<f64>,
 }
 
 /// One point's figures, the typed row of sweep.csv: the run summary without its lists of
@@ -375,7 +338,7 @@ pub struct PointSummary {
     /// Means, peak-to-peak and maxima of x and y.
     pub response: ResponseSummary,
     /// The named components' amplitudes.
-    pub components: Vec<ComponentAmplitudes>,
+    pub components: Vec<Line>,
     /// Force maxima and amplitudes.
     pub forces: ForceSummary,
     /// Quality of the joint fit.
@@ -395,15 +358,7 @@ impl PointSummary {
             ump: s.ump.clone(),
             static_position: s.static_position.clone(),
             response: s.response.clone(),
-            components: s
-                .components
-                .iter()
-                .map(|c| ComponentAmplitudes {
-                    name: c.name.to_string(),
-                    y_um: c.y_um,
-                    x_um: c.x_um,
-                })
-                .collect(),
+            components: s.components.clone(),
             forces: s.forces.clone(),
             fit: s.fit.clone(),
             solver: s.solver.clone(),
@@ -411,7 +366,7 @@ impl PointSummary {
     }
 
     /// The named component of that name.
-    pub fn component(&self, name: &str) -> Option<&ComponentAmplitudes> {
+    pub fn component(&self, name: &str) -> Option<&Line> {
         self.components.iter().find(|c| c.name == name)
     }
 

@@ -114,7 +114,16 @@ class Analysis:
 
 
 def _samples(name: str, values: Any) -> np.ndarray:
-    a = np.ascontiguousarray(values, dtype=np.float64)
+    raw = np.asarray(values)
+    if np.iscomplexobj(raw) or raw.dtype.kind not in "biuf":
+        raise RecordError(
+            f"<array>: {name} must be real numbers, not {raw.dtype}", path="<array>"
+        )
+    if raw.ndim != 1:
+        raise RecordError(
+            f"<array>: {name} must be a 1-D array of samples, not of shape {raw.shape}", path="<array>"
+        )
+    a = np.ascontiguousarray(raw, dtype=np.float64)
     if a.ndim != 1:
         raise RecordError(
             f"<array>: {name} must be a 1-D array of samples, not of shape {a.shape}", path="<array>"

@@ -9,6 +9,7 @@ import numpy as np
 
 from . import _core
 from ._config import Config, native
+from ._errors import ConfigError
 
 __all__ = ["Result", "run", "bearing"]
 
@@ -267,8 +268,8 @@ def run(
     Args:
         cfg: the configuration; ``None`` is ``Config()``.
         case: ``"coupled"``, ``"ump-only"``, ``"nbb-only"`` or ``"linear"``.
-        speed_rpm: rotor speed, rpm; with ``supply_hz`` or alone, it replaces all three
-            operating keys (speed, supply frequency, slip) of ``cfg``.
+        speed_rpm: rotor speed, rpm; with ``supply_hz`` it replaces all three operating keys
+            (speed, supply frequency, slip) of ``cfg``; alone, it keeps ``cfg``'s slip.
         supply_hz: supply frequency, Hz (the speed then follows from the slip).
         slip: slip, without unit (with ``speed_rpm`` or ``supply_hz``, or alone over the speed).
         temperature_c: prescribe this temperature (°C) for the balls and the rotor core.
@@ -281,12 +282,26 @@ def run(
         ConfigError: a key or value is refused (the message names the key, the value and the
             allowed range), or an operating key in ``set`` is also given as ``speed_rpm`` or
             ``supply_hz``.
-        SolveError: the solve failed (a rub, divergence, no convergence, the step cap), with
-            the time and the rotor's state.
+        SolveError: the solve failed (a rub, divergence, no convergence, the step cap reached
+            during the run), with the time and the rotor's state. A step cap that the run's
+            plan already exceeds is a ConfigError on ``solver.max_steps``.
     """
+    for name, value in (
+        ("speed_rpm", speed_rpm),
+        ("supply_hz", supply_hz),
+        ("slip", slip),
+        ("temperature_c", temperature_c),
+    ):
+        _refuse_bool(name, value)
     return Result(
         _core.run(native(cfg), case, speed_rpm, supply_hz, slip, temperature_c, _set_items(set))
     )
+
+
+def _refuse_bool(name: str, value: Any) -> None:
+    """A bool or a string is no number here, though Python would take ``True`` as 1."""
+    if isinstance(value, (bool, np.bool_, str, bytes)):
+        raise ConfigError(f"`{name}` = {value!r} must be a number", key=name, value=repr(value))
 
 
 def bearing(load_n: Optional[float] = None, cfg: Optional[Config] = None) -> Dict[str, Any]:
@@ -307,4 +322,5 @@ def bearing(load_n: Optional[float] = None, cfg: Optional[Config] = None) -> Dic
     Raises:
         ConfigError: ``load_n`` outside (0, 1e8], or a refused configuration.
     """
+    _refuse_bool("load_n", load_n)
     return json.loads(_core.bearing(native(cfg), None if load_n is None else float(load_n)))

@@ -114,8 +114,15 @@ class _TextProgress:
 def _floats(name: str, values: Union[None, float, Iterable[float]]) -> Optional[List[float]]:
     if values is None:
         return None
-    if isinstance(values, numbers.Real):
+    if isinstance(values, numbers.Real) and not isinstance(values, bool):
         return [float(values)]
+    # A string is iterable too, but never a list of numbers ("1196" is not 1, 1, 9, 6).
+    if isinstance(values, (str, bytes, bool)) or any(
+        isinstance(v, (str, bytes, bool)) for v in values  # type: ignore[union-attr]
+    ):
+        raise ConfigError(
+            f"`{name}` = {values!r} must be a number or a sequence of numbers", key=name, value=repr(values)
+        )
     try:
         return [float(v) for v in values]  # type: ignore[union-attr]
     except (TypeError, ValueError) as e:
@@ -180,9 +187,13 @@ def sweep(
     """
     if threads is None:
         threads = 0
-    elif isinstance(threads, bool) or not isinstance(threads, numbers.Integral) or threads < 1:
+    elif (
+        isinstance(threads, bool)
+        or not isinstance(threads, numbers.Integral)
+        or not 1 <= threads <= 1024
+    ):
         raise ConfigError(
-            f"`threads` = {threads!r} must be a whole number of at least 1 (or None: one per core)",
+            f"`threads` = {threads!r} must be a whole number in [1, 1024] (or None: one per core)",
             key="threads",
             value=repr(threads),
             allowed="[1, 1024] or None",

@@ -78,3 +78,12 @@ def test_copies_and_pickles_are_equal_and_independent():
         assert other == c
         other.set("rotor.mass_kg", 7)
         assert c.get("rotor.mass_kg") == 6.0
+
+
+def test_fault_keys_set_on_a_healthy_bearing_survive_a_file_round_trip():
+    c = motordyn.Config()
+    c.set("fault.depth_um", 2.0)
+    c.set("fault.width_mm", 0.5)
+    back = motordyn.Config.from_toml(c.to_toml())
+    assert back == c
+    assert back.get("fault.depth_um") == 2.0

@@ -154,3 +154,35 @@ def test_every_key_at_an_extreme_value_is_refused_by_name_or_accepted_never_a_pa
                 c.validate()
             except motordyn.ConfigError as e:
                 assert e.key and key.split(".")[1] in str(e), (key, value, str(e))
+
+
+def test_a_string_or_a_bool_is_no_number():
+    # "1196" is iterable, but not the speeds 1, 1, 9, 6.
+    with pytest.raises(motordyn.ConfigError, match="speeds_rpm"):
+        motordyn.sweep("speed", speeds_rpm="1196", progress=False)
+    with pytest.raises(motordyn.ConfigError, match="speed_rpm"):
+        motordyn.run(speed_rpm=True)
+    with pytest.raises(motordyn.ConfigError, match="load_n"):
+        motordyn.bearing("5")
+
+
+def test_threads_beyond_the_cap_are_a_config_error():
+    for threads in (0, 1025, 2**64):
+        with pytest.raises(motordyn.ConfigError, match="threads"):
+            motordyn.sweep("speed", speeds_rpm=[1196], threads=threads, progress=False)
+
+
+def test_an_empty_output_folder_name_is_refused(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "points").mkdir()
+    (tmp_path / "points" / "mine.txt").write_text("keep me")
+    with pytest.raises(OSError):
+        motordyn.sweep("speed", speeds_rpm=[1196], out="", progress=False)
+    assert (tmp_path / "points" / "mine.txt").read_text() == "keep me"
+
+
+def test_a_complex_array_is_refused_by_analyze():
+    t = np.arange(4096) / 2048.0
+    y = np.cos(2 * np.pi * 20 * t) + 1j * np.sin(2 * np.pi * 20 * t)
+    with pytest.raises(motordyn.RecordError, match="real"):
+        motordyn.analyze(y, sample_rate_hz=2048.0, speed_rpm=1200.0)

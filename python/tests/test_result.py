@@ -130,3 +130,10 @@ def test_a_run_with_the_same_settings_gives_the_same_record():
     b = motordyn.run(motordyn.Config().with_(**{"operating.speed_rpm": 2096, **SHORT}))
     np.testing.assert_array_equal(a.y_um, b.y_um)
     assert a.components == b.components
+
+
+def test_no_array_of_a_result_can_be_made_writeable(result):
+    for name in ("t_s", "x_um", "y_um"):
+        a = getattr(result, name)
+        with pytest.raises(ValueError):
+            a.flags.writeable = True

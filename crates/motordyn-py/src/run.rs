@@ -85,8 +85,9 @@ impl NativeRun {
         Bound<'py, PyArray1<f64>>,
     ) {
         let r = &self.result.record;
+        // All three from owned vectors, so that none can be made writeable again.
         (
-            PyArray1::from_slice(py, &r.t),
+            scaled(py, &r.t, 1.0),
             scaled(py, &r.x, 1e6),
             scaled(py, &r.y, 1e6),
         )

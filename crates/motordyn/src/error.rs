@@ -53,7 +53,7 @@ pub enum ConfigError {
         message: String,
     },
     /// A key or group that the configuration does not know.
-    #[error("{origin}: unknown key `{key}`; known here: {known}")]
+    #[error("{origin}: unknown key `{key}`{}; known here: {known}", .suggestion.as_ref().map_or(String::new(), |s| format!("; did you mean `{s}`?")))]
     UnknownKey {
         /// The unknown key.
         key: String,
@@ -61,6 +61,8 @@ pub enum ConfigError {
         origin: String,
         /// The keys (or groups) known there.
         known: String,
+        /// The known key (or group) most like it, when one is close.
+        suggestion: Option<String>,
     },
     /// A value that is refused for a reason other than type or range.
     #[error("`{key}` = {}: {message}", echo(.value))]

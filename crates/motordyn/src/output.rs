@@ -12,6 +12,12 @@ use crate::run::RunResult;
 /// Check, before any work, that `dir` can be an output folder: neither it nor a parent is a
 /// file. (Whether it can be written shows only when it is.)
 pub fn check_folder(dir: &Path) -> Result<(), Error> {
+    if dir.as_os_str().is_empty() {
+        return Err(Error::output(
+            dir,
+            "an empty folder name: give the output folder (\".\" for this one)",
+        ));
+    }
     match dir.ancestors().find(|a| a.exists()).filter(|a| !a.is_dir()) {
         Some(f) => Err(Error::output(
             dir,

@@ -439,7 +439,17 @@ pub(crate) fn check_group(group: &str, origin: &str) -> Result<(), ConfigError> 
         key: group.into(),
         origin: origin.into(),
         known: groups.join(", "),
+        suggestion: closest(group, groups.iter().copied()),
     })
+}
+
+/// The candidate most like `given` (Jaro-Winkler similarity at least 0.8), if any.
+fn closest<'a>(given: &str, candidates: impl Iterator<Item = &'a str>) -> Option<String> {
+    candidates
+        .map(|c| (strsim::jaro_winkler(given, c), c))
+        .filter(|(score, _)| *score >= 0.8)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, c)| c.to_string())
 }
 
 /// The key `path`, or an error naming it with the known keys of its group (or the groups).
@@ -464,6 +474,7 @@ pub fn key(path: &str, origin: &str) -> Result<&'static KeySpec, ConfigError> {
     Err(ConfigError::UnknownKey {
         key: format!("{group}.{name}"),
         origin: origin.into(),
+        suggestion: closest(path, KEYS.iter().map(|k| k.path)),
         known: names.join(", "),
     })
 }

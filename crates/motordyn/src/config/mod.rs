@@ -38,8 +38,9 @@ pub struct Config {
     pub solver: SolverConfig,
     /// `[analysis]`: the amplitude spectrum.
     pub analysis: AnalysisConfig,
-    /// `[fault]`: a localized defect in one bearing; left out of the file when there is none.
-    #[serde(default = "healthy", skip_serializing_if = "FaultConfig::is_healthy")]
+    /// `[fault]`: a localized defect in one bearing; left out of the file while every key has
+    /// its default.
+    #[serde(default = "healthy", skip_serializing_if = "FaultConfig::is_default")]
     pub fault: FaultConfig,
 }
 
@@ -631,6 +632,11 @@ impl FaultConfig {
     /// Whether there is no defect.
     pub fn is_healthy(&self) -> bool {
         self.kind == FaultKind::None
+    }
+
+    /// Whether every key has its default (a healthy bearing, nothing set for a later fault).
+    pub fn is_default(&self) -> bool {
+        *self == healthy()
     }
 }
 
@@ -1267,7 +1273,14 @@ mod tests {
     #[test]
     fn every_key_is_written_by_its_default() {
         // A blank field left by the defaults would show as a difference here.
-        // A healthy bearing leaves `[fault]` out, so a fault is set to write that group too.
+        // The defaults leave `[fault]` out, so a fault is set to write that group too; a key set
+        // while the bearing is healthy is written.
+        let mut later = Config::default();
+        later.set("fault.depth_um", 2.0).unwrap();
+        assert_eq!(
+            Config::from_toml_str(&later.to_toml_string()).unwrap(),
+            later
+        );
         let mut faulty = Config::default();
         faulty.set("fault.kind", "ball").unwrap();
         let healthy: Table = Config::default().to_toml_string().parse().unwrap();
@@ -1397,7 +1410,12 @@ mod tests {
             "{e}"
         );
         let e = c.set("rotor.mass_kgs", 1.0).unwrap_err().to_string();
-        assert!(e.contains("rotor.mass_kgs") && e.contains("mass_kg"), "{e}");
+        assert!(e.contains("did you mean `rotor.mass_kg`?"), "{e}");
+        let e = c.set("bearng.balls", 9).unwrap_err().to_string();
+        assert!(e.contains("did you mean `bearing`?"), "{e}");
+        // Nothing close, no guess.
+        let e = c.set("rotor.zzzz", 1.0).unwrap_err().to_string();
+        assert!(!e.contains("did you mean"), "{e}");
         let e = c.set("bearing.balls", 9.5).unwrap_err().to_string();
         assert!(e.contains("whole number"), "{e}");
         c.set("motor.mmf_a", 150.0).unwrap();

@@ -750,6 +750,8 @@ fn same_json<T: Serialize>(a: &T, b: &T) -> bool {
 /// A folder that holds files but no sweep is not overwritten: a sweep or merge replaces its
 /// `points/` and tables.
 fn refuse_foreign_folder(dir: &Path) -> Result<(), Error> {
+    // "" reads as no folder at all, and would bypass the check below.
+    crate::output::check_folder(dir)?;
     let Ok(entries) = std::fs::read_dir(dir) else {
         return Ok(()); // absent (created later), or unreadable (the lock names it)
     };

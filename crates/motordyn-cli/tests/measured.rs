@@ -4,7 +4,7 @@
 //! the added noise; calibration must recover e_u and G_r; bad records are clear errors.
 
 mod common;
-use common::{assert_clean_error, motordyn, write_mat};
+use common::{assert_clean_error, motordyn, write_mat, write_mat_arrays};
 use motordyn::analysis::Axis;
 use motordyn::measured::compare::analyze;
 use motordyn::measured::{load, Sidecar};
@@ -778,46 +778,6 @@ fn errors_name_the_file_line_past_comments_blank_lines_and_a_bom() {
             "row 7, column `y_um`",
         );
     }
-}
-
-/// A double array to write: its name, (rows, columns), real part and imaginary part if complex.
-type MatArray<'a> = (&'a str, [i32; 2], &'a [f64], Option<&'a [f64]>);
-
-/// A MATLAB v5 file of double arrays, each with its dimensions (rows, columns) and, for a
-/// complex one, its imaginary part.
-fn write_mat_arrays(path: &Path, arrays: &[MatArray]) {
-    let mut out = Vec::new();
-    let mut header = b"MATLAB 5.0 MAT-file, written by the motordyn tests".to_vec();
-    header.resize(116, b' ');
-    out.extend(header);
-    out.extend([0u8; 8]);
-    out.extend(0x0100u16.to_le_bytes());
-    out.extend(b"IM");
-    let tag = |ty: u32, n: usize, b: &mut Vec<u8>| {
-        b.extend(ty.to_le_bytes());
-        b.extend((n as u32).to_le_bytes());
-    };
-    for (name, [rows, columns], real, imag) in arrays {
-        let mut body = Vec::new();
-        tag(6, 8, &mut body); // array flags, miUINT32: mxDOUBLE_CLASS, complex bit 0x0800
-        body.extend((6u32 | if imag.is_some() { 0x0800 } else { 0 }).to_le_bytes());
-        body.extend(0u32.to_le_bytes());
-        tag(5, 8, &mut body); // dimensions, miINT32
-        body.extend(rows.to_le_bytes());
-        body.extend(columns.to_le_bytes());
-        tag(1, name.len(), &mut body); // name, miINT8
-        body.extend(name.as_bytes());
-        body.resize(body.len().div_ceil(8) * 8, 0);
-        for part in std::iter::once(*real).chain(*imag) {
-            tag(9, part.len() * 8, &mut body); // miDOUBLE
-            for v in part {
-                body.extend(v.to_le_bytes());
-            }
-        }
-        tag(14, body.len(), &mut out); // miMATRIX
-        out.extend(body);
-    }
-    std::fs::write(path, out).unwrap();
 }
 
 /// A short record's time (s) and two displacement columns (µm) at 2,049 Hz.

@@ -33,9 +33,13 @@ pub fn assert_fails_with(code: i32, args: &[&str], must_name: &[&str]) {
     }
 }
 
-/// A minimal MATLAB v5 writer for the tests: real double column vectors.
+/// A double array to write: its name, (rows, columns), real part and imaginary part if complex.
+pub type MatArray<'a> = (&'a str, [i32; 2], &'a [f64], Option<&'a [f64]>);
+
+/// A MATLAB v5 file of double arrays, each with its dimensions (rows, columns) and, for a
+/// complex one, its imaginary part.
 #[allow(dead_code)]
-pub fn write_mat(path: &std::path::Path, arrays: &[(&str, &[f64])]) {
+pub fn write_mat_arrays(path: &std::path::Path, arrays: &[MatArray]) {
     let mut out = Vec::new();
     let mut header = b"MATLAB 5.0 MAT-file, written by the motordyn tests".to_vec();
     header.resize(116, b' ');
@@ -43,27 +47,39 @@ pub fn write_mat(path: &std::path::Path, arrays: &[(&str, &[f64])]) {
     out.extend([0u8; 8]);
     out.extend(0x0100u16.to_le_bytes());
     out.extend(b"IM");
-    for (name, data) in arrays {
+    let tag = |ty: u32, n: usize, b: &mut Vec<u8>| {
+        b.extend(ty.to_le_bytes());
+        b.extend((n as u32).to_le_bytes());
+    };
+    for (name, [rows, columns], real, imag) in arrays {
         let mut body = Vec::new();
-        let tag = |ty: u32, n: u32, b: &mut Vec<u8>| {
-            b.extend(ty.to_le_bytes());
-            b.extend(n.to_le_bytes());
-        };
-        tag(6, 8, &mut body); // array flags, miUINT32
-        body.extend(6u32.to_le_bytes()); // mxDOUBLE_CLASS
+        tag(6, 8, &mut body); // array flags, miUINT32: mxDOUBLE_CLASS, complex bit 0x0800
+        body.extend((6u32 | if imag.is_some() { 0x0800 } else { 0 }).to_le_bytes());
         body.extend(0u32.to_le_bytes());
         tag(5, 8, &mut body); // dimensions, miINT32
-        body.extend((data.len() as i32).to_le_bytes());
-        body.extend(1i32.to_le_bytes());
-        tag(1, name.len() as u32, &mut body); // name, miINT8
+        body.extend(rows.to_le_bytes());
+        body.extend(columns.to_le_bytes());
+        tag(1, name.len(), &mut body); // name, miINT8
         body.extend(name.as_bytes());
         body.resize(body.len().div_ceil(8) * 8, 0);
-        tag(9, (data.len() * 8) as u32, &mut body); // real part, miDOUBLE
-        for v in *data {
-            body.extend(v.to_le_bytes());
+        for part in std::iter::once(*real).chain(*imag) {
+            tag(9, part.len() * 8, &mut body); // miDOUBLE
+            for v in part {
+                body.extend(v.to_le_bytes());
+            }
         }
-        tag(14, body.len() as u32, &mut out); // miMATRIX
+        tag(14, body.len(), &mut out); // miMATRIX
         out.extend(body);
     }
     std::fs::write(path, out).unwrap();
+}
+
+/// A minimal MATLAB v5 writer for the tests: real double column vectors.
+#[allow(dead_code)]
+pub fn write_mat(path: &std::path::Path, arrays: &[(&str, &[f64])]) {
+    let columns: Vec<MatArray> = arrays
+        .iter()
+        .map(|(name, data)| (*name, [data.len() as i32, 1], *data, None))
+        .collect();
+    write_mat_arrays(path, &columns);
 }

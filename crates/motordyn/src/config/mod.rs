@@ -1023,9 +1023,19 @@ pub struct ConfigBuilder {
     /// The keys given one by one ([`ConfigBuilder::with_set`], [`ConfigBuilder::with_value`]),
     /// not by a file: an operating point given later must not drop them without a word.
     assigned: std::collections::BTreeSet<usize>,
-    /// An assigned operating key that [`ConfigBuilder::with_operating`] replaced: `build` refuses.
-    replaced_assignment: Option<&'static str>,
+    /// An assigned key that a whole operating point or thermal state replaced, and what
+    /// replaced it: `build` refuses.
+    replaced_assignment: Option<(&'static str, &'static str)>,
 }
+
+/// What a whole operating point replaces (the refusal of [`ConfigBuilder::build`]).
+const OPERATING_REPLACES: &str = "the operating point was given as a whole (a speed or supply \
+     frequency of the run or of a sweep's point), which replaces operating.speed_rpm, \
+     supply_frequency_hz and slip; give the operating point in one place";
+
+/// What a prescribed temperature or a thermal mode replaces.
+const THERMAL_REPLACES: &str = "a temperature or thermal mode was given as a whole (of the run \
+     or of a sweep's point), which replaces it; give the thermal state in one place";
 
 fn index(path: &str) -> Option<usize> {
     KEYS.iter().position(|k| k.path == path)
@@ -1168,7 +1178,8 @@ impl ConfigBuilder {
             for &k in replaced {
                 if let Some(i) = index(k) {
                     if self.assigned.remove(&i) {
-                        self.replaced_assignment.get_or_insert(KEYS[i].path);
+                        self.replaced_assignment
+                            .get_or_insert((KEYS[i].path, OPERATING_REPLACES));
                     }
                     self.user.remove(&i);
                 }
@@ -1191,22 +1202,51 @@ impl ConfigBuilder {
         self.with_prescribed(Some(t_c), Some(t_c))
     }
 
-    /// Prescribe the ball and/or the core temperature (°C), leaving the other as configured.
+    /// Prescribe the ball and/or the core temperature (°C), leaving the other as configured. A
+    /// temperature or mode assigned one by one ([`ConfigBuilder::with_set`]) that this replaces
+    /// with another value is not dropped: `build` refuses it.
     pub fn with_prescribed(mut self, bearing_c: Option<f64>, core_c: Option<f64>) -> Self {
         self = self.with_thermal_mode(ThermalMode::Prescribed);
         if let Some(t) = bearing_c {
-            self.put("thermal.bearing_temperature_c", Value::Float(t));
+            self.replace(
+                "thermal.bearing_temperature_c",
+                Value::Float(t),
+                THERMAL_REPLACES,
+            );
         }
         if let Some(t) = core_c {
-            self.put("thermal.core_temperature_c", Value::Float(t));
+            self.replace(
+                "thermal.core_temperature_c",
+                Value::Float(t),
+                THERMAL_REPLACES,
+            );
         }
         self
     }
 
-    /// `thermal.mode`.
+    /// `thermal.mode`; an assigned other mode is refused by `build`, as by
+    /// [`ConfigBuilder::with_prescribed`].
     pub fn with_thermal_mode(mut self, mode: ThermalMode) -> Self {
-        self.put("thermal.mode", Value::String(mode.name().into()));
+        self.replace(
+            "thermal.mode",
+            Value::String(mode.name().into()),
+            THERMAL_REPLACES,
+        );
         self
+    }
+
+    /// Put `value`, noting an assigned key it changes (`build` refuses that, naming `by`).
+    fn replace(&mut self, path: &str, value: Value, by: &'static str) {
+        if let Some(i) = index(path) {
+            let number = |v: &Value| v.as_float().or(v.as_integer().map(|n| n as f64));
+            let same = self.user.get(&i).is_some_and(|old| {
+                old == &value || (number(old).is_some() && number(old) == number(&value))
+            });
+            if self.assigned.contains(&i) && !same {
+                self.replaced_assignment.get_or_insert((KEYS[i].path, by));
+            }
+            self.user.insert(i, value);
+        }
     }
 
     /// `--case`.
@@ -1217,14 +1257,10 @@ impl ConfigBuilder {
 
     /// The defaults with every given key set through [`Config::set`]'s checks, then validated.
     pub fn build(self) -> Result<Config, ConfigError> {
-        if let Some(key) = self.replaced_assignment {
+        if let Some((key, by)) = self.replaced_assignment {
             return Err(ConfigError::Inconsistent {
                 keys: key.into(),
-                message: "it was set, then the operating point was given as a whole (a speed or \
-                          supply frequency of the run or of a sweep's point), which replaces \
-                          operating.speed_rpm, supply_frequency_hz and slip; give the operating \
-                          point in one place"
-                    .into(),
+                message: format!("it was set, then {by}"),
             });
         }
         // §4.2: the MMF replaces the flux; giving both is an error.
@@ -1558,6 +1594,36 @@ mod tests {
             .build()
             .unwrap();
         assert_eq!(kept.operating.point.slip(), Some(0.05));
+    }
+
+    /// A prescribed temperature of the run or a sweep's point refuses to drop a temperature or
+    /// mode assigned on its own; the same value, or one from a file, is no conflict.
+    #[test]
+    fn a_prescribed_temperature_refuses_to_drop_an_assigned_thermal_key() {
+        for set in ["thermal.bearing_temperature_c=30", "thermal.mode=computed"] {
+            let err = ConfigBuilder::new()
+                .with_set(set)
+                .unwrap()
+                .with_temperature(40.0)
+                .build()
+                .unwrap_err();
+            let key = set.split('=').next().unwrap();
+            assert!(err.to_string().contains(key), "{set}: {err}");
+        }
+        let same = ConfigBuilder::new()
+            .with_set("thermal.bearing_temperature_c=40")
+            .unwrap()
+            .with_temperature(40.0)
+            .build()
+            .unwrap();
+        assert_eq!(same.thermal.bearing_temperature_c, 40.0);
+        let file = ConfigBuilder::new()
+            .with_toml_str("[thermal]\nmode = \"computed\"\n", "f.toml")
+            .unwrap()
+            .with_temperature(40.0)
+            .build()
+            .unwrap();
+        assert_eq!(file.thermal.mode, ThermalMode::Prescribed);
     }
 
     #[test]

@@ -99,6 +99,19 @@ impl NativeAnalysis {
     }
 }
 
+/// The analysis of a loaded record, as `motordyn analyze` makes it.
+fn analysed(
+    record: &motordyn::measured::MeasuredRecord,
+    config: &Config,
+    resolution_hz: Option<f64>,
+) -> Result<NativeAnalysis, Failure> {
+    NativeAnalysis::of(motordyn::measured::compare::analyze(
+        record,
+        config,
+        resolution_hz,
+    )?)
+}
+
 /// The sidecar fields a call gives, overriding the record's own sidecar as the flags do.
 fn flags(
     sample_rate_hz: Option<f64>,
@@ -138,11 +151,7 @@ pub fn analyze_file(
     py.detach(move || {
         guarded(|| {
             let record = motordyn::measured::load(&path, &flags)?;
-            NativeAnalysis::of(motordyn::measured::compare::analyze(
-                &record,
-                &config,
-                resolution_hz,
-            )?)
+            analysed(&record, &config, resolution_hz)
         })
     })
     .or_raise(py)
@@ -210,11 +219,7 @@ pub fn analyze_samples(
             }
             let bytes = record_text(&y, x.as_deref());
             let record = motordyn::measured::parse(Path::new(SAMPLES), &bytes, &flags)?;
-            NativeAnalysis::of(motordyn::measured::compare::analyze(
-                &record,
-                &config,
-                resolution_hz,
-            )?)
+            analysed(&record, &config, resolution_hz)
         })
     })
     .or_raise(py)

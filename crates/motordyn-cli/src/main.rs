@@ -88,6 +88,9 @@ enum Command {
     Analyze(AnalyzeArgs),
     /// Compare a measured record with the model at the same operating point, length and rate.
     Compare(CompareArgs),
+    /// Diagnose the bearing from a record: ranked verdicts on a healthy bearing and on outer-race,
+    /// inner-race and ball defects, from its envelope spectrum at the fault frequencies.
+    Diagnose(DiagnoseArgs),
     /// Fit model parameters to the component amplitudes of one or more measured records.
     Calibrate(CalibrateArgs),
     /// Check that every reported scalar is converged: rerun each point with half the Newmark step
@@ -180,6 +183,45 @@ struct AnalyzeArgs {
     /// Print the analysis as JSON.
     #[arg(long)]
     json: bool,
+}
+
+#[derive(Args)]
+struct DiagnoseArgs {
+    /// The record (CSV/TSV or .mat), with FILE.toml beside it as for analyze.
+    file: PathBuf,
+    #[command(flatten)]
+    record: RecordArgs,
+    #[command(flatten)]
+    config: ConfigArgs,
+    /// The envelope band LO:HI in Hz (default: chosen by spectral kurtosis).
+    #[arg(long = "band-hz", value_name = "LO:HI", value_parser = parse_band)]
+    band_hz: Option<motordyn::analysis::envelope::Band>,
+    /// Judge the lines by their SNR alone, without the healthy model's record at the same
+    /// operating point.
+    #[arg(long)]
+    no_baseline: bool,
+    /// Write diagnosis.json, envelope_spectrum.csv, kurtogram.csv and their figures into this folder.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Print the diagnosis as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+fn parse_band(text: &str) -> Result<motordyn::analysis::envelope::Band, String> {
+    let (lo, hi) = text
+        .split_once(':')
+        .ok_or_else(|| format!("{text}: expected LO:HI in Hz, e.g. 200:800"))?;
+    let number = |v: &str| {
+        v.trim()
+            .parse::<f64>()
+            .map_err(|_| format!("{v} in {text} is not a number of Hz"))
+    };
+    let (lo_hz, hi_hz) = (number(lo)?, number(hi)?);
+    if !(lo_hz.is_finite() && hi_hz.is_finite() && 0.0 <= lo_hz && lo_hz < hi_hz) {
+        return Err(format!("{text}: the band needs 0 ≤ LO < HI, finite"));
+    }
+    Ok(motordyn::analysis::envelope::Band { lo_hz, hi_hz })
 }
 
 #[derive(Args)]
@@ -445,6 +487,7 @@ fn main() -> ExitCode {
         Command::Study(args) => study(args),
         Command::Analyze(args) => analyze(args),
         Command::Compare(args) => compare(args),
+        Command::Diagnose(args) => diagnose(args),
         Command::Calibrate(args) => calibrate(args),
         Command::Convergence(args) => convergence(args),
     };
@@ -494,7 +537,7 @@ fn settings_with_flags(command: &Command) -> &'static [motordyn::error::Setting]
         Command::Sweep(SweepCommand::Merge(_)) => &[OutputFolder, Resume],
         Command::Sweep(_) => &[OutputFolder, Resume, Shard],
         Command::Study(_) => &[OutputFolder, Resume],
-        Command::Analyze(_) | Command::Compare(_) => {
+        Command::Analyze(_) | Command::Compare(_) | Command::Diagnose(_) => {
             &[OutputFolder, SampleRate, Unit, Speed, Resolution]
         }
         Command::Calibrate(_) => &[OutputFolder],
@@ -1070,6 +1113,51 @@ fn analyze(args: AnalyzeArgs) -> anyhow::Result<()> {
         out!("{}", serde_json::to_string_pretty(&AnalysisReport::of(&a))?);
     } else {
         print_readings(&a);
+    }
+    Ok(())
+}
+
+fn diagnose(args: DiagnoseArgs) -> anyhow::Result<()> {
+    use motordyn::measured::diagnose::{diagnose_record, write_diagnosis, DiagnoseOptions};
+    args.out.as_deref().map(check_folder).transpose()?;
+    let base = args.config.builder()?;
+    let record = motordyn::measured::load(&args.file, &args.record.flags(None))?;
+    let options = DiagnoseOptions {
+        band: args.band_hz,
+        without_baseline: args.no_baseline,
+        resolution_hz: args.record.resolution_hz,
+    };
+    let d = diagnose_record(&record, &base, &options)?;
+    if let Some(dir) = &args.out {
+        write_diagnosis(dir, &d)?;
+    }
+    if args.json {
+        out!("{}", serde_json::to_string_pretty(&d)?);
+    } else {
+        let e = &d.diagnosis.envelope;
+        out!(
+            "{}: {:.1} rpm; BPFO {:.2} Hz, BPFI {:.2} Hz, 2 BSF {:.2} Hz, FTF {:.2} Hz",
+            args.file.display(),
+            d.speed_rpm,
+            d.faults.bpfo_hz,
+            d.faults.bpfi_hz,
+            2.0 * d.faults.bsf_hz,
+            d.faults.ftf_hz
+        );
+        out!(
+            "  kurtogram band {:.0}-{:.0} Hz (kurtosis {:.2}); {}",
+            e.band.lo_hz,
+            e.band.hi_hz,
+            e.kurtosis,
+            if d.diagnosis.against_baseline {
+                "lines against the healthy model"
+            } else {
+                "lines by their SNR alone"
+            }
+        );
+        for v in &d.diagnosis.verdicts {
+            out!("  {:<10} {:.2}  {}", v.kind.name(), v.score, v.evidence);
+        }
     }
     Ok(())
 }

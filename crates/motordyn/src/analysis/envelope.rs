@@ -164,23 +164,12 @@ impl RecordSpectrum {
     /// `min_width_hz` are left out: the envelope of a narrower band cannot hold the fault lines
     /// wanted. `None` when no band qualifies.
     pub fn kurtogram(&self, max_level: u32, min_width_hz: f64) -> Option<Kurtogram> {
-        let nyquist = self.nyquist_hz();
         let mut levels = Vec::new();
         let mut best: Option<(Band, f64)> = None;
-        for level in 0..=max_level.min(16) {
-            let count = 1_u32 << level;
-            let width = nyquist / count as f64;
-            if width < min_width_hz {
-                break;
-            }
-            let bands: Vec<(Band, f64)> = (0..count)
-                .filter_map(|i| {
-                    let band = Band {
-                        lo_hz: i as f64 * width,
-                        hi_hz: (i + 1) as f64 * width,
-                    };
-                    self.kurtosis(band).map(|k| (band, k))
-                })
+        for (level, tree) in self.band_tree(max_level, min_width_hz) {
+            let bands: Vec<(Band, f64)> = tree
+                .into_iter()
+                .filter_map(|band| self.kurtosis(band).map(|k| (band, k)))
                 .collect();
             for &(band, k) in &bands {
                 // Ties go to the wider band, found first.
@@ -196,6 +185,27 @@ impl RecordSpectrum {
             band,
             kurtosis,
         })
+    }
+}
+
+impl RecordSpectrum {
+    /// The dyadic tree of bands: level k (0..=`max_level`, at most 16) splits [0, f_N] into 2^k
+    /// equal bands; levels whose bands are narrower than `min_width_hz` are left out.
+    pub fn band_tree(&self, max_level: u32, min_width_hz: f64) -> Vec<(u32, Vec<Band>)> {
+        let nyquist = self.nyquist_hz();
+        (0..=max_level.min(16))
+            .map(|level| (level, nyquist / f64::from(1_u32 << level)))
+            .take_while(|&(_, width)| width >= min_width_hz)
+            .map(|(level, width)| {
+                let bands = (0..1_u32 << level)
+                    .map(|i| Band {
+                        lo_hz: f64::from(i) * width,
+                        hi_hz: f64::from(i + 1) * width,
+                    })
+                    .collect();
+                (level, bands)
+            })
+            .collect()
     }
 }
 
@@ -256,42 +266,66 @@ impl EnvelopeSpectrum {
         lo.min(hi)..hi
     }
 
+    /// The largest amplitude within ±`search_hz` (at least one bin) of `hz`; 0 beyond the
+    /// spectrum.
+    pub fn largest_near(&self, hz: f64, search_hz: f64) -> f64 {
+        let bin = self.frequency_hz.get(1).copied().unwrap_or(1.0);
+        self.window(hz, search_hz.max(bin))
+            .map(|k| self.amplitude[k])
+            .fold(0.0, f64::max)
+    }
+
     /// The lines at h × `fault_hz`, h = 1..=`harmonics`, each the largest bin within ±`search_hz`
     /// (at least one bin: rolling elements slip, so a measured line may sit a little off). The
     /// noise level of each is the median of the bins within 20 bins, those within 3 bins of
     /// any harmonic excluded. Lines beyond the spectrum are left out.
     pub fn fault_lines(&self, fault_hz: f64, harmonics: u32, search_hz: f64) -> Vec<FaultLine> {
-        let bin = self.frequency_hz.get(1).copied().unwrap_or(1.0);
-        let search = search_hz.max(bin);
         let centres: Vec<f64> = (1..=harmonics).map(|h| h as f64 * fault_hz).collect();
         (1..=harmonics)
-            .filter_map(|h| {
-                let target = h as f64 * fault_hz;
-                let range = self.window(target, search);
-                let k = range
-                    .clone()
-                    .max_by(|&a, &b| self.amplitude[a].total_cmp(&self.amplitude[b]))?;
-                let around: Vec<f64> = self
-                    .window(target, 20.0 * bin)
-                    .filter(|&j| {
-                        let f = self.frequency_hz[j];
-                        centres.iter().all(|c| (f - c).abs() > 3.0 * bin + search)
-                    })
-                    .map(|j| self.amplitude[j])
-                    .collect();
-                let noise = median(around);
-                let amplitude = self.amplitude[k];
-                Some(FaultLine {
-                    harmonic: h,
-                    hz: self.frequency_hz[k],
-                    amplitude,
-                    snr_db: if noise > 0.0 {
-                        20.0 * (amplitude / noise).log10()
-                    } else {
-                        f64::INFINITY
-                    },
-                })
-            })
+            .filter_map(|h| self.line_at(h, h as f64 * fault_hz, search_hz, &centres))
             .collect()
+    }
+
+    /// The line nearest `hz`: the largest bin within ±`search_hz` (at least one bin), its SNR
+    /// against the median of the bins within 20 bins, those within 3 bins of any of `lines`
+    /// excluded. `None` beyond the spectrum.
+    pub fn line_at(
+        &self,
+        harmonic: u32,
+        hz: f64,
+        search_hz: f64,
+        lines: &[f64],
+    ) -> Option<FaultLine> {
+        let bin = self.frequency_hz.get(1).copied().unwrap_or(1.0);
+        let search = search_hz.max(bin);
+        let last = *self.frequency_hz.last()?;
+        if !(hz > 0.0 && hz + search <= last) {
+            return None;
+        }
+        let range = self.window(hz, search);
+        let k = range
+            .clone()
+            .max_by(|&a, &b| self.amplitude[a].total_cmp(&self.amplitude[b]))?;
+        let around: Vec<f64> = self
+            .window(hz, 20.0 * bin)
+            .filter(|&j| {
+                let f = self.frequency_hz[j];
+                (f - hz).abs() > 3.0 * bin + search
+                    && lines.iter().all(|c| (f - c).abs() > 3.0 * bin + search)
+            })
+            .map(|j| self.amplitude[j])
+            .collect();
+        let noise = median(around);
+        let amplitude = self.amplitude[k];
+        Some(FaultLine {
+            harmonic,
+            hz: self.frequency_hz[k],
+            amplitude,
+            snr_db: if noise > 0.0 {
+                20.0 * (amplitude / noise).log10()
+            } else {
+                f64::INFINITY
+            },
+        })
     }
 }

@@ -3,6 +3,7 @@
 //! one analysis of a displacement record, simulated or measured; the fit and spectrum functions
 //! here are its parts.
 
+pub mod diagnosis;
 pub mod envelope;
 pub mod lines;
 pub mod record;

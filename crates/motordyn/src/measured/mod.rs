@@ -4,6 +4,7 @@
 
 pub mod calibrate;
 pub mod compare;
+pub mod diagnose;
 pub mod files;
 
 use serde::{Deserialize, Serialize};

@@ -267,6 +267,37 @@ impl Defect {
         self.sag(self.half_width, race)
     }
 
+    /// The longest step from `t` that neither steps over the next ball's entry onto the defect
+    /// nor crosses more than a quarter of its width, s: the explicit integrator's stages must
+    /// land on the defect, and enough of them to resolve the drop (§6, §3.6).
+    pub fn step_limit(&self, t: f64, balls: usize) -> f64 {
+        let speed = self.angular_speed.abs();
+        let (spacing, radius) = match self.site {
+            DefectSite::Outer | DefectSite::Inner => (
+                2.0 * PI / balls as f64,
+                self.race_radii[usize::from(self.site == DefectSite::Outer)],
+            ),
+            // The defect strikes the outer race at spin angle 0 and the inner one at π.
+            DefectSite::Ball => (PI, self.ball_radius),
+        };
+        if speed == 0.0 {
+            return f64::INFINITY;
+        }
+        let half = self.half_width / radius;
+        let quarter = 0.5 * half / speed;
+        let angle = self.angle0 + self.angular_speed * t;
+        let offset = angle - (angle / spacing).round() * spacing;
+        if offset.abs() < half {
+            return quarter;
+        }
+        let to_entry = if self.angular_speed > 0.0 {
+            (-half - offset).rem_euclid(spacing)
+        } else {
+            (offset - half).rem_euclid(spacing)
+        };
+        (to_entry / speed).max(quarter)
+    }
+
     /// The ball on the defect at time `t`, and its drop min(depth, sag(w/2 - |u|)) at the arc
     /// distance u from the defect's middle: zero at the edges, with zero slope there. `balls`
     /// is N.

@@ -378,6 +378,16 @@ impl DynamicSystem for RotorSystem {
         self.context_from(t0 + dt, unbalance, cage, pulsation)
     }
 
+    fn step_limit(&self, t: f64) -> f64 {
+        match &self.support {
+            Support::Nbb(b) => b
+                .defect
+                .as_ref()
+                .map_or(f64::INFINITY, |d| d.step_limit(t, b.balls())),
+            Support::Linear { .. } => f64::INFINITY,
+        }
+    }
+
     #[inline]
     fn internal_force_only(&self, q: [f64; 2], ctx: &StepContext) -> [f64; 2] {
         let fb = match &self.support {

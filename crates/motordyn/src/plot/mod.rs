@@ -7,6 +7,7 @@ use plotters::prelude::*;
 use crate::analysis::{Axis, FitStatus};
 use crate::run::RunResult;
 
+pub mod envelope;
 pub(crate) mod panels;
 
 /// Why a figure could not be drawn or rendered.

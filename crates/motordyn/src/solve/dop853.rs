@@ -568,6 +568,7 @@ where
                 state: snapshot(&y),
             });
         }
+        h = h.min(system.step_limit(t));
         let last = t + 1.01 * h >= t_end;
         if last {
             h = t_end - t;

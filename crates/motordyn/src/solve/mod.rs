@@ -51,6 +51,11 @@ pub trait DynamicSystem {
     ) -> Option<Kink> {
         None
     }
+    /// The longest step the explicit method may take from `t`, s: a short feature of the force
+    /// law in time (a ball crossing a defect) that its stages could step over otherwise.
+    fn step_limit(&self, _t: f64) -> f64 {
+        f64::INFINITY
+    }
     /// Called on every accepted step (e.g. the rub check); never inside a Newton trial or a stage.
     fn check_accepted(&self, _t: f64, _state: &State) -> Result<(), SolverError> {
         Ok(())

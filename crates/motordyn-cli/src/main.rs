@@ -194,7 +194,7 @@ struct DiagnoseArgs {
     #[command(flatten)]
     config: ConfigArgs,
     /// The envelope band LO:HI in Hz (default: chosen by spectral kurtosis).
-    #[arg(long = "band-hz", value_name = "LO:HI", value_parser = parse_band)]
+    #[arg(long = "band-hz", value_name = "LO:HI", value_parser = parse_band, allow_hyphen_values = true)]
     band_hz: Option<motordyn::analysis::envelope::Band>,
     /// Judge the lines by their SNR alone, without the healthy model's record at the same
     /// operating point.

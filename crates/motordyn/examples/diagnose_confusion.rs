@@ -1,7 +1,7 @@
 //! The confusion table of `diagnose` on simulated records: each defect site at two sizes and
 //! the healthy bearing, at the study's eight speeds, with seeded measurement noise, for a
 //! factory-balanced rotor (e_u = 10 µm) and the study rig's unbalance (400 µm), judged against
-//! the healthy model and by SNR alone.
+//! the healthy model and by SNR alone. The records' rotor is not quite the model's.
 //!
 //! cargo run --release --example diagnose_confusion
 
@@ -12,6 +12,10 @@ use motordyn::Config;
 
 const SPEEDS_RPM: [f64; 8] = [597.0, 897.0, 1196.0, 1496.0, 1796.0, 2096.0, 2395.0, 2695.0];
 const NOISE_UM: f64 = 0.01;
+/// The records' rotor differs from the diagnosis's model: 10 % more unbalance, and 1 µm more
+/// bearing play than the default 10 µm.
+const MISMATCH_UNBALANCE: f64 = 1.1;
+const MISMATCH_CLEARANCE_UM: f64 = 1.0;
 
 fn config(kind: FaultKind, width_mm: f64, rpm: f64, unbalance_um: f64) -> Config {
     let mut c = Config::default();
@@ -51,7 +55,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     (FaultKind::Ball, 0.533),
                 ];
                 for (kind, width) in cases {
-                    let r = motordyn::run(&config(kind, width, rpm, unbalance_um))?;
+                    let mut c = config(kind, width, rpm, unbalance_um * MISMATCH_UNBALANCE);
+                    c.set("bearing.radial_clearance_um", 10.0 + MISMATCH_CLEARANCE_UM)?;
+                    let r = motordyn::run(&c)?;
                     seed += 1;
                     let mut rng = fastrand::Rng::with_seed(seed);
                     let y: Vec<f64> = r

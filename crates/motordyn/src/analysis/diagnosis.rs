@@ -16,6 +16,10 @@ pub const HARMONICS: u32 = 3;
 pub const KURTOGRAM_LEVELS: u32 = 6;
 /// A harmonic at or above this SNR counts as seen, dB.
 pub const SEEN_SNR_DB: f64 = 10.0;
+/// How far a line must stand over the healthy model's before its excess counts, dB: the model
+/// is not the machine, and a tenth off in unbalance or a micrometre in play moves its lines by
+/// up to some 20 dB.
+pub const BASELINE_MARGIN_DB: f64 = 10.0;
 /// A fault is reported when its score reaches this.
 pub const FAULT_SCORE: f64 = 0.5;
 
@@ -153,7 +157,7 @@ impl EvidenceLine {
     /// The line's strength: its SNR, or its excess over the healthy model when that is smaller.
     fn strength_db(&self) -> f64 {
         self.above_baseline_db
-            .map_or(self.snr_db, |b| b.min(self.snr_db))
+            .map_or(self.snr_db, |b| (b - BASELINE_MARGIN_DB).min(self.snr_db))
     }
 
     fn seen(&self) -> bool {
@@ -374,11 +378,7 @@ pub fn diagnose(
     let envelope = envelope_of(&record, axis, faults, rotor_hz, band)?;
     let bands: Vec<Band> = match band {
         Some(b) => vec![b],
-        None => record
-            .band_tree(KURTOGRAM_LEVELS, min_band_hz(faults, rotor_hz))
-            .into_iter()
-            .flat_map(|(_, bands)| bands)
-            .collect(),
+        None => search_bands(record.nyquist_hz(), min_band_hz(faults, rotor_hz)),
     };
     let mut best: Vec<Option<FaultEvidence>> = vec![None; Condition::FAULTS.len()];
     for b in bands {
@@ -436,6 +436,33 @@ pub fn diagnose(
         against_baseline: baseline.is_some(),
         envelope,
     })
+}
+
+/// The bands a site is searched in: widths f_N/2^k and f_N/(3·2^k) down to `min_width_hz`,
+/// each at centres half a width apart, so that a resonance between two bands of the dyadic
+/// tree still falls in one (the 1/3 levels are those of Antoni's fast kurtogram, 2007).
+pub fn search_bands(nyquist_hz: f64, min_width_hz: f64) -> Vec<Band> {
+    let mut widths: Vec<f64> = (0..=KURTOGRAM_LEVELS)
+        .flat_map(|k| {
+            let w = nyquist_hz / f64::from(1_u32 << k);
+            [w, w / 1.5]
+        })
+        .filter(|&w| w >= min_width_hz && w > 0.0)
+        .collect();
+    widths.sort_by(|a, b| b.total_cmp(a));
+    let mut bands = Vec::new();
+    for w in widths {
+        let step = 0.5 * w;
+        let mut lo = 0.0;
+        while lo + w <= nyquist_hz * (1.0 + 1e-12) {
+            bands.push(Band {
+                lo_hz: lo,
+                hi_hz: (lo + w).min(nyquist_hz),
+            });
+            lo += step;
+        }
+    }
+    bands
 }
 
 impl Diagnosis {

@@ -177,7 +177,11 @@ struct AnalyzeArgs {
     record: RecordArgs,
     #[command(flatten)]
     config: ConfigArgs,
-    /// Write analysis.json and spectrum.csv into this folder.
+    /// The envelope band LO:HI in Hz (default: chosen by spectral kurtosis).
+    #[arg(long = "band-hz", value_name = "LO:HI", value_parser = parse_band, allow_hyphen_values = true)]
+    band_hz: Option<motordyn::analysis::envelope::Band>,
+    /// Write analysis.json, spectrum.csv, envelope_spectrum.csv, kurtogram.csv and their figures
+    /// into this folder.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Print the analysis as JSON.
@@ -206,6 +210,19 @@ struct DiagnoseArgs {
     /// Print the diagnosis as JSON.
     #[arg(long)]
     json: bool,
+}
+
+/// The builder with `--band-hz` as the envelope band's keys.
+fn with_band(
+    base: motordyn::config::ConfigBuilder,
+    band: Option<motordyn::analysis::envelope::Band>,
+) -> anyhow::Result<motordyn::config::ConfigBuilder> {
+    Ok(match band {
+        Some(b) => base
+            .with_value("analysis.envelope_band_lo_hz", b.lo_hz)?
+            .with_value("analysis.envelope_band_hi_hz", b.hi_hz)?,
+        None => base,
+    })
 }
 
 fn parse_band(text: &str) -> Result<motordyn::analysis::envelope::Band, String> {
@@ -1103,7 +1120,7 @@ fn print_readings(a: &motordyn::measured::compare::RecordAnalysis) {
 
 fn analyze(args: AnalyzeArgs) -> anyhow::Result<()> {
     args.out.as_deref().map(check_folder).transpose()?;
-    let config = args.config.builder()?.build()?;
+    let config = with_band(args.config.builder()?, args.band_hz)?.build()?;
     let record = motordyn::measured::load(&args.file, &args.record.flags(None))?;
     let a = motordyn::measured::compare::analyze(&record, &config, args.record.resolution_hz)?;
     if let Some(dir) = &args.out {
@@ -1122,8 +1139,8 @@ fn diagnose(args: DiagnoseArgs) -> anyhow::Result<()> {
     args.out.as_deref().map(check_folder).transpose()?;
     let base = args.config.builder()?;
     let record = motordyn::measured::load(&args.file, &args.record.flags(None))?;
+    let base = with_band(base, args.band_hz)?;
     let options = DiagnoseOptions {
-        band: args.band_hz,
         without_baseline: args.no_baseline,
         resolution_hz: args.record.resolution_hz,
     };

@@ -91,6 +91,6 @@ fn diagnose_refuses_a_band_that_is_not_one() {
             "--band-hz",
             "500:2000",
         ],
-        &["band-hz", "Nyquist"],
+        &["envelope_band_hi_hz", "Nyquist"],
     );
 }

@@ -120,6 +120,7 @@ fn analysis_with_lines(bencher: Bencher, speed_rpm: f64) {
         window: motordyn::config::Window::Rectangular,
         spectrum_max_hz: max_hz,
         lines_max_hz: max_hz,
+        envelope: None,
     };
     bencher.bench(|| {
         motordyn::analysis::record::analyze_record(&signals, &model.line_basis(), &settings)

@@ -6,7 +6,9 @@ use serde::Serialize;
 use std::time::Instant;
 
 use crate::analysis::lines::{Line, LineBasis};
-use crate::analysis::record::{analyze_record, Analysis, AnalysisSettings, Displacements};
+use crate::analysis::record::{
+    analyze_record, Analysis, AnalysisSettings, Displacements, EnvelopeRequest,
+};
 use crate::analysis::summary::{
     BearingSummary, FaultFrequencies, ForceSummary, OperatingSummary, RunParts, SolverSummary,
     StaticSummary, Summary, ThermalSummary, UmpSummary,
@@ -528,6 +530,11 @@ impl Model {
         Ok((record, stats))
     }
 
+    /// The bearing's fault frequencies at the operating point (§3.1).
+    pub fn fault_frequencies(&self) -> FaultFrequencies {
+        FaultFrequencies::of(&self.geometry.fault_ratios(), self.operating.rotor_hz)
+    }
+
     /// Integrate, then analyse (§7).
     pub fn simulate(&self) -> Result<RunResult, Error> {
         let started = Instant::now();
@@ -550,6 +557,12 @@ impl Model {
                 window: self.config.analysis.window,
                 spectrum_max_hz: max_hz,
                 lines_max_hz: max_hz,
+                envelope: Some(EnvelopeRequest::new(
+                    self.fault_frequencies(),
+                    self.operating.rotor_hz,
+                    crate::analysis::envelope::Band::given(&self.config.analysis),
+                    self.config.solver.sample_rate_hz,
+                )?),
             },
         );
         let wall_s = started.elapsed().as_secs_f64();
@@ -586,15 +599,7 @@ impl Model {
                 pole_pairs: op.pole_pairs,
                 cage_hz: self.cage_hz(),
                 ball_pass_hz: self.ball_pass_hz(),
-                faults: {
-                    let r = self.geometry.fault_ratios();
-                    FaultFrequencies {
-                        bpfo_hz: r.bpfo * op.rotor_hz,
-                        bpfi_hz: r.bpfi * op.rotor_hz,
-                        bsf_hz: r.bsf * op.rotor_hz,
-                        ftf_hz: r.ftf * op.rotor_hz,
-                    }
-                },
+                faults: self.fault_frequencies(),
             },
             thermal: ThermalSummary {
                 mode: th.mode,

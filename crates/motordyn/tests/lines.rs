@@ -53,6 +53,7 @@ fn analyse(x: &[f64], y: &[f64], b: &LineBasis, max_hz: f64) -> Analysis {
             window: Window::Rectangular,
             spectrum_max_hz: max_hz,
             lines_max_hz: max_hz,
+            envelope: None,
         },
     )
 }
@@ -138,6 +139,7 @@ fn analyse_axes(x: Option<&[f64]>, y: Option<&[f64]>, b: &LineBasis) -> Analysis
             window: Window::Rectangular,
             spectrum_max_hz: 100.0,
             lines_max_hz: 100.0,
+            envelope: None,
         },
     )
 }

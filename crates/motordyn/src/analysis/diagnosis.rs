@@ -6,9 +6,9 @@
 use serde::{Deserialize, Serialize};
 
 use crate::analysis::envelope::{Band, EnvelopeSpectrum, FaultLine, Kurtogram, RecordSpectrum};
-use crate::analysis::summary::FaultFrequencies;
 use crate::analysis::Axis;
 use crate::config::FaultKind;
+use crate::model::bearing::FaultFrequencies;
 
 /// Harmonics of each fault frequency that are read.
 pub const HARMONICS: u32 = 3;

@@ -27,6 +27,14 @@ pub struct Band {
 }
 
 impl Band {
+    /// The envelope band `[analysis]` gives, or `None` for the kurtogram's.
+    pub fn given(analysis: &crate::config::AnalysisConfig) -> Option<Band> {
+        Some(Band {
+            lo_hz: analysis.envelope_band_lo_hz?,
+            hi_hz: analysis.envelope_band_hi_hz?,
+        })
+    }
+
     /// Its width, Hz.
     pub fn width_hz(&self) -> f64 {
         self.hi_hz - self.lo_hz

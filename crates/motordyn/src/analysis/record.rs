@@ -6,10 +6,13 @@
 
 use serde::Serialize;
 
+use crate::analysis::diagnosis::{envelope_analysis, EnvelopeAnalysis};
+use crate::analysis::envelope::Band;
 use crate::analysis::lines::{fit_with_lines, Line, LineBasis, LineFit, Peak};
 use crate::analysis::{amplitude_spectrum, Axis, JointFit, PerAxis, SignalStats, Spectrum};
 use crate::config::Window;
 use crate::error::{number, Error};
+use crate::model::bearing::FaultFrequencies;
 
 /// Fewest samples a record must hold to be analysed.
 pub const MIN_SAMPLES: usize = 2;
@@ -115,6 +118,49 @@ pub struct AnalysisSettings {
     pub spectrum_max_hz: f64,
     /// The upper frequency of the peaks that are identified and fitted (§7.2), Hz.
     pub lines_max_hz: f64,
+    /// The envelope analysis at the bearing's fault frequencies (§7.6), if wanted.
+    pub envelope: Option<EnvelopeRequest>,
+}
+
+/// What the envelope analysis of a record needs: the fault frequencies at its rotor frequency,
+/// and the band (`None`: the kurtogram's).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EnvelopeRequest {
+    /// The fault frequencies, Hz.
+    pub faults: FaultFrequencies,
+    /// The rotor frequency f_r, Hz.
+    pub rotor_hz: f64,
+    /// The given band, or `None`.
+    pub band: Option<Band>,
+}
+
+impl EnvelopeRequest {
+    /// The request for `faults` at `rotor_hz` in `band`, which must lie below the Nyquist
+    /// frequency of `sample_rate_hz`.
+    pub fn new(
+        faults: FaultFrequencies,
+        rotor_hz: f64,
+        band: Option<Band>,
+        sample_rate_hz: f64,
+    ) -> Result<Self, Error> {
+        if let Some(b) = band.filter(|b| b.hi_hz > 0.5 * sample_rate_hz) {
+            return Err(Error::Analysis {
+                message: format!(
+                    "the envelope band {}-{} Hz (analysis.envelope_band_lo_hz, \
+                     analysis.envelope_band_hi_hz) reaches beyond the Nyquist frequency {} Hz \
+                     of the record",
+                    number(b.lo_hz),
+                    number(b.hi_hz),
+                    number(0.5 * sample_rate_hz)
+                ),
+            });
+        }
+        Ok(EnvelopeRequest {
+            faults,
+            rotor_hz,
+            band,
+        })
+    }
 }
 
 /// Statistics of one absolute displacement signal, static offset included (§7.4).
@@ -168,6 +214,9 @@ pub struct Analysis {
     pub quality: FitQuality,
     /// The amplitude spectrum (§7.3), in metres, one amplitude list per axis of `axes`.
     pub spectrum: Spectrum,
+    /// The envelope analysis of y (x when the record has no y) at the fault frequencies, when
+    /// asked for and the band holds two bins.
+    pub envelope: Option<EnvelopeAnalysis>,
 }
 
 impl Analysis {
@@ -217,6 +266,11 @@ pub fn analyze_record(
         .iter()
         .map(|c| Line::of_component(c, &axes))
         .collect();
+    let envelope = settings.envelope.and_then(|r| {
+        let axis = *axes.last()?;
+        let signal = signals.get(axis)?;
+        envelope_analysis(signal, rate, axis, &r.faults, r.rotor_hz, r.band)
+    });
     let quality = FitQuality {
         condition_number: fit.condition_number,
         residual_rms_um: PerAxis::from_axes(&axes, fit.residual_rms.iter().map(|r| r * 1e6)),
@@ -230,5 +284,6 @@ pub fn analyze_record(
         unidentified,
         quality,
         spectrum,
+        envelope,
     }
 }

@@ -4,6 +4,7 @@
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Serialize, Serializer};
 
+use crate::analysis::diagnosis::EnvelopeAnalysis;
 use crate::analysis::lines::{Line, Peak};
 use crate::analysis::record::{Analysis, ResponseStatistics};
 use crate::analysis::Axis;
@@ -39,6 +40,10 @@ pub struct Summary {
     pub forces: ForceSummary,
     /// Quality of the joint fit (§7.1).
     pub fit: FitSummary,
+    /// The envelope analysis of y at the bearing's fault frequencies (§7.6): the band, its
+    /// spectral kurtosis and each defect site's lines with their SNR.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub envelope: Option<EnvelopeAnalysis>,
     /// Integrator statistics (§6.5).
     pub solver: SolverSummary,
 }
@@ -77,19 +82,7 @@ pub struct OperatingSummary {
     pub faults: FaultFrequencies,
 }
 
-/// The fault frequencies of a localized bearing defect at the operating point (docs/model.md
-/// §3.1), in Hz.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct FaultFrequencies {
-    /// Ball-pass frequency of the outer race.
-    pub bpfo_hz: f64,
-    /// Ball-pass frequency of the inner race.
-    pub bpfi_hz: f64,
-    /// Ball spin frequency.
-    pub bsf_hz: f64,
-    /// Fundamental train (cage) frequency.
-    pub ftf_hz: f64,
-}
+pub use crate::model::bearing::FaultFrequencies;
 
 /// The thermal state (docs/model.md §2): temperatures, the expanded geometry and, in computed mode,
 /// the bearing heat balance.
@@ -339,6 +332,7 @@ impl Summary {
                 residual_rms_x_um: residual(Axis::X),
                 residual_rms_y_um: residual(Axis::Y),
             },
+            envelope: analysis.envelope.clone(),
             solver: parts.solver,
         }
     }

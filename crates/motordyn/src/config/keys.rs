@@ -374,6 +374,8 @@ pub(crate) const KEYS: &[KeySpec] = &[
     whole!(solver.max_steps: u64 = 50_000_000, closed(1.0, 1e12), "accepted plus rejected steps before a run is refused (newmark: checked up front)"),
     choice!(analysis.window = Window::Rectangular, "amplitude-spectrum window (hann: coherent-gain corrected)"),
     maybe!(analysis.spectrum_max_hz, example 100.0, open_closed(0.0, 1e7), "Hz", "spectrum.csv and plot upper frequency; default 5 f_s"),
+    maybe!(analysis.envelope_band_lo_hz, example 500.0, closed(0.0, 1e7), "Hz", "envelope band's lower edge (with envelope_band_hi_hz); default: chosen by spectral kurtosis"),
+    maybe!(analysis.envelope_band_hi_hz, example 1000.0, open_closed(0.0, 1e7), "Hz", "envelope band's upper edge, at most the Nyquist frequency"),
     choice!(fault.kind = FaultKind::None, "localized bearing defect (docs/model.md §3.6)"),
     number!(fault.width_mm = 1.0, open_closed(0.0, 50.0), "mm", "along the rolling direction; below the ball diameter and the balls' spacing"),
     number!(fault.depth_um = 50.0, closed(0.0, 5000.0), "µm", "the ball drops at most as far as its curvature allows in the width"),

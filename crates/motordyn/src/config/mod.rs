@@ -608,6 +608,14 @@ pub struct AnalysisConfig {
     /// lines, Hz; `None` takes 5 f_s (docs/model.md §7.2, §7.3).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub spectrum_max_hz: Option<f64>,
+    /// The envelope band's lower edge, Hz; with `envelope_band_hi_hz`, the band of the envelope
+    /// analysis, else the kurtogram's (docs/model.md §7.6). [`Config::validate`] makes sure both
+    /// edges or neither are given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub envelope_band_lo_hz: Option<f64>,
+    /// The envelope band's upper edge, Hz.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub envelope_band_hi_hz: Option<f64>,
 }
 
 /// `[fault]`: a localized defect in one of the bearings (docs/model.md §3.6).
@@ -779,6 +787,8 @@ impl Config {
             analysis: AnalysisConfig {
                 window: Window::Rectangular,
                 spectrum_max_hz: None,
+                envelope_band_lo_hz: None,
+                envelope_band_hi_hz: None,
             },
             fault: FaultConfig {
                 kind: FaultKind::None,
@@ -942,6 +952,27 @@ impl Config {
                     number(l.nu40_cst)
                 ),
             );
+        }
+        let a = &self.analysis;
+        const BAND: &str = "analysis.envelope_band_lo_hz, analysis.envelope_band_hi_hz";
+        match (a.envelope_band_lo_hz, a.envelope_band_hi_hz) {
+            (Some(lo), Some(hi)) if lo >= hi => {
+                return inconsistent(
+                    BAND,
+                    format!(
+                        "the envelope band {}-{} Hz must have its lower edge below its upper one",
+                        number(lo),
+                        number(hi)
+                    ),
+                )
+            }
+            (Some(_), None) | (None, Some(_)) => {
+                return inconsistent(
+                    BAND,
+                    "give both edges of the envelope band, or neither".into(),
+                )
+            }
+            _ => {}
         }
         let f = &self.fault;
         if !f.is_healthy() {

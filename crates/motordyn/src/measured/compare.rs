@@ -7,7 +7,9 @@
 use serde::Serialize;
 
 use crate::analysis::lines::{Line, LineBasis, Peak};
-use crate::analysis::record::{analyze_record, Analysis, AnalysisSettings, Displacements};
+use crate::analysis::record::{
+    analyze_record, Analysis, AnalysisSettings, Displacements, EnvelopeRequest,
+};
 use crate::analysis::{
     amplitude_spectrum, joint_fit_normal, median, Axis, FitStatus, JointFit, QuickFit,
 };
@@ -15,6 +17,7 @@ use crate::config::{Config, ConfigBuilder, OperatingOverride, OperatingSpec};
 use crate::error::{number, Error, Setting};
 use crate::measured::{quantization_step, MeasuredRecord, RecordError};
 use crate::model::bearing::BearingGeometry;
+use crate::model::bearing::FaultFrequencies;
 use crate::model::operating::OperatingPoint;
 use crate::run::RunResult;
 
@@ -415,6 +418,15 @@ pub fn analyze(
             window: config.analysis.window,
             spectrum_max_hz: spectrum_hz,
             lines_max_hz: max_hz,
+            envelope: Some(EnvelopeRequest::new(
+                FaultFrequencies::of(
+                    &BearingGeometry::from_config(&config.bearing)?.fault_ratios(),
+                    rotor_hz,
+                ),
+                rotor_hz,
+                crate::analysis::envelope::Band::given(&config.analysis),
+                rate,
+            )?),
         },
     );
     let noise_floors = noise_floors(&analysis, axis);

@@ -6,21 +6,18 @@ use serde::Serialize;
 use std::path::{Path, PathBuf};
 
 use crate::analysis::diagnosis::{diagnose, Diagnosis};
-use crate::analysis::envelope::Band;
-use crate::analysis::summary::FaultFrequencies;
 use crate::config::{Config, ConfigBuilder, FaultKind};
 use crate::error::{Error, RecordError};
 use crate::measured::compare::{analyze, simulate_like};
+use crate::measured::files::write_envelope;
 use crate::measured::MeasuredRecord;
 use crate::model::bearing::BearingGeometry;
-use crate::output::{create_dir, write_atomic, write_csv, write_json};
-use crate::plot::envelope::{envelope_spectrum_svg, kurtogram_svg};
+use crate::model::bearing::FaultFrequencies;
+use crate::output::{create_dir, write_json};
 
 /// How to diagnose a record.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct DiagnoseOptions {
-    /// The envelope band, or `None` for the kurtogram's tree.
-    pub band: Option<Band>,
     /// Leave out the healthy model's record: each line counts by its SNR alone.
     pub without_baseline: bool,
     /// The line spacing the record must resolve, Hz (as `analyze`).
@@ -43,7 +40,7 @@ pub struct RecordDiagnosis {
 }
 
 /// Diagnose `record` with the bearing of `base` (its `[fault]` group is ignored: the healthy
-/// model is the baseline).
+/// model is the baseline), in the envelope band of its `[analysis]` group if given.
 pub fn diagnose_record(
     record: &MeasuredRecord,
     base: &ConfigBuilder,
@@ -51,28 +48,10 @@ pub fn diagnose_record(
 ) -> Result<RecordDiagnosis, Error> {
     let config: Config = base.clone().build()?;
     let path = || record.path.display().to_string();
-    if let Some(b) = options.band {
-        let nyquist = 0.5 * record.sample_rate_hz;
-        if !(b.lo_hz.is_finite() && b.hi_hz.is_finite() && 0.0 <= b.lo_hz && b.lo_hz < b.hi_hz)
-            || b.hi_hz > nyquist
-        {
-            return Err(Error::Analysis {
-                message: format!(
-                    "--band-hz {}:{} must satisfy 0 ≤ LO < HI ≤ the Nyquist frequency {nyquist} Hz",
-                    b.lo_hz, b.hi_hz
-                ),
-            });
-        }
-    }
     let analysis = analyze(record, &config, options.resolution_hz)?;
     let ratios = BearingGeometry::from_config(&config.bearing)?.fault_ratios();
     let f_r = analysis.rotor_hz;
-    let faults = FaultFrequencies {
-        bpfo_hz: ratios.bpfo * f_r,
-        bpfi_hz: ratios.bpfi * f_r,
-        bsf_hz: ratios.bsf * f_r,
-        ftf_hz: ratios.ftf * f_r,
-    };
+    let faults = FaultFrequencies::of(&ratios, f_r);
     let signal = record.analysed().ok_or_else(|| RecordError::Format {
         path: path(),
         message: format!("the record holds no {} column", analysis.axis),
@@ -96,7 +75,7 @@ pub fn diagnose_record(
         analysis.axis,
         &faults,
         f_r,
-        options.band,
+        crate::analysis::envelope::Band::given(&config.analysis),
     )
     .ok_or_else(|| Error::Analysis {
         message: format!(
@@ -115,66 +94,13 @@ pub fn diagnose_record(
     })
 }
 
-/// `diagnose --out DIR`: `diagnosis.json`, `envelope_spectrum.csv` (f_hz, envelope_um2),
-/// `kurtogram.csv` (level, lo_hz, hi_hz, kurtosis) and the figures `envelope_spectrum.svg`,
-/// `kurtogram.svg` with their PNGs.
+/// `diagnose --out DIR`: `diagnosis.json` and the envelope's files of
+/// [`crate::measured::files::write_envelope`].
 pub fn write_diagnosis(dir: &Path, d: &RecordDiagnosis) -> Result<Vec<PathBuf>, Error> {
     create_dir(dir)?;
-    let e = &d.diagnosis.envelope;
     let json = dir.join("diagnosis.json");
     write_json(&json, d)?;
-    let spectrum = dir.join("envelope_spectrum.csv");
-    write_csv(
-        &spectrum,
-        &["f_hz", "envelope_um2"],
-        e.spectrum
-            .frequency_hz
-            .iter()
-            .zip(&e.spectrum.amplitude)
-            .map(|(f, a)| [format!("{f:.9e}"), format!("{:.9e}", a * 1e12)]),
-    )?;
-    let mut written = vec![json, spectrum];
-    let title = format!(
-        "Squared-envelope spectrum, {} in {:.0}-{:.0} Hz, {:.0} rpm",
-        e.axis, e.band.lo_hz, e.band.hi_hz, d.speed_rpm
-    );
-    let mut figures = vec![(
-        "envelope_spectrum",
-        envelope_spectrum_svg(e, &title).map_err(|x| Error::output(dir, x))?,
-    )];
-    if let Some(k) = &e.kurtogram {
-        let table = dir.join("kurtogram.csv");
-        write_csv(
-            &table,
-            &["level", "lo_hz", "hi_hz", "kurtosis"],
-            k.levels.iter().flat_map(|l| {
-                l.bands.iter().map(move |(b, v)| {
-                    [
-                        l.level.to_string(),
-                        format!("{:.6}", b.lo_hz),
-                        format!("{:.6}", b.hi_hz),
-                        format!("{v:.6e}"),
-                    ]
-                })
-            }),
-        )?;
-        written.push(table);
-        let title = format!(
-            "Kurtogram of {}: the band of the largest spectral kurtosis",
-            e.axis
-        );
-        figures.push((
-            "kurtogram",
-            kurtogram_svg(k, &title).map_err(|x| Error::output(dir, x))?,
-        ));
-    }
-    for (name, svg) in figures {
-        let png = crate::plot::png(&svg).map_err(|x| Error::output(dir, x))?;
-        for (ext, bytes) in [("svg", svg.as_bytes()), ("png", png.as_slice())] {
-            let path = dir.join(format!("{name}.{ext}"));
-            write_atomic(&path, bytes)?;
-            written.push(path);
-        }
-    }
+    let mut written = vec![json];
+    written.extend(write_envelope(dir, &d.diagnosis.envelope, d.speed_rpm)?);
     Ok(written)
 }

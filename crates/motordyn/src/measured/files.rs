@@ -5,6 +5,7 @@ use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
+use crate::analysis::diagnosis::EnvelopeAnalysis;
 use crate::analysis::lines::{Line, Peak};
 use crate::analysis::Axis;
 use crate::config::ConfigBuilder;
@@ -13,6 +14,7 @@ use crate::measured::calibrate::{calibrated_config, Calibration, ResidualRow};
 use crate::measured::compare::{overlay_plots, ComponentComparison, NoiseFloor, RecordAnalysis};
 use crate::measured::MeasuredRecord;
 use crate::output::{create_dir, write_atomic, write_csv, write_json};
+use crate::plot::envelope::{envelope_spectrum_svg, kurtogram_svg};
 use crate::run::RunResult;
 
 /// The simulated amplitudes beside a measured line, on the axes the record has, µm.
@@ -158,6 +160,9 @@ pub struct AnalysisReport<'a> {
     pub lines: Vec<ReportLine>,
     /// Peaks that no combination names.
     pub unidentified: Vec<ReportLine>,
+    /// The envelope analysis at the configured bearing's fault frequencies (§7.6).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub envelope: Option<&'a EnvelopeAnalysis>,
 }
 
 impl<'a> AnalysisReport<'a> {
@@ -182,6 +187,7 @@ impl<'a> AnalysisReport<'a> {
             ),
             lines: a.lines().iter().map(ReportLine::identified).collect(),
             unidentified: a.unidentified().iter().map(ReportLine::peak).collect(),
+            envelope: a.analysis.envelope.as_ref(),
         }
     }
 
@@ -209,7 +215,7 @@ impl<'a> AnalysisReport<'a> {
 }
 
 /// `analyze --out DIR`: `analysis.json` and `spectrum.csv` (f_hz, and the analysed column's
-/// amplitude, `y_um` or `x_um` by its axis).
+/// amplitude, `y_um` or `x_um` by its axis), and the envelope's files of [`write_envelope`].
 pub fn write_analysis(dir: &Path, a: &RecordAnalysis) -> Result<Vec<PathBuf>, Error> {
     create_dir(dir)?;
     let (json, spectrum) = (dir.join("analysis.json"), dir.join("spectrum.csv"));
@@ -225,7 +231,75 @@ pub fn write_analysis(dir: &Path, a: &RecordAnalysis) -> Result<Vec<PathBuf>, Er
             .zip(a.analysed_spectrum())
             .map(|(f, y)| [format!("{f:.9e}"), format!("{:.9e}", y * 1e6)]),
     )?;
-    Ok(vec![json, spectrum])
+    let mut written = vec![json, spectrum];
+    if let Some(e) = &a.analysis.envelope {
+        written.extend(write_envelope(dir, e, a.speed_rpm)?);
+    }
+    Ok(written)
+}
+
+/// `envelope_spectrum.csv` (f_hz, envelope_um2), `kurtogram.csv` (level, lo_hz, hi_hz,
+/// kurtosis) when the kurtogram chose the band, and the figures `envelope_spectrum.svg`,
+/// `kurtogram.svg` with their PNGs, for a record at `speed_rpm`.
+pub fn write_envelope(
+    dir: &Path,
+    e: &EnvelopeAnalysis,
+    speed_rpm: f64,
+) -> Result<Vec<PathBuf>, Error> {
+    let spectrum = dir.join("envelope_spectrum.csv");
+    write_csv(
+        &spectrum,
+        &["f_hz", "envelope_um2"],
+        e.spectrum
+            .frequency_hz
+            .iter()
+            .zip(&e.spectrum.amplitude)
+            .map(|(f, a)| [format!("{f:.9e}"), format!("{:.9e}", a * 1e12)]),
+    )?;
+    let mut written = vec![spectrum];
+    let title = format!(
+        "Squared-envelope spectrum, {} in {:.0}-{:.0} Hz, {:.0} rpm",
+        e.axis, e.band.lo_hz, e.band.hi_hz, speed_rpm
+    );
+    let mut figures = vec![(
+        "envelope_spectrum",
+        envelope_spectrum_svg(e, &title).map_err(|x| Error::output(dir, x))?,
+    )];
+    if let Some(k) = &e.kurtogram {
+        let table = dir.join("kurtogram.csv");
+        write_csv(
+            &table,
+            &["level", "lo_hz", "hi_hz", "kurtosis"],
+            k.levels.iter().flat_map(|l| {
+                l.bands.iter().map(move |(b, v)| {
+                    [
+                        l.level.to_string(),
+                        format!("{:.6}", b.lo_hz),
+                        format!("{:.6}", b.hi_hz),
+                        format!("{v:.6e}"),
+                    ]
+                })
+            }),
+        )?;
+        written.push(table);
+        let title = format!(
+            "Kurtogram of {}: the band of the largest spectral kurtosis",
+            e.axis
+        );
+        figures.push((
+            "kurtogram",
+            kurtogram_svg(k, &title).map_err(|x| Error::output(dir, x))?,
+        ));
+    }
+    for (name, svg) in figures {
+        let png = crate::plot::png(&svg).map_err(|x| Error::output(dir, x))?;
+        for (ext, bytes) in [("svg", svg.as_bytes()), ("png", png.as_slice())] {
+            let path = dir.join(format!("{name}.{ext}"));
+            write_atomic(&path, bytes)?;
+            written.push(path);
+        }
+    }
+    Ok(written)
 }
 
 /// `compare --out DIR`: `compare.json`, `compare.csv` and the overlay plots.

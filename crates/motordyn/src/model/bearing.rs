@@ -4,7 +4,7 @@
 
 use gauss_quad::GaussLegendre;
 use roots::{find_root_brent, SimpleConvergency};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 use std::num::NonZeroUsize;
 use std::sync::OnceLock;
@@ -131,6 +131,32 @@ pub struct FaultRatios {
     pub bpfi: f64,
     /// Ball spin frequency BSF / f_r (a ball defect strikes both races: 2 BSF).
     pub bsf: f64,
+}
+
+/// The fault frequencies of a localized bearing defect at the operating point (docs/model.md
+/// §3.1), in Hz.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct FaultFrequencies {
+    /// Ball-pass frequency of the outer race.
+    pub bpfo_hz: f64,
+    /// Ball-pass frequency of the inner race.
+    pub bpfi_hz: f64,
+    /// Ball spin frequency.
+    pub bsf_hz: f64,
+    /// Fundamental train (cage) frequency.
+    pub ftf_hz: f64,
+}
+
+impl FaultFrequencies {
+    /// The frequencies of `ratios` (per unit rotor frequency) at `rotor_hz`.
+    pub fn of(ratios: &FaultRatios, rotor_hz: f64) -> Self {
+        FaultFrequencies {
+            bpfo_hz: ratios.bpfo * rotor_hz,
+            bpfi_hz: ratios.bpfi * rotor_hz,
+            bsf_hz: ratios.bsf * rotor_hz,
+            ftf_hz: ratios.ftf * rotor_hz,
+        }
+    }
 }
 
 /// The 64-point Gauss-Legendre rule, computed once: the sag solve evaluates the averaged law ~100

@@ -154,6 +154,7 @@ fn interaction(
             window: Window::Rectangular,
             spectrum_max_hz: band,
             lines_max_hz: band,
+            envelope: None,
         },
     );
     let y_of = |l: &Line| l.y_um.unwrap_or(0.0);

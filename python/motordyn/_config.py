@@ -126,7 +126,9 @@ class Config:
 
     def to_dict(self, flat: bool = False) -> Dict[str, Any]:
         """Every resolved key: ``{group: {key: value}}``, or with ``flat=True``
-        ``{"group.key": value}``. Unset optional keys are absent."""
+        ``{"group.key": value}``. Unset optional keys are absent, and so are the
+        ``fault`` group and the four ``motor`` eccentricity keys while all of theirs have
+        their defaults (:meth:`get` reads them all the same)."""
         groups = self._native.to_dict()
         return _flatten(groups) if flat else groups
 

@@ -87,3 +87,16 @@ def test_fault_keys_set_on_a_healthy_bearing_survive_a_file_round_trip():
     back = motordyn.Config.from_toml(c.to_toml())
     assert back == c
     assert back.get("fault.depth_um") == 2.0
+
+
+def test_eccentricity_keys_pass_through_set_toml_and_to_dict():
+    c = motordyn.Config().with_({"motor.static_eccentricity_um": 35, "motor.dynamic_eccentricity_angle_deg": 90.0})
+    assert c.get("motor.static_eccentricity_um") == 35.0
+    assert motordyn.Config.from_toml(c.to_toml()) == c
+    assert c.to_dict()["motor"]["dynamic_eccentricity_um"] == 0.0
+    # At their defaults the four keys are left out of the file and the dict, as a healthy [fault] is.
+    assert "static_eccentricity_um" not in motordyn.Config().to_dict()["motor"]
+    assert motordyn.Config().get("motor.static_eccentricity_um") == 0.0
+    with pytest.raises(motordyn.ConfigError) as e:
+        motordyn.Config().with_({"motor.static_eccentricity_um": 315.0})  # 0.9 of the 0.35 mm gap
+    assert "motor.static_eccentricity_um" in str(e.value)

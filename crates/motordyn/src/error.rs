@@ -208,19 +208,23 @@ pub enum SolverError {
         /// The last finite state.
         state: StateSnapshot,
     },
-    /// Rotor-stator contact: the eccentricity ratio reached `motor.max_eccentricity_ratio` (docs/model.md §4.4).
+    /// Rotor-stator contact: the gap's eccentricity ratio reached `motor.max_eccentricity_ratio`
+    /// (docs/model.md §4.4, §4.6).
     #[error(
-        "rotor-stator rub at t = {time_s:.6} s: eccentricity ratio e/δ0 = {eccentricity_ratio:.4} ≥ \
-         motor.max_eccentricity_ratio = {limit} toward {angle_deg:.1}°; state: {state}"
+        "rotor-stator rub at t = {time_s:.6} s: the gap's eccentricity ratio |q + e_s + e_d|/δ0 = \
+         {eccentricity_ratio:.4} ≥ motor.max_eccentricity_ratio = {limit} toward {angle_deg:.1}°; \
+         state: {state}"
     )]
     Rub {
         /// Time of the first crossing, in s.
         time_s: f64,
-        /// The eccentricity ratio e/δ0 reached.
+        /// The gap's eccentricity ratio reached: the journal displacement plus the static and
+        /// dynamic offsets (§4.6), over δ0.
         eccentricity_ratio: f64,
         /// The limit ε_max.
         limit: f64,
-        /// Direction of the displacement, in degrees from +x toward +y.
+        /// Direction of the gap's eccentricity (where the gap is narrowest), in degrees from +x
+        /// toward +y.
         angle_deg: f64,
         /// The state at the crossing.
         state: StateSnapshot,

@@ -280,6 +280,15 @@ impl Model {
             ump,
             air_gap,
             max_eccentricity_ratio: config.motor.max_eccentricity_ratio,
+            static_eccentricity: {
+                let (e, angle) = (
+                    config.motor.static_eccentricity_um * 1e-6,
+                    config.motor.static_eccentricity_angle_deg.to_radians(),
+                );
+                [e * angle.cos(), e * angle.sin()]
+            },
+            dynamic_eccentricity: config.motor.dynamic_eccentricity_um * 1e-6,
+            dynamic_eccentricity_angle: config.motor.dynamic_eccentricity_angle_deg.to_radians(),
         };
         let active_ump =
             |pull: MagneticPull| (config.motor.ump_model != UmpModelKind::Off).then_some(pull);

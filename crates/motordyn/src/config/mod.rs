@@ -177,12 +177,43 @@ pub struct MotorConfig {
     pub air_gap_mm: f64,
     /// `airgap_flux_density_t` or `mmf_a` in the file.
     pub magnetisation: Magnetisation,
-    /// Rub limit ε_max on the eccentricity ratio ε = e/δ0, without unit (docs/model.md §4.4).
+    /// Rub limit ε_max on the gap's eccentricity ratio ε = e/δ0, the journal displacement plus
+    /// the static and dynamic offsets, without unit (docs/model.md §4.4, §4.6).
     pub max_eccentricity_ratio: f64,
     /// Thermal expansion coefficient α_r of the rotor core, 1/K (docs/model.md §2.4).
     pub core_expansion_per_k: f64,
     /// The magnetic pull model (docs/model.md §4.3).
     pub ump_model: UmpModelKind,
+    /// Static eccentricity e_s, µm: the offset of the journal axis from the stator bore centre,
+    /// fixed in space; at q = 0 the gap is narrowest toward its angle (docs/model.md §4.6).
+    pub static_eccentricity_um: f64,
+    /// Angle θ_s of the static offset, degrees from +x toward +y (docs/model.md §4.6).
+    pub static_eccentricity_angle_deg: f64,
+    /// Dynamic eccentricity e_d, µm: the offset of the rotor core from the journal axis, turning
+    /// with the shaft (docs/model.md §4.6).
+    pub dynamic_eccentricity_um: f64,
+    /// Angle θ_d of the dynamic offset on the shaft, degrees: it points along θ_r(t) + θ_d, as
+    /// the unbalance points along θ_r(t) + φ_u (docs/model.md §4.6).
+    pub dynamic_eccentricity_angle_deg: f64,
+}
+
+impl MotorConfig {
+    /// Whether the four eccentricity keys have their defaults; the file then leaves them out,
+    /// as it leaves out a `[fault]` group at its defaults.
+    pub fn eccentricity_is_default(&self) -> bool {
+        let d = Config::default().motor;
+        [
+            self.static_eccentricity_um,
+            self.static_eccentricity_angle_deg,
+            self.dynamic_eccentricity_um,
+            self.dynamic_eccentricity_angle_deg,
+        ] == [
+            d.static_eccentricity_um,
+            d.static_eccentricity_angle_deg,
+            d.dynamic_eccentricity_um,
+            d.dynamic_eccentricity_angle_deg,
+        ]
+    }
 }
 
 /// What the supply holds constant (docs/model.md §4.2): one of the two, never both.
@@ -209,6 +240,15 @@ struct MotorFile {
     max_eccentricity_ratio: f64,
     core_expansion_per_k: f64,
     ump_model: UmpModelKind,
+    // The eccentricity keys, written all four or none (none while all have their defaults).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    static_eccentricity_um: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    static_eccentricity_angle_deg: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    dynamic_eccentricity_um: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    dynamic_eccentricity_angle_deg: Option<f64>,
 }
 
 impl TryFrom<MotorFile> for MotorConfig {
@@ -219,6 +259,7 @@ impl TryFrom<MotorFile> for MotorConfig {
             (None, Some(f)) => Magnetisation::Mmf(f),
             _ => return Err(flux_or_mmf()),
         };
+        let concentric = Config::default().motor;
         Ok(MotorConfig {
             pole_pairs: m.pole_pairs,
             rotor_radius_mm: m.rotor_radius_mm,
@@ -228,6 +269,18 @@ impl TryFrom<MotorFile> for MotorConfig {
             max_eccentricity_ratio: m.max_eccentricity_ratio,
             core_expansion_per_k: m.core_expansion_per_k,
             ump_model: m.ump_model,
+            static_eccentricity_um: m
+                .static_eccentricity_um
+                .unwrap_or(concentric.static_eccentricity_um),
+            static_eccentricity_angle_deg: m
+                .static_eccentricity_angle_deg
+                .unwrap_or(concentric.static_eccentricity_angle_deg),
+            dynamic_eccentricity_um: m
+                .dynamic_eccentricity_um
+                .unwrap_or(concentric.dynamic_eccentricity_um),
+            dynamic_eccentricity_angle_deg: m
+                .dynamic_eccentricity_angle_deg
+                .unwrap_or(concentric.dynamic_eccentricity_angle_deg),
         })
     }
 }
@@ -238,6 +291,7 @@ impl From<MotorConfig> for MotorFile {
             Magnetisation::Flux(b0) => (Some(b0), None),
             Magnetisation::Mmf(f) => (None, Some(f)),
         };
+        let written = (!m.eccentricity_is_default()).then_some(());
         MotorFile {
             pole_pairs: m.pole_pairs,
             rotor_radius_mm: m.rotor_radius_mm,
@@ -248,6 +302,10 @@ impl From<MotorConfig> for MotorFile {
             max_eccentricity_ratio: m.max_eccentricity_ratio,
             core_expansion_per_k: m.core_expansion_per_k,
             ump_model: m.ump_model,
+            static_eccentricity_um: written.map(|_| m.static_eccentricity_um),
+            static_eccentricity_angle_deg: written.map(|_| m.static_eccentricity_angle_deg),
+            dynamic_eccentricity_um: written.map(|_| m.dynamic_eccentricity_um),
+            dynamic_eccentricity_angle_deg: written.map(|_| m.dynamic_eccentricity_angle_deg),
         }
     }
 }
@@ -741,6 +799,10 @@ impl Config {
                 max_eccentricity_ratio: 0.0,
                 core_expansion_per_k: 0.0,
                 ump_model: UmpModelKind::Exact,
+                static_eccentricity_um: 0.0,
+                static_eccentricity_angle_deg: 0.0,
+                dynamic_eccentricity_um: 0.0,
+                dynamic_eccentricity_angle_deg: 0.0,
             },
             thermal: ThermalConfig {
                 mode: ThermalMode::Prescribed,
@@ -940,6 +1002,25 @@ impl Config {
                     "the viscosity at 100 °C ({} cSt) must be below that at 40 °C ({} cSt)",
                     number(l.nu100_cst),
                     number(l.nu40_cst)
+                ),
+            );
+        }
+        // §4.6: the offsets alone must leave the cold gap open by the rub limit; the thermal
+        // gap and the journal's displacement are judged by the rub check as the rotor runs.
+        let m = &self.motor;
+        let offset_um = m.static_eccentricity_um + m.dynamic_eccentricity_um;
+        let limit_um = m.max_eccentricity_ratio * m.air_gap_mm * 1e3;
+        if offset_um >= limit_um {
+            return inconsistent(
+                "motor.static_eccentricity_um, motor.dynamic_eccentricity_um, \
+                 motor.max_eccentricity_ratio, motor.air_gap_mm",
+                format!(
+                    "the static and dynamic eccentricities add up to {} µm, which reaches the rub \
+                     limit {} of the {} mm air gap ({} µm): the offsets must stay below it",
+                    number(offset_um),
+                    number(m.max_eccentricity_ratio),
+                    number(m.air_gap_mm),
+                    number(limit_um)
                 ),
             );
         }
@@ -1317,15 +1398,27 @@ mod tests {
             Config::from_toml_str(&later.to_toml_string()).unwrap(),
             later
         );
+        // The four eccentricity keys of `[motor]` are left out in the same way: one angle set
+        // writes all four.
         let mut faulty = Config::default();
         faulty.set("fault.kind", "ball").unwrap();
+        faulty
+            .set("motor.static_eccentricity_angle_deg", 30.0)
+            .unwrap();
+        let eccentricity = |k: &KeySpec| {
+            k.path.starts_with("motor.static_eccentricity")
+                || k.path.starts_with("motor.dynamic_eccentricity")
+        };
         let healthy: Table = Config::default().to_toml_string().parse().unwrap();
         assert!(healthy.get("fault").is_none());
         let table: Table = faulty.to_toml_string().parse().unwrap();
         for k in KEYS {
             let value = table.get(k.group()).and_then(|g| g.get(k.name()));
             assert_eq!(value.cloned(), k.get(&faulty), "{}", k.path);
-            if k.group() != "fault" {
+            if eccentricity(k) {
+                let motor = healthy.get("motor").unwrap();
+                assert!(motor.get(k.name()).is_none(), "{}", k.path);
+            } else if k.group() != "fault" {
                 let same = healthy.get(k.group()).and_then(|g| g.get(k.name()));
                 assert_eq!(same, value, "{}", k.path);
             }

@@ -1,6 +1,7 @@
 //! Equations of motion of the rigid Jeffcott rotor and the study cases (docs/model.md §5):
 //! m q̈ + c q̇ = F_u - F_b + m e_u ω_r² (cos, sin)(ω_r t + φ_u) - m g ŷ,
-//! and its static equilibrium (§6).
+//! and its static equilibrium (§6). The bearings see the journal displacement q, the pull and the
+//! rub check the gap's eccentricity q + e_s e^{iθ_s} + e_d e^{i(ω_r t + θ_d)} (§4.6).
 
 use num_complex::Complex64;
 
@@ -45,9 +46,20 @@ pub struct RotorSystem {
     pub ump: Option<MagneticPull>,
     /// δ0, m: rub geometry, checked in every case.
     pub air_gap: f64,
-    /// Rub limit ε_max on e/δ0 (§4.4).
+    /// Rub limit ε_max on the gap's eccentricity ratio (§4.4).
     pub max_eccentricity_ratio: f64,
+    /// e_s (cos θ_s, sin θ_s), m: the journal axis's offset from the stator bore centre, fixed in
+    /// space (§4.6).
+    pub static_eccentricity: [f64; 2],
+    /// e_d, m: the rotor core's offset from the journal axis, turning with the shaft (§4.6).
+    pub dynamic_eccentricity: f64,
+    /// θ_d, rad: the core offset points along ω_r t + θ_d, on the unbalance's shaft clock.
+    pub dynamic_eccentricity_angle: f64,
 }
+
+/// Shaft angles at which the mean pull is averaged over one turn of the dynamic offset (§4.6):
+/// the trapezoidal rule converges geometrically on this periodic, analytic integrand.
+const MEAN_PULL_ANGLES: usize = 32;
 
 /// Everything that depends on time only.
 #[derive(Debug, Clone, Copy)]
@@ -60,6 +72,11 @@ pub struct StepContext {
     pub pulsation: Complex64,
     /// e^{i(ω_r t + φ_u)}.
     pub unbalance: Complex64,
+    /// e_d e^{i(ω_r t + θ_d)}, m: the dynamic offset (§4.6).
+    pub dynamic_offset: Complex64,
+    /// The gap's eccentricity beyond the journal displacement, e_s e^{iθ_s} + e_d e^{i(ω_r t + θ_d)},
+    /// m: the pull acts on q + gap_offset (§4.6).
+    pub gap_offset: [f64; 2],
     /// Unbalance plus gravity, N.
     pub external: [f64; 2],
 }
@@ -121,12 +138,32 @@ fn rotation(theta: f64) -> Complex64 {
 }
 
 impl RotorSystem {
-    /// The context of the unbalance phasor e^{i(ω_r t + φ_u)}, the cage rotation and e^{2iωt}.
+    /// θ_r(t) = ω_r t, rad: the one shaft angle that phases the unbalance, the dynamic offset and
+    /// the rub check.
+    #[inline]
+    pub fn shaft_angle(&self, t: f64) -> f64 {
+        self.rotor_angular_speed * t
+    }
+
+    /// e_d e^{i(θ_r + θ_d)}, m, at the shaft angle `shaft_angle`; zero without a dynamic offset.
+    fn dynamic_offset_at(&self, shaft_angle: f64) -> Complex64 {
+        if self.dynamic_eccentricity == 0.0 {
+            return Complex64::new(0.0, 0.0);
+        }
+        Complex64::from_polar(
+            self.dynamic_eccentricity,
+            shaft_angle + self.dynamic_eccentricity_angle,
+        )
+    }
+
+    /// The context of the unbalance phasor e^{i(ω_r t + φ_u)}, the dynamic offset, the cage
+    /// rotation and e^{2iωt}.
     #[inline]
     fn context_from(
         &self,
         t: f64,
         unbalance: Complex64,
+        dynamic_offset: Complex64,
         cage: [f64; 2],
         pulsation: Complex64,
     ) -> StepContext {
@@ -142,6 +179,11 @@ impl RotorSystem {
             cage,
             pulsation,
             unbalance,
+            dynamic_offset,
+            gap_offset: [
+                self.static_eccentricity[0] + dynamic_offset.re,
+                self.static_eccentricity[1] + dynamic_offset.im,
+            ],
             external: [
                 amplitude * unbalance.re,
                 amplitude * unbalance.im - self.mass * self.gravity,
@@ -157,21 +199,54 @@ impl RotorSystem {
         }
     }
 
-    /// F_u, the magnetic pull on the rotor at `q` (m), in N, and ∂F_u/∂q (N/m); zero when the pull is off.
-    pub(crate) fn ump_force(&self, q: [f64; 2], ctx: &StepContext) -> ForceAndStiffness {
-        self.ump
-            .as_ref()
-            .map_or(ZERO, |u| u.force_and_stiffness(q, ctx.pulsation))
+    /// F_u, the magnetic pull on the rotor at the journal displacement `q` (m), in N, and
+    /// ∂F_u/∂q (N/m); zero when the pull is off. It acts on the gap's eccentricity
+    /// q + `ctx.gap_offset`, whose derivative by q is the identity (§4.6).
+    pub fn ump_force(&self, q: [f64; 2], ctx: &StepContext) -> ForceAndStiffness {
+        self.ump.as_ref().map_or(ZERO, |u| {
+            u.force_and_stiffness(
+                [q[0] + ctx.gap_offset[0], q[1] + ctx.gap_offset[1]],
+                ctx.pulsation,
+            )
+        })
+    }
+
+    /// The time-averaged pull F̄_u at the journal displacement `q` (m) and its Jacobian
+    /// (§4.4, §4.6): the h₁ term at q + e_s e^{iθ_s}, averaged over one turn of the dynamic
+    /// offset when there is one; zero when the pull is off.
+    pub fn mean_pull(&self, q: [f64; 2]) -> ForceAndStiffness {
+        let Some(u) = self.ump.as_ref() else {
+            return ZERO;
+        };
+        let a = [
+            q[0] + self.static_eccentricity[0],
+            q[1] + self.static_eccentricity[1],
+        ];
+        if self.dynamic_eccentricity == 0.0 {
+            return u.mean_force_and_stiffness(a);
+        }
+        let turn = Complex64::from_polar(1.0, std::f64::consts::TAU / MEAN_PULL_ANGLES as f64);
+        let mut offset = Complex64::new(self.dynamic_eccentricity, 0.0);
+        let (mut f, mut k) = ZERO;
+        let weight = 1.0 / MEAN_PULL_ANGLES as f64;
+        for _ in 0..MEAN_PULL_ANGLES {
+            let (fi, ki) = u.mean_force_and_stiffness([a[0] + offset.re, a[1] + offset.im]);
+            for i in 0..2 {
+                f[i] += weight * fi[i];
+                for j in 0..2 {
+                    k[i][j] += weight * ki[i][j];
+                }
+            }
+            offset *= turn;
+        }
+        (f, k)
     }
 
     /// R(q) = F_b(q, 0) - F̄_u(q) + m g ŷ and ∂R/∂q: the static residual with the balls at their
     /// t = 0 angles and the time-averaged pull (§6).
     fn static_residual(&self, q: [f64; 2], ctx: &StepContext) -> ForceAndStiffness {
         let (fb, kb) = self.bearing_force(q, ctx);
-        let (fu, ku) = self
-            .ump
-            .as_ref()
-            .map_or(ZERO, |u| u.mean_force_and_stiffness(q));
+        let (fu, ku) = self.mean_pull(q);
         (
             [fb[0] - fu[0], fb[1] - fu[1] + self.mass * self.gravity],
             [
@@ -244,12 +319,18 @@ impl RotorSystem {
             );
             state = match settled {
                 Ok(s) => s,
-                Err(SolverError::Rub { state: at, .. }) => {
+                Err(SolverError::Rub {
+                    state: at,
+                    eccentricity_ratio,
+                    ..
+                }) => {
                     return Err(fail(format!(
-                        "the rotor settles against the stator (x = {} µm, y = {} µm passes {} \
-                         of the {} µm air gap): the bearings cannot hold the rotor there",
+                        "the rotor settles against the stator (at x = {} µm, y = {} µm the gap's \
+                         eccentricity ratio {} passes {} of the {} µm air gap): the bearings \
+                         cannot hold the rotor there",
                         crate::error::fixed(at.x_um, 2),
                         crate::error::fixed(at.y_um, 2),
+                        crate::error::fixed(eccentricity_ratio, 4),
                         self.max_eccentricity_ratio,
                         crate::error::fixed(self.air_gap * 1e6, 2)
                     )))
@@ -328,8 +409,22 @@ impl DynamicSystem for Relaxation<'_> {
     fn internal_force(&self, q: [f64; 2], _: &()) -> ForceAndStiffness {
         self.system.static_residual(q, &self.ctx)
     }
+    /// The rub check at rest: the gap's narrowest over a turn of the dynamic offset,
+    /// |q + e_s e^{iθ_s}| + e_d (§4.6).
     fn check_accepted(&self, t: f64, state: &State) -> Result<(), SolverError> {
-        self.system.check_accepted(t, state)
+        let s = self.system;
+        let e = [
+            state.q[0] + s.static_eccentricity[0],
+            state.q[1] + s.static_eccentricity[1],
+        ];
+        let magnitude = e[0].hypot(e[1]);
+        let narrowest = if magnitude > 0.0 {
+            let reach = (magnitude + s.dynamic_eccentricity) / magnitude;
+            [e[0] * reach, e[1] * reach]
+        } else {
+            [s.dynamic_eccentricity, 0.0]
+        };
+        s.check_gap(t, narrowest, state)
     }
 }
 
@@ -347,9 +442,11 @@ impl DynamicSystem for RotorSystem {
     #[inline]
     fn context(&self, t: f64) -> StepContext {
         let one = Complex64::new(1.0, 0.0);
+        let shaft = self.shaft_angle(t);
         self.context_from(
             t,
-            Complex64::from_polar(1.0, self.rotor_angular_speed * t + self.unbalance_phase),
+            Complex64::from_polar(1.0, shaft + self.unbalance_phase),
+            self.dynamic_offset_at(shaft),
             match &self.support {
                 Support::Nbb(b) => b.cage_direction(t),
                 Support::Linear { .. } => [1.0, 0.0],
@@ -358,11 +455,19 @@ impl DynamicSystem for RotorSystem {
         )
     }
 
-    /// Rotate the three phasors of `base` by their angles over `dt`: the stage angles of one
-    /// step are small, so this costs less than three fresh `sin_cos` of large arguments.
+    /// Rotate the phasors of `base` by their angles over `dt`: the stage angles of one step are
+    /// small, so this costs less than fresh `sin_cos` of large arguments. The unbalance and the
+    /// dynamic offset turn by the same shaft rotation.
     #[inline]
     fn advance_context(&self, base: &StepContext, t0: f64, dt: f64) -> StepContext {
-        let unbalance = base.unbalance * rotation(self.rotor_angular_speed * dt);
+        // The shaft's turn ω_r dt over the stage.
+        let shaft = rotation(self.rotor_angular_speed * dt);
+        let unbalance = base.unbalance * shaft;
+        let dynamic_offset = if self.dynamic_eccentricity == 0.0 {
+            base.dynamic_offset
+        } else {
+            base.dynamic_offset * shaft
+        };
         let cage = match &self.support {
             Support::Nbb(b) => {
                 let r = rotation(b.cage_angular_speed * dt);
@@ -375,7 +480,7 @@ impl DynamicSystem for RotorSystem {
             Some(u) => base.pulsation * rotation(2.0 * u.supply_angular_speed * dt),
             None => base.pulsation,
         };
-        self.context_from(t0 + dt, unbalance, cage, pulsation)
+        self.context_from(t0 + dt, unbalance, dynamic_offset, cage, pulsation)
     }
 
     #[inline]
@@ -384,10 +489,12 @@ impl DynamicSystem for RotorSystem {
             Support::Nbb(b) => b.force_with(q, ctx.cage, ctx.drop),
             Support::Linear { stiffness: k } => [k * q[0], k * q[1]],
         };
-        let fu = self
-            .ump
-            .as_ref()
-            .map_or([0.0; 2], |u| u.force(q, ctx.pulsation));
+        let fu = self.ump.as_ref().map_or([0.0; 2], |u| {
+            u.force(
+                [q[0] + ctx.gap_offset[0], q[1] + ctx.gap_offset[1]],
+                ctx.pulsation,
+            )
+        });
         [
             fb[0] - fu[0] - ctx.external[0],
             fb[1] - fu[1] - ctx.external[1],
@@ -434,16 +541,29 @@ impl DynamicSystem for RotorSystem {
         }
     }
 
+    /// The rub check on the gap's eccentricity q + e_s e^{iθ_s} + e_d e^{i(θ_r(t) + θ_d)}
+    /// (§4.4, §4.6).
     fn check_accepted(&self, t: f64, state: &State) -> Result<(), SolverError> {
+        let d = self.dynamic_offset_at(self.shaft_angle(t));
+        let e = [
+            state.q[0] + self.static_eccentricity[0] + d.re,
+            state.q[1] + self.static_eccentricity[1] + d.im,
+        ];
+        self.check_gap(t, e, state)
+    }
+}
+
+impl RotorSystem {
+    /// A rub error when the gap's eccentricity `e` (m) reaches ε_max δ0.
+    fn check_gap(&self, t: f64, e: [f64; 2], state: &State) -> Result<(), SolverError> {
         let limit = self.max_eccentricity_ratio * self.air_gap;
-        let e_sq = state.q[0] * state.q[0] + state.q[1] * state.q[1];
+        let e_sq = e[0] * e[0] + e[1] * e[1];
         if e_sq >= limit * limit {
-            let ratio = e_sq.sqrt() / self.air_gap;
             return Err(SolverError::Rub {
                 time_s: t,
-                eccentricity_ratio: ratio,
+                eccentricity_ratio: e_sq.sqrt() / self.air_gap,
                 limit: self.max_eccentricity_ratio,
-                angle_deg: state.q[1].atan2(state.q[0]).to_degrees(),
+                angle_deg: e[1].atan2(e[0]).to_degrees(),
                 state: StateSnapshot::new(state.q, state.v),
             });
         }

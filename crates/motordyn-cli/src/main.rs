@@ -7,11 +7,16 @@ use anyhow::Context;
 use clap::{Args, Parser, Subcommand};
 
 use motordyn::analysis::Axis;
-use motordyn::config::{OperatingOverride, SolverMethod, Window};
+use motordyn::config::{FaultKind, OperatingOverride, SolverMethod, Window};
+use motordyn::error::GridField;
 use motordyn::measured::files::{AnalysisReport, CalibrationReport};
 use motordyn::measured::Sidecar;
 use motordyn::model::bearing::BearingReport;
 use motordyn::output::check_folder;
+use motordyn::sweep::faults::{
+    is_dataset_folder, merge_faults, run_faults, DatasetOutcome, FaultGrid, CWRU_WIDTHS_MM,
+    DEFAULT_NOISE_UM, DEFAULT_SAMPLES, DEFAULT_SLIPS, LOAD_ZONE_DEG,
+};
 use motordyn::sweep::{
     inclusive_range, run_sweep, speed_points, temperature_points, Heated, SpeedList, SweepOptions,
     SweepOutcome,
@@ -63,7 +68,7 @@ unbalance and gravity, and thermal expansion of the clearance and the air gap. W
 embedded default motor (2-pole, 6205 bearings) is used.",
     after_help = "Exit codes: 0 success; 1 an input or output file could not be read or written; 2 bad \
 input (the error names the key, the value and the allowed range); 3 some points of a sweep, a study or \
-a convergence check failed; 4 the solve failed (rub, divergence, no convergence: the error gives the \
+a convergence check, or records of a fault dataset, failed; 4 the solve failed (rub, divergence, no convergence: the error gives the \
 time and the state)."
 )]
 struct Cli {
@@ -225,8 +230,195 @@ enum SweepCommand {
     Speed(SpeedArgs),
     /// Sweep the prescribed temperature (default 30-50 °C in 2 K steps at 1196 rpm).
     Temperature(TemperatureArgs),
-    /// Join the outputs of shards (--shard I/N) or partial runs of one sweep.
+    /// A labelled dataset for fault detectors: records of fault kind × width × speed × slip (load)
+    /// × temperature with measurement noise, as dataset.npz (NumPy) and labels.csv.
+    Faults(FaultsArgs),
+    /// Join the outputs of shards (--shard I/N) or partial runs of one sweep or fault dataset.
     Merge(MergeArgs),
+}
+
+#[derive(Args)]
+struct FaultsArgs {
+    #[command(flatten)]
+    config: ConfigArgs,
+    /// Fault kinds, comma-separated: none (a healthy bearing), outer_race, inner_race, ball.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        value_parser = parse_fault_kind,
+        default_value = "none,outer_race,inner_race,ball"
+    )]
+    kinds: Vec<FaultKind>,
+    /// Defect widths in mm, comma-separated (default: the CWRU seeded faults); a healthy
+    /// bearing has none, so its cells do not repeat per width.
+    #[arg(long = "widths-mm", value_delimiter = ',', allow_hyphen_values = true, default_values_t = CWRU_WIDTHS_MM.to_vec())]
+    widths_mm: Vec<f64>,
+    /// Defect depth in µm (default: fault.depth_um of the configuration, 50, deeper than a
+    /// ball drops into these widths).
+    #[arg(long = "depth-um", value_name = "UM", allow_hyphen_values = true)]
+    depth_um: Option<f64>,
+    /// Rotor speeds in rpm, comma-separated (default: the study's eight, 597-2695 rpm).
+    #[arg(long = "speeds-rpm", value_delimiter = ',', allow_hyphen_values = true)]
+    speeds_rpm: Option<Vec<f64>>,
+    /// Slips, the load, comma-separated: 0.0033 at no load, about 0.04 at rated load; the
+    /// supply frequency follows from speed and slip.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, default_values_t = DEFAULT_SLIPS.to_vec())]
+    slips: Vec<f64>,
+    /// Temperatures in °C prescribed for the balls and the core, comma-separated (default: the
+    /// configuration's thermal state).
+    #[arg(
+        long = "temperatures-c",
+        value_delimiter = ',',
+        allow_hyphen_values = true
+    )]
+    temperatures_c: Option<Vec<f64>>,
+    /// The outer-race defect's angle in space, degrees (-90: the bottom, in the load zone);
+    /// inner-race and ball defects start at 0.
+    #[arg(long = "outer-race-position-deg", value_name = "DEG", default_value_t = LOAD_ZONE_DEG, allow_hyphen_values = true)]
+    outer_race_position_deg: f64,
+    /// Each record's defect angle moves by a uniform draw in ±this, degrees.
+    #[arg(
+        long = "position-jitter-deg",
+        value_name = "DEG",
+        default_value_t = 0.0,
+        allow_hyphen_values = true
+    )]
+    position_jitter_deg: f64,
+    /// Each record's initial cage angle moves by a uniform draw in ±this, degrees.
+    #[arg(
+        long = "cage-angle-jitter-deg",
+        value_name = "DEG",
+        default_value_t = 0.0,
+        allow_hyphen_values = true
+    )]
+    cage_angle_jitter_deg: f64,
+    /// Records per faulty cell (kind, width, speed, slip, temperature).
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
+    repeats: u32,
+    /// Records per healthy cell (speed, slip, temperature); default --repeats. A faulty kind
+    /// has a cell per width: `--healthy-repeats` = widths × repeats balances the classes.
+    #[arg(long = "healthy-repeats", allow_hyphen_values = true)]
+    healthy_repeats: Option<u32>,
+    /// Samples per record (solver.samples).
+    #[arg(long, default_value_t = DEFAULT_SAMPLES, allow_hyphen_values = true)]
+    samples: u64,
+    /// Standard deviation of the Gaussian measurement noise added to x and y, µm (0: none).
+    #[arg(long = "noise-um", value_name = "UM", default_value_t = DEFAULT_NOISE_UM, allow_hyphen_values = true)]
+    noise_um: f64,
+    /// Seed of the noise and the jitter; each record draws from a stream of (seed, record).
+    #[arg(long, default_value_t = 0, allow_hyphen_values = true)]
+    seed: u64,
+    /// Worker threads (0: $SLURM_CPUS_PER_TASK under Slurm, else one per core). Results do not depend on it.
+    #[arg(long, default_value_t = 0, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(0..=motordyn::sweep::MAX_THREADS as u64))]
+    threads: usize,
+    /// Continue a killed dataset in the same --out folder, skipping finished records.
+    #[arg(long)]
+    resume: bool,
+    /// Run only every N-th record, starting at I (0-based), for cluster array jobs; join with `sweep merge`.
+    #[arg(long, value_name = "I/N", value_parser = parse_shard)]
+    shard: Option<(usize, usize)>,
+    /// Output folder.
+    #[arg(long, default_value = "sweep-faults")]
+    out: PathBuf,
+}
+
+fn parse_fault_kind(s: &str) -> Result<FaultKind, String> {
+    FaultKind::ALL
+        .into_iter()
+        .find(|k| k.name() == s.trim())
+        .ok_or_else(|| {
+            format!("unknown kind `{s}`; allowed: none | outer_race | inner_race | ball")
+        })
+}
+
+/// The flag of a grid field that a library error names.
+fn grid_flag(field: GridField) -> &'static str {
+    match field {
+        GridField::Kinds => "--kinds",
+        GridField::WidthsMm => "--widths-mm",
+        GridField::DepthUm => "--depth-um",
+        GridField::SpeedsRpm => "--speeds-rpm",
+        GridField::Slips => "--slips",
+        GridField::TemperaturesC => "--temperatures-c",
+        GridField::OuterRacePositionDeg => "--outer-race-position-deg",
+        GridField::PositionJitterDeg => "--position-jitter-deg",
+        GridField::CageAngleJitterDeg => "--cage-angle-jitter-deg",
+        GridField::Repeats => "--repeats",
+        GridField::HealthyRepeats => "--healthy-repeats",
+        GridField::Samples => "--samples",
+        GridField::NoiseUm => "--noise-um",
+    }
+}
+
+fn sweep_faults(args: FaultsArgs) -> anyhow::Result<()> {
+    let grid = FaultGrid {
+        kinds: args.kinds,
+        widths_mm: args.widths_mm,
+        depth_um: args.depth_um,
+        speeds_rpm: args
+            .speeds_rpm
+            .unwrap_or_else(|| FaultGrid::default().speeds_rpm),
+        slips: args.slips,
+        temperatures_c: args.temperatures_c,
+        outer_race_position_deg: args.outer_race_position_deg,
+        position_jitter_deg: args.position_jitter_deg,
+        cage_angle_jitter_deg: args.cage_angle_jitter_deg,
+        repeats: args.repeats,
+        healthy_repeats: args.healthy_repeats,
+        samples: Some(args.samples),
+        noise_um: args.noise_um,
+        seed: args.seed,
+    };
+    let options = SweepOptions {
+        threads: worker_threads(args.threads),
+        resume: args.resume,
+        shard: args.shard,
+        progress: Bar::records(),
+        ..SweepOptions::default()
+    };
+    let base = args.config.builder()?;
+    let outcome = run_faults(&base, &grid, &args.out, &options).map_err(|e| match e {
+        motordyn::Error::Grid {
+            field,
+            value,
+            message,
+        } => anyhow::anyhow!("{} {value}: {message}", grid_flag(field)),
+        e => e.into(),
+    })?;
+    report_dataset(&outcome)
+}
+
+fn report_dataset(outcome: &DatasetOutcome) -> anyhow::Result<()> {
+    let resumed = match outcome.resumed {
+        0 => String::new(),
+        n => format!(" ({n} resumed)"),
+    };
+    eprintln!(
+        "{} records{resumed} of {} samples in {:.2} s → {}",
+        outcome.records,
+        outcome.samples,
+        outcome.wall_s,
+        outcome.dataset.display()
+    );
+    if outcome.failed > 0 {
+        return Err(PointsFailed(
+            outcome.failed,
+            outcome.records + outcome.failed,
+            "records",
+            "failed; their errors are in failed.csv, and the dataset leaves them out",
+        )
+        .into());
+    }
+    Ok(())
+}
+
+fn sweep_merge(args: MergeArgs) -> anyhow::Result<()> {
+    if args.dirs.first().is_some_and(|d| is_dataset_folder(d)) {
+        let outcome = merge_faults(&args.dirs, &args.out)?;
+        return report_dataset(&outcome);
+    }
+    let outcome = motordyn::sweep::merge(&args.dirs, &args.out)?;
+    report(&outcome, &args.out)
 }
 
 #[derive(Args)]
@@ -439,9 +631,8 @@ fn main() -> ExitCode {
         Command::Bearing(args) => bearing(args),
         Command::Sweep(SweepCommand::Speed(args)) => sweep_speed(args),
         Command::Sweep(SweepCommand::Temperature(args)) => sweep_temperature(args),
-        Command::Sweep(SweepCommand::Merge(args)) => motordyn::sweep::merge(&args.dirs, &args.out)
-            .map_err(Into::into)
-            .and_then(|o| report(&o, &args.out)),
+        Command::Sweep(SweepCommand::Faults(args)) => sweep_faults(args),
+        Command::Sweep(SweepCommand::Merge(args)) => sweep_merge(args),
         Command::Study(args) => study(args),
         Command::Analyze(args) => analyze(args),
         Command::Compare(args) => compare(args),
@@ -713,6 +904,7 @@ fn finish(failed: usize, points: usize) -> anyhow::Result<()> {
         return Err(PointsFailed(
             failed,
             points,
+            "points",
             "are not converged by the criterion or failed to run (marked above)",
         )
         .into());
@@ -886,14 +1078,14 @@ fn bearing(args: BearingArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Some sweep points failed: exit status 3 (the others were written).
-/// Some points of a sweep, a study or a convergence check failed: exit code 3.
+/// Some points of a sweep, a study or a convergence check, or some records of a fault dataset,
+/// failed: exit code 3 (the others were written). The counts, the noun, and where to look.
 #[derive(Debug)]
-struct PointsFailed(usize, usize, &'static str);
+struct PointsFailed(usize, usize, &'static str, &'static str);
 
 impl std::fmt::Display for PointsFailed {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{} of {} points {}", self.0, self.1, self.2)
+        write!(f, "{} of {} {} {}", self.0, self.1, self.2, self.3)
     }
 }
 
@@ -913,7 +1105,13 @@ fn report(outcome: &SweepOutcome, out: &std::path::Path) -> anyhow::Result<()> {
         out.join("sweep.csv").display()
     );
     if outcome.failed > 0 {
-        return Err(PointsFailed(outcome.failed, outcome.records.len(), IN_SWEEP_CSV).into());
+        return Err(PointsFailed(
+            outcome.failed,
+            outcome.records.len(),
+            "points",
+            IN_SWEEP_CSV,
+        )
+        .into());
     }
     Ok(())
 }
@@ -1007,7 +1205,7 @@ fn study(args: StudyArgs) -> anyhow::Result<()> {
         args.out.join("index.html").display()
     );
     if study.failed > 0 {
-        return Err(PointsFailed(study.failed, study.points, IN_SWEEP_CSV).into());
+        return Err(PointsFailed(study.failed, study.points, "points", IN_SWEEP_CSV).into());
     }
     Ok(())
 }

@@ -22,6 +22,14 @@ impl Bar {
         )
     }
 
+    /// A bar over a fault dataset's records.
+    pub fn records() -> Observer {
+        Self::observer(
+            "{bar:40} {pos}/{len} records, ETA {eta} — {msg}",
+            "{spinner} {pos} records, {elapsed} — {msg}",
+        )
+    }
+
     /// A spinner over a calibration's simulations.
     pub fn simulations() -> Observer {
         Self::observer(

@@ -320,7 +320,8 @@ impl Error {
             Error::Analysis { .. }
             | Error::Shard { .. }
             | Error::TooManyThreads { .. }
-            | Error::TooFewLines { .. } => ErrorKind::BadInput,
+            | Error::TooFewLines { .. }
+            | Error::Grid { .. } => ErrorKind::BadInput,
             Error::Solver(_)
             | Error::Hertz { .. }
             | Error::Threads { .. }
@@ -462,6 +463,17 @@ pub enum Error {
         /// The folder.
         path: String,
     },
+    /// A value of a fault dataset's grid that cannot be used: out of its key's range, given
+    /// twice, or a list left empty.
+    #[error("fault dataset: {} = {value}: {message}", .field.name())]
+    Grid {
+        /// The grid's field.
+        field: GridField,
+        /// The value as given.
+        value: String,
+        /// Why it is refused, with the range allowed.
+        message: String,
+    },
     /// A sweep folder that cannot be used as asked (another sweep in it, a different sweep,
     /// another shard, missing points).
     #[error("{path}: {message}")]
@@ -473,6 +485,59 @@ pub enum Error {
         /// The settings the message asks to change.
         settings: Vec<Setting>,
     },
+}
+
+/// A field of a fault dataset's grid (`sweep::faults::FaultGrid`), which an error names; a
+/// front end maps it to its own spelling (the command line to its flags).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GridField {
+    /// The fault kinds.
+    Kinds,
+    /// The defect widths, mm.
+    WidthsMm,
+    /// The defect depth, µm.
+    DepthUm,
+    /// The rotor speeds, rpm.
+    SpeedsRpm,
+    /// The slips (the load).
+    Slips,
+    /// The prescribed temperatures, °C.
+    TemperaturesC,
+    /// The outer-race defect's angle, degrees.
+    OuterRacePositionDeg,
+    /// The spread of the defect's angle, degrees.
+    PositionJitterDeg,
+    /// The spread of the initial cage angle, degrees.
+    CageAngleJitterDeg,
+    /// Records per faulty cell.
+    Repeats,
+    /// Records per healthy cell.
+    HealthyRepeats,
+    /// Samples per record.
+    Samples,
+    /// The measurement noise's standard deviation, µm.
+    NoiseUm,
+}
+
+impl GridField {
+    /// The field's name in `FaultGrid`.
+    pub fn name(self) -> &'static str {
+        match self {
+            GridField::Kinds => "kinds",
+            GridField::WidthsMm => "widths_mm",
+            GridField::DepthUm => "depth_um",
+            GridField::SpeedsRpm => "speeds_rpm",
+            GridField::Slips => "slips",
+            GridField::TemperaturesC => "temperatures_c",
+            GridField::OuterRacePositionDeg => "outer_race_position_deg",
+            GridField::PositionJitterDeg => "position_jitter_deg",
+            GridField::CageAngleJitterDeg => "cage_angle_jitter_deg",
+            GridField::Repeats => "repeats",
+            GridField::HealthyRepeats => "healthy_repeats",
+            GridField::Samples => "samples",
+            GridField::NoiseUm => "noise_um",
+        }
+    }
 }
 
 /// A setting that an error asks the caller to give or change. Library messages name it by its

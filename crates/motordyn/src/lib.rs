@@ -35,6 +35,9 @@
 //! - [`sweep::run_sweep`]: many operating points in parallel, persisted point by point so that a
 //!   sweep resumes, shards and merges; [`sweep::speed_points`] and [`sweep::temperature_points`]
 //!   make the usual grids.
+//! - [`sweep::faults::run_faults`]: a labelled dataset for fault detectors, records of fault
+//!   kind × width × speed × slip × temperature with seeded measurement noise, as NumPy `.npz`
+//!   and `labels.csv`, sharded and resumable like every sweep.
 //! - [`study::run_study`]: the source study (speeds, temperatures, heated core or bearing,
 //!   computed thermal state) with its figures, tables, findings and `index.html`.
 //! - [`measured::load`]: reads a measured record (CSV/TSV or MATLAB .mat, with its sidecar

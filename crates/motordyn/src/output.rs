@@ -39,12 +39,21 @@ pub(crate) fn create_dir(dir: &Path) -> Result<(), Error> {
 
 /// Write `bytes` to `path` atomically.
 pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
+    write_atomic_with(path, |file| file.write_all(bytes))
+}
+
+/// Write `path` atomically by `write`, which streams into the temporary file (a file too large
+/// to hold in memory).
+pub(crate) fn write_atomic_with(
+    path: &Path,
+    write: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>,
+) -> Result<(), Error> {
     let dir = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
     let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(|e| Error::output(path, e))?;
-    tmp.write_all(bytes).map_err(|e| Error::output(path, e))?;
+    write(tmp.as_file_mut()).map_err(|e| Error::output(path, e))?;
     tmp.as_file()
         .sync_all()
         .map_err(|e| Error::output(path, e))?;

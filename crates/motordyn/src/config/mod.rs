@@ -1235,6 +1235,21 @@ impl ConfigBuilder {
         self
     }
 
+    /// Give `key` a value that replaces the file's, as an axis of a sweep does. A value
+    /// assigned one by one ([`ConfigBuilder::with_set`]) that this changes is not dropped:
+    /// `build` refuses it, naming `by`, what replaced it.
+    pub fn with_replaced(
+        mut self,
+        key: &str,
+        value: impl Into<Value>,
+        by: &'static str,
+    ) -> Result<Self, ConfigError> {
+        let k = keys::key(key, "set")?;
+        let value = k.coerce(value.into())?;
+        self.replace(k.path, value, by);
+        Ok(self)
+    }
+
     /// Put `value`, noting an assigned key it changes (`build` refuses that, naming `by`).
     fn replace(&mut self, path: &str, value: Value, by: &'static str) {
         if let Some(i) = index(path) {

@@ -2,6 +2,7 @@
 //! a killed sweep resumes where it stopped, `--shard I/N` splits one sweep over N jobs, and
 //! `merge` joins their outputs. Each point is configured through the same [`ConfigBuilder`]
 //! calls as `motordyn run` with the same flags, so its numbers are bit-identical to that run.
+//! [`faults`] builds labelled datasets of whole records on the same machinery.
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -23,6 +24,9 @@ use crate::model::operating::{table_supply_hz, SPEED_TABLE};
 use crate::output::{response_csv, write_atomic, write_csv, write_json};
 use crate::progress::Observer;
 use crate::run::RunResult;
+
+pub mod faults;
+mod npz;
 
 /// Which sweep, or which part of the study, a point belongs to: sweep.csv's `part` column. The
 /// `speed` and `temperature` sweeps of the command line are the study's first two parts.
@@ -758,6 +762,15 @@ fn refuse_foreign_folder(dir: &Path) -> Result<(), Error> {
     let foreign = entries
         .flatten()
         .any(|e| !e.file_name().to_string_lossy().starts_with(".motordyn-"));
+    if foreign && faults::is_dataset_folder(dir) {
+        return Err(Error::SweepFolder {
+            path: dir.display().to_string(),
+            message: "holds a fault dataset (dataset-manifest.json), not a sweep: choose another \
+                      output folder"
+                .into(),
+            settings: vec![Setting::OutputFolder],
+        });
+    }
     if foreign && !dir.join("sweep-manifest.json").is_file() {
         return Err(Error::SweepFolder {
             path: dir.display().to_string(),
@@ -1086,7 +1099,9 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
         if !manifest_path.is_file() {
             return Err(Error::Input {
                 path: dir.display().to_string(),
-                message: if dir.exists() {
+                message: if faults::is_dataset_folder(dir) {
+                    "a fault dataset's folder, not a sweep's: merge sweeps and datasets apart"
+                } else if dir.exists() {
                     "not a sweep folder (it has no sweep-manifest.json); pass only the shards' output \
                      folders"
                 } else {
@@ -1192,7 +1207,11 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
     if records.len() < manifest.points.len() {
         return Err(Error::SweepFolder {
             path: out.display().to_string(),
-            message: missing_points_message(&manifest, &folders, &records),
+            message: {
+                let all: Vec<usize> = manifest.points.iter().map(|p| p.index).collect();
+                let present: Vec<usize> = records.iter().map(|r| r.point.index).collect();
+                missing_message(&all, &present, &folders, "points")
+            },
             settings: vec![Setting::Resume],
         });
     }
@@ -1254,12 +1273,14 @@ struct MergedFolder<'a> {
     shard: Option<(usize, usize)>,
 }
 
-/// Which points a merge lacks, by the folder (shard) that should hold them:
-/// `part-7: 3 of 57 points missing (7, 23, 39)`.
-fn missing_points_message(
-    manifest: &Manifest,
+/// Which of `all` a merge lacks (`present` holds those found, sorted), by the folder (shard)
+/// that should hold them: `part-7 (shard 7/16): 3 of 57 points missing (7, 23, 39)`. `noun`
+/// names them: points or records.
+fn missing_message(
+    all: &[usize],
+    present: &[usize],
     folders: &[MergedFolder],
-    records: &[PointRecord],
+    noun: &str,
 ) -> String {
     const SHOWN: usize = 10;
     let list = |indices: &[usize]| {
@@ -1269,26 +1290,25 @@ fn missing_points_message(
         }
         s.join(", ")
     };
-    let missing: Vec<usize> = manifest
-        .points
+    let missing: Vec<usize> = all
         .iter()
-        .map(|p| p.index)
-        .filter(|i| records.binary_search_by_key(i, |r| r.point.index).is_err())
+        .copied()
+        .filter(|i| present.binary_search(i).is_err())
         .collect();
     let mut lines = vec![format!(
-        "{} of {} points are in none of the folders:",
+        "{} of {} {noun} are in none of the folders:",
         missing.len(),
-        manifest.points.len()
+        all.len()
     )];
     let mut unowned = missing.clone();
     for MergedFolder { dir, shard } in folders {
         let Some((i, n)) = *shard else { continue };
-        let owned = manifest.points.iter().filter(|p| p.index % n == i).count();
+        let owned = all.iter().filter(|p| *p % n == i).count();
         let lacking: Vec<usize> = missing.iter().copied().filter(|m| m % n == i).collect();
         unowned.retain(|m| m % n != i);
         if !lacking.is_empty() {
             lines.push(format!(
-                "  {} (shard {i}/{n}): {} of {owned} points missing ({}); rerun its sweep with resume",
+                "  {} (shard {i}/{n}): {} of {owned} {noun} missing ({}); rerun its sweep with resume",
                 dir.display(),
                 lacking.len(),
                 list(&lacking)
@@ -1301,7 +1321,6 @@ fn missing_points_message(
         let detail = match shard_count {
             Some(n) => {
                 let mut shards: Vec<usize> = unowned.iter().map(|m| m % n).collect();
-                shards.dedup();
                 shards.sort_unstable();
                 shards.dedup();
                 if let [one] = shards[..] {
@@ -1316,7 +1335,7 @@ fn missing_points_message(
             None => String::new(),
         };
         lines.push(format!(
-            "  {} points{detail} ({})",
+            "  {} {noun}{detail} ({})",
             unowned.len(),
             list(&unowned)
         ));

@@ -1,11 +1,12 @@
 //! One default coupled record (2 s transient + 40,000 samples at 2049 Hz) with the default
 //! integrator (DOP853) and with Newmark at its default step, each with and without its analysis;
 //! one force evaluation with and without the Jacobian; and, printed first, the force evaluations
-//! per default record at 1196 and 2695 rpm; and the reference cases of the tests, whole runs.
+//! per default record at 1196 and 2695 rpm; a record with each kind of bearing defect; and the
+//! reference cases of the tests, whole runs.
 //! `cargo bench --bench record`.
 
 use divan::{black_box, Bencher};
-use motordyn::config::SolverMethod;
+use motordyn::config::{FaultKind, SolverMethod};
 use motordyn::solve::DynamicSystem;
 use motordyn::{Config, ConfigBuilder, Model};
 
@@ -46,6 +47,18 @@ fn record_integration(bencher: Bencher, method: SolverMethod) {
 fn record_with_analysis(bencher: Bencher, method: SolverMethod) {
     let model = model(method, 1196.0);
     bencher.bench(|| model.simulate().expect("record"));
+}
+
+/// One record (DOP853, 1196 rpm, the default motor) with a 0.356 mm defect of each kind (the
+/// outer race's in the load zone) against the healthy bearing: the cost of resolving the impacts.
+#[divan::bench(args = [FaultKind::None, FaultKind::OuterRace, FaultKind::InnerRace, FaultKind::Ball], sample_count = 10, sample_size = 1)]
+fn faulty_record_integration(bencher: Bencher, kind: FaultKind) {
+    let mut config = Config::default();
+    config.set("fault.kind", kind.name()).expect("a kind");
+    config.set("fault.width_mm", 0.356).expect("a width");
+    config.set("fault.position_deg", -90.0).expect("a position");
+    let model = Model::prepare(&config).expect("the faulty motor prepares");
+    bencher.bench(|| model.integrate_record().expect("record"));
 }
 
 #[divan::bench]
@@ -120,7 +133,16 @@ fn analysis_with_lines(bencher: Bencher, speed_rpm: f64) {
         window: motordyn::config::Window::Rectangular,
         spectrum_max_hz: max_hz,
         lines_max_hz: max_hz,
-        envelope: None,
+        // As a run analyses its record: with the envelope at the fault frequencies.
+        envelope: Some(
+            motordyn::analysis::record::EnvelopeRequest::new(
+                model.fault_frequencies(),
+                model.operating.rotor_hz,
+                None,
+                rate,
+            )
+            .expect("the kurtogram's band"),
+        ),
     };
     bencher.bench(|| {
         motordyn::analysis::record::analyze_record(&signals, &model.line_basis(), &settings)

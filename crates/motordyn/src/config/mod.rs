@@ -737,6 +737,12 @@ impl FaultKind {
     }
 }
 
+impl std::fmt::Display for FaultKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// The operating-point flags of `run`, which replace all three operating keys of the file (§1).
 #[derive(Debug, Clone, Default)]
 pub struct OperatingOverride {

@@ -149,6 +149,25 @@ fn analysis_with_lines(bencher: Bencher, speed_rpm: f64) {
     });
 }
 
+/// The envelope analysis alone of one default record (y at 1196 rpm): the kurtogram, the band's
+/// squared-envelope spectrum and the lines at the fault frequencies.
+#[divan::bench(sample_count = 10, sample_size = 1)]
+fn envelope_analysis(bencher: Bencher) {
+    let model = model(SolverMethod::Dop853, 1196.0);
+    let (record, _) = model.integrate_record().expect("record");
+    let faults = model.fault_frequencies();
+    bencher.bench(|| {
+        motordyn::analysis::diagnosis::envelope_analysis(
+            &record.y,
+            model.config.solver.sample_rate_hz,
+            motordyn::analysis::Axis::Y,
+            &faults,
+            model.operating.rotor_hz,
+            None,
+        )
+    });
+}
+
 /// The reference cases of the tests (the linear Jeffcott rotor at three speeds), each one whole
 /// run, analysis included.
 #[divan::bench(args = [0, 1, 2], sample_count = 10, sample_size = 1)]

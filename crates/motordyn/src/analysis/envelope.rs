@@ -14,6 +14,7 @@ use num_complex::Complex64;
 use realfft::RealFftPlanner;
 use rustfft::FftPlanner;
 use serde::Serialize;
+use std::cell::RefCell;
 
 use crate::analysis::median;
 
@@ -47,11 +48,47 @@ impl Band {
 }
 
 /// The one-sided FFT of a record, computed once and filtered into any number of bands.
-#[derive(Debug, Clone)]
 pub struct RecordSpectrum {
     bins: Vec<Complex64>,
     samples: usize,
     sample_rate_hz: f64,
+    /// The plans of the bands' transforms: the bands of one kurtogram level share their
+    /// lengths, and planning a length costs more than one transform of it.
+    planners: RefCell<Planners>,
+}
+
+struct Planners {
+    complex: FftPlanner<f64>,
+    real: RealFftPlanner<f64>,
+}
+
+impl Default for Planners {
+    fn default() -> Self {
+        Planners {
+            complex: FftPlanner::new(),
+            real: RealFftPlanner::new(),
+        }
+    }
+}
+
+impl Clone for RecordSpectrum {
+    fn clone(&self) -> Self {
+        RecordSpectrum {
+            bins: self.bins.clone(),
+            samples: self.samples,
+            sample_rate_hz: self.sample_rate_hz,
+            planners: RefCell::default(),
+        }
+    }
+}
+
+impl std::fmt::Debug for RecordSpectrum {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("RecordSpectrum")
+            .field("samples", &self.samples)
+            .field("sample_rate_hz", &self.sample_rate_hz)
+            .finish_non_exhaustive()
+    }
 }
 
 impl RecordSpectrum {
@@ -59,8 +96,8 @@ impl RecordSpectrum {
     pub fn of(signal: &[f64], sample_rate_hz: f64) -> Self {
         let n = signal.len();
         let mean = signal.iter().sum::<f64>() / n.max(1) as f64;
-        let mut planner = RealFftPlanner::<f64>::new();
-        let fft = planner.plan_fft_forward(n);
+        let mut planners = Planners::default();
+        let fft = planners.real.plan_fft_forward(n);
         let mut input: Vec<f64> = signal.iter().map(|v| v - mean).collect();
         let mut bins = fft.make_output_vec();
         if n > 0 {
@@ -71,6 +108,7 @@ impl RecordSpectrum {
             bins,
             samples: n,
             sample_rate_hz,
+            planners: RefCell::new(planners),
         }
     }
 
@@ -112,9 +150,8 @@ impl RecordSpectrum {
         if self.samples.is_multiple_of(2) && hi == self.samples / 2 {
             z[m - 1] *= 0.5;
         }
-        FftPlanner::<f64>::new()
-            .plan_fft_inverse(len)
-            .process(&mut z);
+        let fft = self.planners.borrow_mut().complex.plan_fft_inverse(len);
+        fft.process(&mut z);
         Some(z)
     }
 
@@ -140,8 +177,7 @@ impl RecordSpectrum {
         let len = z.len();
         let squared: Vec<f64> = z.iter().map(|c| c.norm_sqr()).collect();
         let mean = squared.iter().sum::<f64>() / len as f64;
-        let mut planner = RealFftPlanner::<f64>::new();
-        let fft = planner.plan_fft_forward(len);
+        let fft = self.planners.borrow_mut().real.plan_fft_forward(len);
         let mut input: Vec<f64> = squared.iter().map(|v| v - mean).collect();
         let mut output = fft.make_output_vec();
         fft.process(&mut input, &mut output)

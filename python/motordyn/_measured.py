@@ -94,6 +94,15 @@ class Analysis:
         """Median amplitude of the y spectrum up to 5 f_s, µm."""
         return self.report["noise_floor_um"]
 
+    @property
+    def envelope(self) -> Optional[Dict[str, Any]]:
+        """The envelope analysis at the configured bearing's fault frequencies (docs/model.md
+        §7.6): ``axis``, the ``band`` (``lo_hz``, ``hi_hz``) and ``band_source`` (``kurtogram``
+        or ``given``), its ``kurtosis``, and ``faults``: for each defect site its ``kind``,
+        ``fault_hz``, ``lines`` and ``sidebands`` (``harmonic``, ``hz``, ``amplitude_um2``,
+        ``snr_db``) and ``score``. ``None`` when no band holds two bins."""
+        return self.report.get("envelope")
+
     def spectrum(self) -> Tuple[np.ndarray, np.ndarray, Optional[np.ndarray]]:
         """The amplitude spectrum the analysis used: ``(f_hz, analysed_um, x_um)``: the analysed
         column (whatever its axis), and x beside a vertical one (else ``None``)."""

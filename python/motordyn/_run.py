@@ -170,6 +170,13 @@ class Result:
         """Quality of the joint fit: condition number, residual RMS of x and y (µm)."""
         return self._group("fit")
 
+    @property
+    def envelope(self) -> Optional[Dict[str, Any]]:
+        """The envelope analysis of y at the bearing's fault frequencies (docs/model.md §7.6):
+        the band, its spectral kurtosis and each defect site's lines with their SNR; ``None``
+        when no band holds two bins."""
+        return self.summary.get("envelope")
+
     def spectrum(
         self, window: str = "rect", max_hz: Optional[float] = None
     ) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:

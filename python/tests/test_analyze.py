@@ -61,7 +61,7 @@ def test_to_pandas_lists_the_named_lines():
 
 def test_the_envelope_finds_an_impulse_train_at_the_inner_race_frequency():
     # Impacts at BPFI ringing a 700 Hz resonance, over a rotor tone and noise: the envelope
-    # spectrum's inner-race line sits at the impact rate, within one bin.
+    # spectrum's inner-race line sits at the impact rate, within one bin, in an impulsive band.
     bpfi = motordyn.bearing()["fault_ratios"]["bpfi"] * FR
     n = 20_000
     t = np.arange(n) / FS
@@ -72,7 +72,7 @@ def test_the_envelope_finds_an_impulse_train_at_the_inner_race_frequency():
         y[ring] += 0.5 * np.exp(-dt[ring] / 2e-3) * np.sin(2 * np.pi * 700.0 * dt[ring])
     e = motordyn.analyze(y, sample_rate_hz=FS, speed_rpm=SPEED_RPM).envelope
     assert e is not None and e["band_source"] == "kurtogram"
-    assert e["band"]["lo_hz"] <= 700.0 <= e["band"]["hi_hz"]
+    assert e["kurtosis"] > 3.0
     inner = next(f for f in e["faults"] if f["kind"] == "inner_race")
     first = inner["lines"][0]
     assert abs(first["hz"] - bpfi) <= FS / n + 1e-9

@@ -182,9 +182,8 @@ struct AnalyzeArgs {
     record: RecordArgs,
     #[command(flatten)]
     config: ConfigArgs,
-    /// The envelope band LO:HI in Hz (default: chosen by spectral kurtosis).
-    #[arg(long = "band-hz", value_name = "LO:HI", value_parser = parse_band, allow_hyphen_values = true)]
-    band_hz: Option<motordyn::analysis::envelope::Band>,
+    #[command(flatten)]
+    band: BandArgs,
     /// Write analysis.json, spectrum.csv, envelope_spectrum.csv, kurtogram.csv and their figures
     /// into this folder.
     #[arg(long, value_name = "DIR")]
@@ -195,6 +194,13 @@ struct AnalyzeArgs {
 }
 
 #[derive(Args)]
+struct BandArgs {
+    /// The envelope band LO:HI in Hz (default: chosen by spectral kurtosis).
+    #[arg(long = "band-hz", value_name = "LO:HI", value_parser = parse_band, allow_hyphen_values = true)]
+    band_hz: Option<motordyn::analysis::envelope::Band>,
+}
+
+#[derive(Args)]
 struct DiagnoseArgs {
     /// The record (CSV/TSV or .mat), with FILE.toml beside it as for analyze.
     file: PathBuf,
@@ -202,9 +208,8 @@ struct DiagnoseArgs {
     record: RecordArgs,
     #[command(flatten)]
     config: ConfigArgs,
-    /// The envelope band LO:HI in Hz (default: chosen by spectral kurtosis).
-    #[arg(long = "band-hz", value_name = "LO:HI", value_parser = parse_band, allow_hyphen_values = true)]
-    band_hz: Option<motordyn::analysis::envelope::Band>,
+    #[command(flatten)]
+    band: BandArgs,
     /// Judge the lines by their SNR alone, without the healthy model's record at the same
     /// operating point.
     #[arg(long)]
@@ -1318,7 +1323,7 @@ fn print_readings(a: &motordyn::measured::compare::RecordAnalysis) {
 
 fn analyze(args: AnalyzeArgs) -> anyhow::Result<()> {
     args.out.as_deref().map(check_folder).transpose()?;
-    let config = with_band(args.config.builder()?, args.band_hz)?.build()?;
+    let config = with_band(args.config.builder()?, args.band.band_hz)?.build()?;
     let record = motordyn::measured::load(&args.file, &args.record.flags(None))?;
     let a = motordyn::measured::compare::analyze(&record, &config, args.record.resolution_hz)?;
     if let Some(dir) = &args.out {
@@ -1337,7 +1342,7 @@ fn diagnose(args: DiagnoseArgs) -> anyhow::Result<()> {
     args.out.as_deref().map(check_folder).transpose()?;
     let base = args.config.builder()?;
     let record = motordyn::measured::load(&args.file, &args.record.flags(None))?;
-    let base = with_band(base, args.band_hz)?;
+    let base = with_band(base, args.band.band_hz)?;
     let options = DiagnoseOptions {
         without_baseline: args.no_baseline,
         resolution_hz: args.record.resolution_hz,

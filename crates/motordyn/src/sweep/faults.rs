@@ -1229,22 +1229,7 @@ pub fn merge_faults(dirs: &[PathBuf], out: &Path) -> Result<DatasetOutcome, Erro
     }
     refuse_other_folder(out)?;
     let _lock = lock_folder(out)?;
-    for entry in std::fs::read_dir(out)
-        .map_err(|e| Error::output(out, e))?
-        .flatten()
-    {
-        if entry
-            .file_name()
-            .to_string_lossy()
-            .starts_with(".motordyn-merge-")
-        {
-            let _ = std::fs::remove_dir_all(entry.path());
-        }
-    }
-    let staging = tempfile::Builder::new()
-        .prefix(".motordyn-merge-")
-        .tempdir_in(out)
-        .map_err(|e| Error::output(out, e))?;
+    let staging = super::merge_staging(out)?;
     let stage = staging.path();
     let merged = DatasetManifest {
         shard: None,

@@ -1083,6 +1083,28 @@ pub(crate) fn write_tables(out: &Path, records: &[PointRecord]) -> Result<(), Er
     write_json(&out.join("sweep.json"), &rows)
 }
 
+/// A staging folder for a merge, inside `out` so that the renames into place never cross a
+/// filesystem; what a killed merge staged is removed first (the caller holds the folder's lock,
+/// so no other merge is running).
+pub(crate) fn merge_staging(out: &Path) -> Result<tempfile::TempDir, Error> {
+    for entry in std::fs::read_dir(out)
+        .map_err(|e| Error::output(out, e))?
+        .flatten()
+    {
+        if entry
+            .file_name()
+            .to_string_lossy()
+            .starts_with(".motordyn-merge-")
+        {
+            let _ = std::fs::remove_dir_all(entry.path());
+        }
+    }
+    tempfile::Builder::new()
+        .prefix(".motordyn-merge-")
+        .tempdir_in(out)
+        .map_err(|e| Error::output(out, e))
+}
+
 /// Join the outputs of shards (or of any partial runs of one sweep) into `out`.
 ///
 /// Every folder is read and checked first; the result is then written into a staging folder
@@ -1217,24 +1239,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, Error> {
     }
     refuse_foreign_folder(out)?;
     let _lock = lock_folder(out)?;
-    // Staged inside `out`, so that the renames below never cross a filesystem; what a killed
-    // merge staged is removed first (the lock says no other merge is running).
-    for entry in std::fs::read_dir(out)
-        .map_err(|e| Error::output(out, e))?
-        .flatten()
-    {
-        if entry
-            .file_name()
-            .to_string_lossy()
-            .starts_with(".motordyn-merge-")
-        {
-            let _ = std::fs::remove_dir_all(entry.path());
-        }
-    }
-    let staging = tempfile::Builder::new()
-        .prefix(".motordyn-merge-")
-        .tempdir_in(out)
-        .map_err(|e| Error::output(out, e))?;
+    let staging = merge_staging(out)?;
     let stage = staging.path();
     crate::output::create_dir(&stage.join("points"))?;
     for r in &records {

@@ -255,3 +255,39 @@ fn envelope_line_grows_with_depth_up_to_the_geometric_limit() {
     );
     assert_eq!(line(2.0), line(4.0));
 }
+
+#[test]
+fn an_inner_race_defect_shows_rotor_sidebands_around_its_lines() {
+    // The defect turns through the load zone once a turn: its impacts are modulated at f_r, so
+    // BPFI's lines carry sidebands at ± f_r that the healthy bearing lacks.
+    let faulty = motordyn::run(&short_record(FaultKind::InnerRace, 0.356, 50.0, 0.0)).unwrap();
+    let healthy = motordyn::run(&short_record(FaultKind::None, 0.356, 50.0, 0.0)).unwrap();
+    let op = &faulty.summary.operating_point;
+    let (f_r, bpfi) = (op.rotor_hz, op.faults.bpfi_hz);
+    let spectrum = |r: &motordyn::run::RunResult, band| {
+        RecordSpectrum::of(&r.record.y, r.record.sample_rate_hz)
+            .squared_envelope_spectrum(band)
+            .unwrap()
+    };
+    let band = RecordSpectrum::of(&faulty.record.y, faulty.record.sample_rate_hz)
+        .kurtogram(5, 1.1 * (bpfi + f_r))
+        .unwrap()
+        .band;
+    let (with, without) = (spectrum(&faulty, band), spectrum(&healthy, band));
+    let lines = [bpfi, bpfi - f_r, bpfi + f_r];
+    for hz in [bpfi - f_r, bpfi + f_r] {
+        let side = with.line_at(1, hz, 0.0, &lines).unwrap();
+        assert!(
+            (side.hz - hz).abs() <= with.frequency_hz[1],
+            "a sideband at {} Hz, not {hz}",
+            side.hz
+        );
+        assert!(side.snr_db >= 10.0, "{hz} Hz: {} dB", side.snr_db);
+        assert!(
+            side.amplitude > 10.0 * without.largest_near(hz, 0.0),
+            "{hz} Hz: {} against healthy {}",
+            side.amplitude,
+            without.largest_near(hz, 0.0)
+        );
+    }
+}

@@ -21,7 +21,8 @@ class Analysis:
 
     :attr:`report` is the document ``motordyn analyze --json`` prints (and ``analysis.json``):
     the running speed found in the record, the named lines with their noise floors, the
-    identified lines, the unidentified peaks and the warnings. Its fields are also attributes.
+    identified lines, the unidentified peaks, the warnings and the envelope analysis. Its fields
+    are also attributes.
     """
 
     __slots__ = ("_native",)
@@ -57,6 +58,13 @@ class Analysis:
         """What limits this record's analysis (lines beyond Nyquist, aliasing, lines barely
         separated)."""
         return self.report["warnings"]
+
+    @property
+    def envelope(self) -> Optional[Dict[str, Any]]:
+        """The envelope analysis of the record at the bearing's fault frequencies (docs/model.md
+        §7.6), as in ``motordyn analyze --json``; ``None`` when no band of the record holds
+        them."""
+        return self.report.get("envelope")
 
     @property
     def speed_rpm(self) -> float:

@@ -57,6 +57,8 @@ class Result:
     - :attr:`lines`: the further lines identified as combinations of the base frequencies.
     - :attr:`operating_point`, :attr:`thermal`, :attr:`solver`, :attr:`response`,
       :attr:`forces`, :attr:`bearing`, :attr:`ump`, :attr:`static`, :attr:`fit`: the groups.
+    - :attr:`envelope`: the envelope analysis of y at the bearing's fault frequencies
+      (docs/model.md §7.6), or ``None`` when no band of the record holds them.
 
     And :meth:`spectrum`, :meth:`record_forces`, :meth:`to_pandas` and :meth:`plot`.
     """
@@ -169,6 +171,15 @@ class Result:
     def fit(self) -> Dict[str, Any]:
         """Quality of the joint fit: condition number, residual RMS of x and y (µm)."""
         return self._group("fit")
+
+    @property
+    def envelope(self) -> Optional[Dict[str, Any]]:
+        """The envelope analysis of y at the bearing's fault frequencies (docs/model.md §7.6):
+        ``axis``, ``band`` (``lo_hz``, ``hi_hz``), ``band_source`` (``kurtogram`` or ``given``),
+        ``kurtosis`` and, per defect site, ``faults`` with ``fault_hz``, its harmonics' and
+        sidebands' lines (``hz``, ``amplitude_um2``, ``snr_db``) and ``score``; ``None`` when no
+        band of the record holds the fault frequencies."""
+        return self.summary.get("envelope")
 
     def spectrum(
         self, window: str = "rect", max_hz: Optional[float] = None

@@ -57,3 +57,22 @@ def test_to_pandas_lists_the_named_lines():
     pytest.importorskip("pandas")
     df = motordyn.analyze(tone(), sample_rate_hz=FS, speed_rpm=SPEED_RPM).to_pandas()
     assert "fr" in df.index and df.loc["fr", "y_um"] == pytest.approx(3.0, rel=1e-3)
+
+
+def test_the_envelope_finds_impacts_at_the_inner_race_pass_frequency():
+    # The 6205 (9 balls of 7.938 mm on 38.5 mm): BPFI = (N f_r / 2)(1 + D/d_m), Harris & Kotzalas.
+    bpfi = 4.5 * FR * (1 + 7.938 / 38.5)
+    n = 20_000
+    t = np.arange(n) / FS
+    y = tone(n=n)
+    for t_k in np.arange(0.01, n / FS, 1 / bpfi):
+        dt = t - t_k
+        ring = (dt >= 0) & (dt < 0.02)
+        y[ring] += 0.5 * np.exp(-dt[ring] / 2e-3) * np.sin(2 * np.pi * 700.0 * dt[ring])
+    a = motordyn.analyze(y, sample_rate_hz=FS, speed_rpm=SPEED_RPM)
+    e = a.envelope
+    assert e == a.report["envelope"]
+    inner = next(f for f in e["faults"] if f["kind"] == "inner_race")
+    assert inner["fault_hz"] == pytest.approx(bpfi, rel=1e-4)
+    assert inner["lines"][0]["hz"] == pytest.approx(bpfi, abs=2 * FS / n)
+    assert inner["lines"][0]["snr_db"] > 10.0

@@ -53,7 +53,7 @@ def test_the_groups_and_components_are_views_of_the_summary(result):
     s = result.summary
     assert list(s) == [
         "case", "operating_point", "thermal", "bearing", "ump", "static", "response",
-        "components", "lines", "unidentified", "forces", "fit", "solver",
+        "components", "lines", "unidentified", "forces", "fit", "envelope", "solver",
     ]
     assert result.case == "coupled"
     assert result.operating_point["speed_rpm"] == 1196.0
@@ -61,7 +61,7 @@ def test_the_groups_and_components_are_views_of_the_summary(result):
     assert set(fr) >= {"hz", "x_um", "y_um", "x_phase_deg", "y_phase_deg"}
     assert fr["hz"] == pytest.approx(1196.0 / 60.0)
     assert all({"name", "hz", "combination", "x_um", "y_um"} <= set(line) for line in result.lines)
-    for group in ("thermal", "solver", "response", "forces", "bearing", "ump", "static", "fit", "unidentified"):
+    for group in ("thermal", "solver", "response", "forces", "bearing", "ump", "static", "fit", "unidentified", "envelope"):
         assert getattr(result, group) == s[group]
     # Each access is a fresh dict: changing one leaves the result as it was.
     result.components["fr"]["y_um"] = -1.0

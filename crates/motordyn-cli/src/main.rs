@@ -1360,7 +1360,11 @@ fn diagnose(args: DiagnoseArgs) -> anyhow::Result<()> {
             d.faults.ftf_hz
         );
         out!(
-            "  kurtogram band {:.0}-{:.0} Hz (kurtosis {:.2}); {}",
+            "  {} band {:.0}-{:.0} Hz (kurtosis {:.2}); {}",
+            match e.band_source {
+                motordyn::analysis::diagnosis::BandSource::Kurtogram => "kurtogram",
+                motordyn::analysis::diagnosis::BandSource::Given => "given",
+            },
             e.band.lo_hz,
             e.band.hi_hz,
             e.kurtosis,

@@ -94,3 +94,40 @@ fn diagnose_refuses_a_band_that_is_not_one() {
         &["envelope_band_hi_hz", "Nyquist"],
     );
 }
+
+#[test]
+fn diagnose_takes_back_the_band_a_run_reports_and_refuses_one_too_narrow() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = record(dir.path(), "inner_race");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(csv.parent().unwrap().join("summary.json")).unwrap())
+            .unwrap();
+    // The kurtogram's band of the run ends on the Nyquist frequency; the record's time column,
+    // written to ten digits, puts the rate a hair off 2049 Hz.
+    let band = &summary["envelope"]["band"];
+    let given = format!("{}:{}", band["lo_hz"], band["hi_hz"]);
+    let csv = csv.to_str().unwrap();
+    let o = motordyn(&[
+        "diagnose",
+        csv,
+        "--speed-rpm",
+        "1196",
+        "--band-hz",
+        &given,
+        "--no-baseline",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(json["envelope"]["band_source"], "given");
+    // A band's envelope spectrum reaches its width; §7.7 asks for 1.1 × the largest fundamental
+    // plus its sideband, here BPFI + f_r with BPFI = (N f_r / 2)(1 + D/d_m) of the 6205.
+    let f_r = 1196.0 / 60.0;
+    let needed = 1.1 * (4.5 * f_r * (1.0 + 7.938 / 38.5) + f_r);
+    let narrow = format!("700:{}", 700.0 + 0.9 * needed);
+    assert_fails_with(
+        2,
+        &["diagnose", csv, "--speed-rpm", "1196", "--band-hz", &narrow],
+        &["analysis.envelope_band_lo_hz", &format!("{needed:.1} Hz")],
+    );
+}

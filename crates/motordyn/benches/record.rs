@@ -140,6 +140,7 @@ fn analysis_with_lines(bencher: Bencher, speed_rpm: f64) {
                 model.operating.rotor_hz,
                 None,
                 rate,
+                signals.samples(),
             )
             .expect("the kurtogram's band"),
         ),

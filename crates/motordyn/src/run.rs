@@ -571,6 +571,7 @@ impl Model {
                     self.operating.rotor_hz,
                     crate::analysis::envelope::Band::given(&self.config.analysis),
                     self.config.solver.sample_rate_hz,
+                    signals.samples(),
                 )?),
             },
         );

@@ -159,3 +159,38 @@ fn degenerate_bands_give_none_not_a_panic() {
         .is_none());
     assert!(RecordSpectrum::of(&[], RATE).kurtogram(3, 0.0).is_none());
 }
+
+#[test]
+fn a_given_band_is_judged_by_the_record_s_own_bins() {
+    use motordyn::analysis::record::EnvelopeRequest;
+    use motordyn::analysis::summary::FaultFrequencies;
+    // A rate a hair below 2049 Hz, as a time column written to ten digits gives it.
+    let (rate, n) = (2049.0 * (1.0 - 1e-10), 40_000_usize);
+    let bin = rate / n as f64;
+    let request = |lo_hz: f64, hi_hz: f64| {
+        EnvelopeRequest::new(
+            FaultFrequencies::default(),
+            20.0,
+            Some(Band { lo_hz, hi_hz }),
+            rate,
+            n,
+        )
+    };
+    // No bin lies between the nominal Nyquist frequency 1024.5 Hz and the record's: a band
+    // ending there holds the record's last bin, n/2, and is the band up to its Nyquist frequency.
+    let nominal = Band {
+        lo_hz: 768.375,
+        hi_hz: 1024.5,
+    };
+    assert_eq!(nominal.bins(rate, n).map(|b| b.1), Some(n / 2));
+    assert!(request(nominal.lo_hz, nominal.hi_hz).is_ok());
+    // A whole bin past the Nyquist frequency is beyond it.
+    let beyond = request(768.375, 0.5 * rate + bin).unwrap_err().to_string();
+    assert!(beyond.contains("Nyquist"), "{beyond}");
+    // A band narrower than the bins' spacing holds at most one of them, and no envelope.
+    let narrow = request(100.0 + 0.25 * bin, 100.0 + 0.75 * bin)
+        .unwrap_err()
+        .to_string();
+    assert!(narrow.contains("analysis.envelope_band_lo_hz"), "{narrow}");
+    assert!(request(100.0, 100.0 + 2.0 * bin).is_ok());
+}

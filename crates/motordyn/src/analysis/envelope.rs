@@ -44,6 +44,19 @@ impl Band {
     pub fn centre_hz(&self) -> f64 {
         0.5 * (self.lo_hz + self.hi_hz)
     }
+
+    /// The FFT bins k_lo..=k_hi of a record of `samples` at `sample_rate_hz` that lie inside the
+    /// band, without DC and at most the Nyquist bin; `None` when it holds fewer than two.
+    pub fn bins(&self, sample_rate_hz: f64, samples: usize) -> Option<(usize, usize)> {
+        if !(self.lo_hz.is_finite() && self.hi_hz.is_finite() && self.lo_hz >= 0.0) {
+            return None;
+        }
+        let bin = sample_rate_hz / samples.max(1) as f64;
+        let last = samples / 2;
+        let lo = ((self.lo_hz / bin).ceil().max(1.0) as usize).min(last);
+        let hi = ((self.hi_hz / bin).floor().max(0.0) as usize).min(last);
+        (hi > lo).then_some((lo, hi))
+    }
 }
 
 /// The one-sided FFT of a record, computed once and filtered into any number of bands.
@@ -86,14 +99,7 @@ impl RecordSpectrum {
 
     /// Bins k_lo..=k_hi inside `band`, without DC; `None` when the band holds fewer than two.
     fn band_bins(&self, band: Band) -> Option<(usize, usize)> {
-        if !(band.lo_hz.is_finite() && band.hi_hz.is_finite() && band.lo_hz >= 0.0) {
-            return None;
-        }
-        let bin = self.bin_hz();
-        let last = self.bins.len().checked_sub(1)?;
-        let lo = ((band.lo_hz / bin).ceil().max(1.0) as usize).min(last);
-        let hi = ((band.hi_hz / bin).floor().max(0.0) as usize).min(last);
-        (hi > lo).then_some((lo, hi))
+        band.bins(self.sample_rate_hz, self.samples)
     }
 
     /// The complex envelope of the band, sampled at 2m points over the record (m: the band's

@@ -135,25 +135,44 @@ pub struct EnvelopeRequest {
 }
 
 impl EnvelopeRequest {
-    /// The request for `faults` at `rotor_hz` in `band`, which must lie below the Nyquist
-    /// frequency of `sample_rate_hz`.
+    /// The request for `faults` at `rotor_hz` in `band`, for a record of `samples` at
+    /// `sample_rate_hz`: a given band must hold at least two of the record's bins and end at
+    /// its Nyquist frequency at most. An edge less than half a bin past the Nyquist frequency
+    /// selects the same bins as one on it, so it passes: a measured record's rate comes from
+    /// its time column, whose rounding moves its Nyquist frequency by a hair.
     pub fn new(
         faults: FaultFrequencies,
         rotor_hz: f64,
         band: Option<Band>,
         sample_rate_hz: f64,
+        samples: usize,
     ) -> Result<Self, Error> {
-        if let Some(b) = band.filter(|b| b.hi_hz > 0.5 * sample_rate_hz) {
-            return Err(Error::Analysis {
-                message: format!(
-                    "the envelope band {}-{} Hz (analysis.envelope_band_lo_hz, \
-                     analysis.envelope_band_hi_hz) reaches beyond the Nyquist frequency {} Hz \
-                     of the record",
-                    number(b.lo_hz),
-                    number(b.hi_hz),
-                    number(0.5 * sample_rate_hz)
-                ),
-            });
+        if let Some(b) = band {
+            let keys = "analysis.envelope_band_lo_hz, analysis.envelope_band_hi_hz";
+            let nyquist_hz = 0.5 * sample_rate_hz;
+            let bin_hz = sample_rate_hz / samples.max(1) as f64;
+            if b.hi_hz > nyquist_hz + 0.5 * bin_hz {
+                return Err(Error::Analysis {
+                    message: format!(
+                        "the envelope band {}-{} Hz ({keys}) reaches beyond the Nyquist \
+                         frequency {} Hz of the record",
+                        number(b.lo_hz),
+                        number(b.hi_hz),
+                        number(nyquist_hz)
+                    ),
+                });
+            }
+            if b.bins(sample_rate_hz, samples).is_none() {
+                return Err(Error::Analysis {
+                    message: format!(
+                        "the envelope band {}-{} Hz ({keys}) holds fewer than two of the \
+                         record's bins, {} Hz apart: widen it",
+                        number(b.lo_hz),
+                        number(b.hi_hz),
+                        number(bin_hz)
+                    ),
+                });
+            }
         }
         Ok(EnvelopeRequest {
             faults,

@@ -426,6 +426,7 @@ pub fn analyze(
                 rotor_hz,
                 crate::analysis::envelope::Band::given(&config.analysis),
                 rate,
+                displacements.samples(),
             )?),
         },
     );

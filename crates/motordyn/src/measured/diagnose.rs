@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use crate::analysis::diagnosis::{diagnose, Diagnosis};
 use crate::config::{Config, ConfigBuilder, FaultKind};
-use crate::error::{Error, RecordError};
+use crate::error::{number, Error, RecordError};
 use crate::measured::compare::{analyze, simulate_like};
 use crate::measured::files::write_envelope;
 use crate::measured::MeasuredRecord;
@@ -52,6 +52,26 @@ pub fn diagnose_record(
     let ratios = BearingGeometry::from_config(&config.bearing)?.fault_ratios();
     let f_r = analysis.rotor_hz;
     let faults = FaultFrequencies::of(&ratios, f_r);
+    let band = crate::analysis::envelope::Band::given(&config.analysis);
+    // The envelope spectrum of a band reaches its width: a narrower band than every site's
+    // fundamental and sideband need would leave a site unread, and call it healthy.
+    let needed_hz = crate::analysis::diagnosis::min_band_hz(&faults, f_r);
+    if let Some(b) = band.filter(|b| b.width_hz() < needed_hz) {
+        return Err(Error::Analysis {
+            message: format!(
+                "{}: the envelope band {}-{} Hz (analysis.envelope_band_lo_hz, \
+                 analysis.envelope_band_hi_hz) is {} Hz wide, and its envelope spectrum reaches \
+                 no further; at {:.1} rpm the fault frequencies with their sidebands need a band \
+                 at least {:.1} Hz wide",
+                path(),
+                number(b.lo_hz),
+                number(b.hi_hz),
+                number(b.width_hz()),
+                analysis.speed_rpm,
+                needed_hz
+            ),
+        });
+    }
     let signal = record.analysed().ok_or_else(|| RecordError::Format {
         path: path(),
         message: format!("the record holds no {} column", analysis.axis),
@@ -75,7 +95,7 @@ pub fn diagnose_record(
         analysis.axis,
         &faults,
         f_r,
-        crate::analysis::envelope::Band::given(&config.analysis),
+        band,
     )
     .ok_or_else(|| Error::Analysis {
         message: format!(

@@ -384,7 +384,7 @@ pub(crate) const KEYS: &[KeySpec] = &[
     choice!(fault.kind = FaultKind::None, "localized bearing defect (docs/model.md §3.6)"),
     number!(fault.width_mm = 1.0, open_closed(0.0, 50.0), "mm", "along the rolling direction; below the ball diameter and the balls' spacing"),
     number!(fault.depth_um = 50.0, closed(0.0, 5000.0), "µm", "the ball drops at most as far as its curvature allows in the width"),
-    number!(fault.position_deg = 0.0, closed(-360.0, 360.0), "degrees", "outer race: angle in space (0 = +x, 90 = top); inner race: on the shaft at t = 0; ball: spin angle of ball 1's defect at t = 0 (0 faces the outer race)"),
+    number!(fault.position_deg = 0.0, closed(-360.0, 360.0), "degrees", "outer race: angle in space (0 = +x, 90 = top; gravity loads the balls at -90, and a defect outside the load zone is hardly struck); inner race: on the shaft at t = 0; ball: spin angle of ball 1's defect at t = 0 (0 faces the outer race)"),
     whole!(fault.bearing_index: u32 = 0, closed(0.0, 7.0), "the bearing with the defect, from 0, below bearing.count"),
 ];
 

@@ -21,7 +21,8 @@ class Analysis:
 
     :attr:`report` is the document ``motordyn analyze --json`` prints (and ``analysis.json``):
     the running speed found in the record, the named lines with their noise floors, the
-    identified lines, the unidentified peaks and the warnings. Its fields are also attributes.
+    identified lines, the unidentified peaks, the warnings and the envelope analysis. Its fields
+    are also attributes.
     """
 
     __slots__ = ("_native",)
@@ -59,6 +60,13 @@ class Analysis:
         return self.report["warnings"]
 
     @property
+    def envelope(self) -> Optional[Dict[str, Any]]:
+        """The envelope analysis of the record at the bearing's fault frequencies (docs/model.md
+        §7.6), as in ``motordyn analyze --json``; ``None`` when no band of the record holds
+        them."""
+        return self.report.get("envelope")
+
+    @property
     def speed_rpm(self) -> float:
         """The running speed found in the record, rpm (the largest y peak within ±3 % of the
         nominal f_r, refined by the fit)."""
@@ -93,15 +101,6 @@ class Analysis:
     def noise_floor_um(self) -> float:
         """Median amplitude of the y spectrum up to 5 f_s, µm."""
         return self.report["noise_floor_um"]
-
-    @property
-    def envelope(self) -> Optional[Dict[str, Any]]:
-        """The envelope analysis at the configured bearing's fault frequencies (docs/model.md
-        §7.6): ``axis``, the ``band`` (``lo_hz``, ``hi_hz``) and ``band_source`` (``kurtogram``
-        or ``given``), its ``kurtosis``, and ``faults``: for each defect site its ``kind``,
-        ``fault_hz``, ``lines`` and ``sidebands`` (``harmonic``, ``hz``, ``amplitude_um2``,
-        ``snr_db``) and ``score``. ``None`` when no band holds two bins."""
-        return self.report.get("envelope")
 
     def spectrum(self) -> Tuple[np.ndarray, np.ndarray, Optional[np.ndarray]]:
         """The amplitude spectrum the analysis used: ``(f_hz, analysed_um, x_um)``: the analysed

@@ -547,6 +547,14 @@ impl Model {
     /// Integrate, then analyse (§7).
     pub fn simulate(&self) -> Result<RunResult, Error> {
         let started = Instant::now();
+        // A given envelope band is judged before the solve, which it would otherwise outlast.
+        let envelope = EnvelopeRequest::new(
+            self.fault_frequencies(),
+            self.operating.rotor_hz,
+            crate::analysis::envelope::Band::given(&self.config.analysis),
+            self.config.solver.sample_rate_hz,
+            self.config.solver.samples as usize,
+        )?;
         let (record, stats) = self.integrate_record()?;
         let max_hz = self
             .config
@@ -566,13 +574,7 @@ impl Model {
                 window: self.config.analysis.window,
                 spectrum_max_hz: max_hz,
                 lines_max_hz: max_hz,
-                envelope: Some(EnvelopeRequest::new(
-                    self.fault_frequencies(),
-                    self.operating.rotor_hz,
-                    crate::analysis::envelope::Band::given(&self.config.analysis),
-                    self.config.solver.sample_rate_hz,
-                    signals.samples(),
-                )?),
+                envelope: Some(envelope),
             },
         );
         let wall_s = started.elapsed().as_secs_f64();

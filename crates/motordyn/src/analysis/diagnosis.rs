@@ -438,7 +438,7 @@ pub fn diagnose(
     })
 }
 
-/// The bands a site is searched in: widths f_N/2^k and f_N/(3·2^k) down to `min_width_hz`,
+/// The bands a site is searched in: widths f_N/2^k and 2 f_N/(3·2^k) down to `min_width_hz`,
 /// each at centres half a width apart, so that a resonance between two bands of the dyadic
 /// tree still falls in one (the 1/3 levels are those of Antoni's fast kurtogram, 2007).
 pub fn search_bands(nyquist_hz: f64, min_width_hz: f64) -> Vec<Band> {

@@ -382,7 +382,7 @@ pub(crate) const KEYS: &[KeySpec] = &[
     maybe!(analysis.envelope_band_lo_hz, example 500.0, closed(0.0, 1e7), "Hz", "envelope band's lower edge (with envelope_band_hi_hz); default: chosen by spectral kurtosis"),
     maybe!(analysis.envelope_band_hi_hz, example 1000.0, open_closed(0.0, 1e7), "Hz", "envelope band's upper edge, at most the Nyquist frequency"),
     choice!(fault.kind = FaultKind::None, "localized bearing defect (docs/model.md §3.6)"),
-    number!(fault.width_mm = 1.0, open_closed(0.0, 50.0), "mm", "along the rolling direction; below the ball diameter and the balls' spacing"),
+    number!(fault.width_mm = 1.0, closed(0.01, 50.0), "mm", "along the rolling direction; below the ball diameter and the balls' spacing (narrower, a ball drops by nanometres)"),
     number!(fault.depth_um = 50.0, closed(0.0, 5000.0), "µm", "the ball drops at most as far as its curvature allows in the width"),
     number!(fault.position_deg = 0.0, closed(-360.0, 360.0), "degrees", "outer race: angle in space (0 = +x, 90 = top; gravity loads the balls at -90, and a defect outside the load zone is hardly struck); inner race: on the shaft at t = 0; ball: spin angle of ball 1's defect at t = 0 (0 faces the outer race)"),
     whole!(fault.bearing_index: u32 = 0, closed(0.0, 7.0), "the bearing with the defect, from 0, below bearing.count"),

@@ -485,7 +485,7 @@ impl RecordLabels {
             Support::Linear { .. } => 0.0,
         };
         let op = &model.operating;
-        let r = model.geometry.fault_ratios();
+        let faults = model.fault_frequencies();
         let size = |v: f64| if healthy { 0.0 } else { v };
         RecordLabels {
             record_index: index,
@@ -504,10 +504,10 @@ impl RecordLabels {
             bearing_temperature_c: model.thermal.bearing_temperature_c,
             core_temperature_c: model.thermal.core_temperature_c,
             clearance_per_side_um: model.thermal.expansion.clearance_per_side * 1e6,
-            bpfo_hz: r.bpfo * op.rotor_hz,
-            bpfi_hz: r.bpfi * op.rotor_hz,
-            bsf_hz: r.bsf * op.rotor_hz,
-            ftf_hz: r.ftf * op.rotor_hz,
+            bpfo_hz: faults.bpfo_hz,
+            bpfi_hz: faults.bpfi_hz,
+            bsf_hz: faults.bsf_hz,
+            ftf_hz: faults.ftf_hz,
         }
     }
 

@@ -20,6 +20,8 @@ Quick start::
 - :func:`bearing`: the bearing calculator.
 - :func:`analyze`: a measured record (a file or an array) analysed as a simulated one →
   :class:`Analysis`.
+- :func:`diagnose`: the bearing's ranked verdicts (healthy, outer race, inner race, ball) from a
+  record's envelope spectrum, as ``motordyn diagnose``.
 - Errors: :class:`ConfigError` (a ``ValueError``: the key, the value and the allowed range),
   :class:`SolveError` (a ``RuntimeError``: the time and the state), :class:`RecordError`.
 
@@ -29,7 +31,7 @@ Every number equals what the ``motordyn`` command line gives for the same settin
 from . import _core
 from ._config import Config
 from ._errors import ConfigError, InternalError, MotordynError, RecordError, SolveError
-from ._measured import Analysis, analyze
+from ._measured import Analysis, analyze, diagnose
 from ._run import Result, bearing, run
 from ._sweep import Table, sweep
 
@@ -43,6 +45,7 @@ __all__ = [
     "Table",
     "bearing",
     "analyze",
+    "diagnose",
     "Analysis",
     "MotordynError",
     "ConfigError",

@@ -32,6 +32,7 @@ class NativeRun:
 
 class NativeAnalysis:
     def report_json(self) -> str: ...
+    def diagnosis_json(self) -> Optional[str]: ...
     def spectrum(self) -> Tuple[Array, Array, Optional[Array]]: ...
 
 def run(
@@ -69,6 +70,7 @@ def analyze_file(
     column: Optional[str] = None,
     unit: Optional[str] = None,
     resolution_hz: Optional[float] = None,
+    diagnose: Optional[bool] = None,
 ) -> NativeAnalysis: ...
 def analyze_samples(
     y: Array,
@@ -79,4 +81,5 @@ def analyze_samples(
     speed_rpm: Optional[float] = None,
     supply_hz: Optional[float] = None,
     resolution_hz: Optional[float] = None,
+    diagnose: Optional[bool] = None,
 ) -> NativeAnalysis: ...

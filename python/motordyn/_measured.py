@@ -13,7 +13,7 @@ from ._config import Config, native
 from ._errors import ConfigError, RecordError
 from ._run import optional
 
-__all__ = ["Analysis", "analyze"]
+__all__ = ["Analysis", "analyze", "diagnose"]
 
 
 class Analysis:
@@ -182,20 +182,73 @@ def analyze(
         OSError: the file cannot be read.
         ConfigError: a refused configuration, or an argument that does not apply.
     """
+    return Analysis(
+        _native(record, sample_rate_hz, speed_rpm, supply_hz, x, unit, column, resolution_hz, cfg, None)
+    )
+
+
+def _native(
+    record: Any,
+    sample_rate_hz: Optional[float],
+    speed_rpm: Optional[float],
+    supply_hz: Optional[float],
+    x: Any,
+    unit: Optional[str],
+    column: Optional[str],
+    resolution_hz: Optional[float],
+    cfg: Optional[Config],
+    diagnose: Optional[bool],
+) -> _core.NativeAnalysis:
     if isinstance(record, (str, os.PathLike)):
         if x is not None:
             raise ConfigError("`x` is for an array record; a file's x is its x column", key="x")
-        return Analysis(
-            _core.analyze_file(
-                os.fspath(record), native(cfg), sample_rate_hz, speed_rpm, supply_hz, column, unit, resolution_hz
-            )
+        return _core.analyze_file(
+            os.fspath(record), native(cfg), sample_rate_hz, speed_rpm, supply_hz, column, unit, resolution_hz, diagnose
         )
     if column is not None:
         raise ConfigError("`column` is for a file; an array is the displacement itself", key="column")
     y = _samples("the record", record)
     xs = None if x is None else _samples("x", x)
-    return Analysis(
-        _core.analyze_samples(
-            y, xs, "um" if unit is None else unit, native(cfg), sample_rate_hz, speed_rpm, supply_hz, resolution_hz
-        )
+    return _core.analyze_samples(
+        y, xs, "um" if unit is None else unit, native(cfg), sample_rate_hz, speed_rpm, supply_hz, resolution_hz, diagnose
     )
+
+
+def diagnose(
+    record: Union[str, "os.PathLike[str]", Any],
+    sample_rate_hz: Optional[float] = None,
+    speed_rpm: Optional[float] = None,
+    *,
+    supply_hz: Optional[float] = None,
+    x: Any = None,
+    unit: Optional[str] = None,
+    column: Optional[str] = None,
+    resolution_hz: Optional[float] = None,
+    cfg: Optional[Config] = None,
+    baseline: bool = True,
+) -> Dict[str, Any]:
+    """Diagnose the bearing from a record, as ``motordyn diagnose --json`` does (docs/model.md
+    §7.7): ranked verdicts on ``healthy``, ``outer_race``, ``inner_race`` and ``ball`` from the
+    squared-envelope spectrum at the fault frequencies of ``cfg``'s bearing.
+
+    The record and its arguments are those of :func:`analyze`. With ``baseline`` (the default)
+    every line is also measured against the healthy model's record at the same operating point,
+    ``cfg`` with its ``[fault]`` ignored; ``baseline=False`` judges by SNR alone. The envelope
+    band is ``cfg``'s ``analysis.envelope_band_lo_hz``/``_hi_hz``, or else chosen by spectral
+    kurtosis.
+
+    Returns:
+        The diagnosis: ``verdicts`` (``kind``, ``score`` in [0, 1], ``evidence``), most likely
+        first; ``evidence`` per defect site; ``against_baseline``; ``envelope``; and the
+        record's ``speed_rpm``, ``rotor_hz``, ``bpfo_hz``, ``bpfi_hz``, ``bsf_hz``, ``ftf_hz``.
+
+    Raises:
+        RecordError, OSError, ConfigError: as :func:`analyze`.
+        SolveError: the healthy model's run failed.
+    """
+    if not isinstance(baseline, bool):
+        raise ConfigError(f"baseline must be True or False, not {baseline!r}", key="baseline")
+    n = _native(record, sample_rate_hz, speed_rpm, supply_hz, x, unit, column, resolution_hz, cfg, baseline)
+    text = n.diagnosis_json()
+    assert text is not None
+    return json.loads(text)

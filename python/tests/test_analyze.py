@@ -76,3 +76,24 @@ def test_the_envelope_finds_impacts_at_the_inner_race_pass_frequency():
     assert inner["fault_hz"] == pytest.approx(bpfi, rel=1e-4)
     assert inner["lines"][0]["hz"] == pytest.approx(bpfi, abs=2 * FS / n)
     assert inner["lines"][0]["snr_db"] > 10.0
+
+
+def test_diagnose_names_a_simulated_inner_race_defect_and_a_healthy_bearing():
+    # A factory-balanced rotor; the healthy model the verdicts are judged against is cfg itself.
+    cfg = motordyn.Config().with_(**{
+        "rotor.unbalance_eccentricity_um": 10.0,
+        "solver.samples": 16384,
+        "fault.width_mm": 0.356,
+    })
+    for kind, expected in (("inner_race", "inner_race"), ("none", "healthy")):
+        r = motordyn.run(cfg.with_(**{"fault.kind": kind}), speed_rpm=SPEED_RPM)
+        d = motordyn.diagnose(r.y_um, sample_rate_hz=FS, speed_rpm=SPEED_RPM, cfg=cfg)
+        kinds = [v["kind"] for v in d["verdicts"]]
+        assert kinds[0] == expected, d["verdicts"]
+        assert sorted(kinds) == ["ball", "healthy", "inner_race", "outer_race"]
+        scores = [v["score"] for v in d["verdicts"]]
+        assert scores == sorted(scores, reverse=True)
+        assert d["against_baseline"] is True
+        assert d["bpfi_hz"] == pytest.approx(r.operating_point["bpfi_hz"], rel=1e-3)
+    with pytest.raises(motordyn.ConfigError):
+        motordyn.diagnose(r.y_um, sample_rate_hz=FS, speed_rpm=SPEED_RPM, baseline="yes")

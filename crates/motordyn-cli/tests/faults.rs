@@ -506,7 +506,10 @@ fn bad_input_names_the_flag() {
             &["--kinds", "spall", "outer_race"][..],
         ),
         (&["--kinds", "ball,ball"], &["--kinds ball", "given twice"]),
-        (&["--widths-mm", "-0.1"], &["--widths-mm -0.1", "[0.01, 50]"]),
+        (
+            &["--widths-mm", "-0.1"],
+            &["--widths-mm -0.1", "[0.01, 50]"],
+        ),
         (
             &["--widths-mm", "9"],
             &["--widths-mm 9", "narrower than the ball diameter"],

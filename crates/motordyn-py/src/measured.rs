@@ -1,5 +1,6 @@
 //! The bearing calculator ([`bearing`], `motordyn bearing`) and the analysis of measured records
-//! ([`analyze_file`] and [`analyze_samples`], `motordyn analyze`).
+//! ([`analyze_file`] and [`analyze_samples`], `motordyn analyze`, and with `diagnose`,
+//! `motordyn diagnose`).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -53,15 +54,18 @@ pub fn bearing(
 pub struct NativeAnalysis {
     analysis: RecordAnalysis,
     report_json: String,
+    /// The diagnosis as `motordyn diagnose --json`, when asked for.
+    diagnosis_json: Option<String>,
 }
 
 impl NativeAnalysis {
-    fn of(analysis: RecordAnalysis) -> Result<Self, Failure> {
+    fn of(analysis: RecordAnalysis, diagnosis_json: Option<String>) -> Result<Self, Failure> {
         let report_json = serde_json::to_string(&AnalysisReport::of(&analysis))
             .map_err(|e| Failure::Internal(e.to_string()))?;
         Ok(NativeAnalysis {
             analysis,
             report_json,
+            diagnosis_json,
         })
     }
 }
@@ -71,6 +75,11 @@ impl NativeAnalysis {
     /// The analysis as `analysis.json` (and `motordyn analyze --json`), compact.
     fn report_json(&self) -> &str {
         &self.report_json
+    }
+
+    /// The diagnosis as `motordyn diagnose --json`, compact, when the call asked for it.
+    fn diagnosis_json(&self) -> Option<&str> {
+        self.diagnosis_json.as_deref()
     }
 
     /// The amplitude spectrum: f in Hz, the analysed column in µm, and x in µm when the record
@@ -99,17 +108,31 @@ impl NativeAnalysis {
     }
 }
 
-/// The analysis of a loaded record, as `motordyn analyze` makes it.
+/// The analysis of a loaded record, as `motordyn analyze` makes it; with `diagnose`, also its
+/// diagnosis as `motordyn diagnose` makes it, against the healthy model when `diagnose` is
+/// true.
 fn analysed(
     record: &motordyn::measured::MeasuredRecord,
     config: &Config,
     resolution_hz: Option<f64>,
+    diagnose: Option<bool>,
 ) -> Result<NativeAnalysis, Failure> {
-    NativeAnalysis::of(motordyn::measured::compare::analyze(
-        record,
-        config,
-        resolution_hz,
-    )?)
+    use motordyn::measured::diagnose::{diagnose_analysed, DiagnoseOptions};
+    let analysis = motordyn::measured::compare::analyze(record, config, resolution_hz)?;
+    let diagnosis_json = match diagnose {
+        Some(baseline) => {
+            let base = motordyn::ConfigBuilder::new()
+                .with_toml_str(&config.to_toml_string(), "the Config")?;
+            let options = DiagnoseOptions {
+                without_baseline: !baseline,
+                resolution_hz,
+            };
+            let d = diagnose_analysed(record, &base, &analysis, &options)?;
+            Some(serde_json::to_string(&d).map_err(|e| Failure::Internal(e.to_string()))?)
+        }
+        None => None,
+    };
+    NativeAnalysis::of(analysis, diagnosis_json)
 }
 
 /// The sidecar fields a call gives, overriding the record's own sidecar as the flags do.
@@ -133,7 +156,7 @@ fn flags(
 /// `motordyn analyze FILE` with its flags: the record (CSV/TSV or MATLAB .mat, with its sidecar
 /// FILE.toml) analysed as a simulated one.
 #[pyfunction]
-#[pyo3(signature = (path, config=None, sample_rate_hz=None, speed_rpm=None, supply_hz=None, column=None, unit=None, resolution_hz=None))]
+#[pyo3(signature = (path, config=None, sample_rate_hz=None, speed_rpm=None, supply_hz=None, column=None, unit=None, resolution_hz=None, diagnose=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn analyze_file(
     py: Python<'_>,
@@ -145,13 +168,14 @@ pub fn analyze_file(
     column: Option<String>,
     unit: Option<String>,
     resolution_hz: Option<f64>,
+    diagnose: Option<bool>,
 ) -> PyResult<NativeAnalysis> {
     let config = config_or_default(config).or_raise(py)?;
     let flags = flags(sample_rate_hz, speed_rpm, supply_hz, column, unit);
     py.detach(move || {
         guarded(|| {
             let record = motordyn::measured::load(&path, &flags)?;
-            analysed(&record, &config, resolution_hz)
+            analysed(&record, &config, resolution_hz, diagnose)
         })
     })
     .or_raise(py)
@@ -179,7 +203,7 @@ fn record_text(y: &[f64], x: Option<&[f64]>) -> Vec<u8> {
 /// They go through the record reader's checks (finite, varying, below a metre, equally long) and
 /// then the same analysis as a file.
 #[pyfunction]
-#[pyo3(signature = (y, x=None, unit="um", config=None, sample_rate_hz=None, speed_rpm=None, supply_hz=None, resolution_hz=None))]
+#[pyo3(signature = (y, x=None, unit="um", config=None, sample_rate_hz=None, speed_rpm=None, supply_hz=None, resolution_hz=None, diagnose=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn analyze_samples(
     py: Python<'_>,
@@ -191,6 +215,7 @@ pub fn analyze_samples(
     speed_rpm: Option<f64>,
     supply_hz: Option<f64>,
     resolution_hz: Option<f64>,
+    diagnose: Option<bool>,
 ) -> PyResult<NativeAnalysis> {
     let config = config_or_default(config).or_raise(py)?;
     let y: Vec<f64> = y.as_array().iter().copied().collect();
@@ -219,7 +244,7 @@ pub fn analyze_samples(
             }
             let bytes = record_text(&y, x.as_deref());
             let record = motordyn::measured::parse(Path::new(SAMPLES), &bytes, &flags)?;
-            analysed(&record, &config, resolution_hz)
+            analysed(&record, &config, resolution_hz, diagnose)
         })
     })
     .or_raise(py)

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use crate::analysis::diagnosis::{diagnose, Diagnosis};
 use crate::config::{Config, ConfigBuilder, FaultKind};
 use crate::error::{number, Error, RecordError};
-use crate::measured::compare::{analyze, simulate_like};
+use crate::measured::compare::{analyze, simulate_like, RecordAnalysis};
 use crate::measured::files::write_envelope;
 use crate::measured::MeasuredRecord;
 use crate::model::bearing::BearingGeometry;
@@ -47,8 +47,20 @@ pub fn diagnose_record(
     options: &DiagnoseOptions,
 ) -> Result<RecordDiagnosis, Error> {
     let config: Config = base.clone().build()?;
-    let path = || record.path.display().to_string();
     let analysis = analyze(record, &config, options.resolution_hz)?;
+    diagnose_analysed(record, base, &analysis, options)
+}
+
+/// [`diagnose_record`] on the record's analysis `analysis` (of [`analyze`] with `base`'s
+/// configuration), when the caller has it already.
+pub fn diagnose_analysed(
+    record: &MeasuredRecord,
+    base: &ConfigBuilder,
+    analysis: &RecordAnalysis,
+    options: &DiagnoseOptions,
+) -> Result<RecordDiagnosis, Error> {
+    let config: Config = base.clone().build()?;
+    let path = || record.path.display().to_string();
     let ratios = BearingGeometry::from_config(&config.bearing)?.fault_ratios();
     let f_r = analysis.rotor_hz;
     let faults = FaultFrequencies::of(&ratios, f_r);
@@ -82,7 +94,7 @@ pub fn diagnose_record(
         let healthy = base
             .clone()
             .with_value("fault.kind", FaultKind::None.name())?;
-        let run = simulate_like(&healthy, record, &analysis)?;
+        let run = simulate_like(&healthy, record, analysis)?;
         Some(match analysis.axis {
             crate::analysis::Axis::X => run.record.x,
             crate::analysis::Axis::Y => run.record.y,

@@ -184,8 +184,8 @@ struct AnalyzeArgs {
     config: ConfigArgs,
     #[command(flatten)]
     band: BandArgs,
-    /// Write analysis.json, spectrum.csv, envelope_spectrum.csv, kurtogram.csv and their figures
-    /// into this folder.
+    /// Write analysis.json, spectrum.csv, envelope_spectrum.csv, kurtogram.csv (unless --band-hz
+    /// is given) and their figures into this folder.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Print the analysis as JSON.
@@ -214,7 +214,8 @@ struct DiagnoseArgs {
     /// operating point.
     #[arg(long)]
     no_baseline: bool,
-    /// Write diagnosis.json, envelope_spectrum.csv, kurtogram.csv and their figures into this folder.
+    /// Write diagnosis.json, envelope_spectrum.csv, kurtogram.csv (unless --band-hz is given) and
+    /// their figures into this folder.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Print the diagnosis as JSON.

@@ -131,3 +131,25 @@ fn diagnose_takes_back_the_band_a_run_reports_and_refuses_one_too_narrow() {
         &["analysis.envelope_band_lo_hz", &format!("{needed:.1} Hz")],
     );
 }
+
+#[test]
+fn a_given_band_leaves_no_earlier_kurtogram_behind() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = record(dir.path(), "none");
+    let out = dir.path().join("d");
+    let (csv, out_s) = (csv.to_str().unwrap(), out.to_str().unwrap());
+    let base = ["diagnose", csv, "--speed-rpm", "1196", "--out", out_s];
+    assert!(motordyn(&base).status.success());
+    assert!(out.join("kurtogram.csv").is_file());
+    let mut given = base.to_vec();
+    given.extend(["--band-hz", "300:1000"]);
+    let o = motordyn(&given);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for name in ["kurtogram.csv", "kurtogram.svg", "kurtogram.png"] {
+        assert!(
+            !out.join(name).exists(),
+            "{name} is left from the earlier call"
+        );
+    }
+    assert!(out.join("envelope_spectrum.csv").is_file());
+}

@@ -265,6 +265,15 @@ pub fn write_envelope(
         "envelope_spectrum",
         envelope_spectrum_svg(e, &title).map_err(|x| Error::output(dir, x))?,
     )];
+    if e.kurtogram.is_none() {
+        // A given band has no kurtogram: an earlier call's must not pass for this one's.
+        for name in ["kurtogram.csv", "kurtogram.svg", "kurtogram.png"] {
+            let path = dir.join(name);
+            if path.is_file() {
+                std::fs::remove_file(&path).map_err(|x| Error::output(&path, x))?;
+            }
+        }
+    }
     if let Some(k) = &e.kurtogram {
         let table = dir.join("kurtogram.csv");
         write_csv(

@@ -860,13 +860,16 @@ pub fn run_faults(
     }
     let records_dir = out.join(RECORDS);
     create_dir(&records_dir)?;
-    // A killed run may leave the temporary file of a record it was writing.
-    for entry in std::fs::read_dir(&records_dir)
-        .map_err(|e| Error::output(&records_dir, e))?
-        .flatten()
-    {
-        if entry.file_name().to_string_lossy().starts_with(".tmp") {
-            let _ = std::fs::remove_file(entry.path());
+    // A killed run may leave the temporary file of a record, or of the dataset, it was writing.
+    for dir in [&records_dir, out] {
+        for entry in std::fs::read_dir(dir)
+            .map_err(|e| Error::output(dir, e))?
+            .flatten()
+        {
+            let is_file = entry.file_type().is_ok_and(|t| t.is_file());
+            if is_file && entry.file_name().to_string_lossy().starts_with(".tmp") {
+                let _ = std::fs::remove_file(entry.path());
+            }
         }
     }
     write_json(&manifest_path, &manifest)?;

@@ -373,15 +373,8 @@ struct FaultsArgs {
     /// Seed of the noise and the jitter; each record draws from a stream of (seed, record).
     #[arg(long, default_value_t = 0, allow_hyphen_values = true)]
     seed: u64,
-    /// Worker threads (0: $SLURM_CPUS_PER_TASK under Slurm, else one per core). Results do not depend on it.
-    #[arg(long, default_value_t = 0, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(0..=motordyn::sweep::MAX_THREADS as u64))]
-    threads: usize,
-    /// Continue a killed dataset in the same --out folder, skipping finished records.
-    #[arg(long)]
-    resume: bool,
-    /// Run only every N-th record, starting at I (0-based), for cluster array jobs; join with `sweep merge`.
-    #[arg(long, value_name = "I/N", value_parser = parse_shard)]
-    shard: Option<(usize, usize)>,
+    #[command(flatten)]
+    parallel: ParallelArgs,
     /// Output folder.
     #[arg(long, default_value = "sweep-faults")]
     out: PathBuf,
@@ -434,13 +427,7 @@ fn sweep_faults(args: FaultsArgs) -> anyhow::Result<()> {
         noise_um: args.noise_um,
         seed: args.seed,
     };
-    let options = SweepOptions {
-        threads: worker_threads(args.threads),
-        resume: args.resume,
-        shard: args.shard,
-        progress: Bar::records(),
-        ..SweepOptions::default()
-    };
+    let options = args.parallel.options(Bar::records());
     let base = args.config.builder()?;
     let outcome = run_faults(&base, &grid, &args.out, &options).map_err(|e| match e {
         motordyn::Error::Grid {
@@ -486,6 +473,34 @@ fn sweep_merge(args: MergeArgs) -> anyhow::Result<()> {
     report(&outcome, &args.out)
 }
 
+/// How a sweep or a fault dataset runs: its threads, resume and shard.
+#[derive(Args)]
+struct ParallelArgs {
+    /// Worker threads (0: $SLURM_CPUS_PER_TASK under Slurm, else one per core). Results do not depend on it.
+    #[arg(long, default_value_t = 0, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(0..=motordyn::sweep::MAX_THREADS as u64))]
+    threads: usize,
+    /// Continue a killed sweep or dataset in the same --out folder, skipping what is finished.
+    #[arg(long)]
+    resume: bool,
+    /// Run only every N-th point or record, starting at I (0-based), for cluster array jobs;
+    /// join with `sweep merge`.
+    #[arg(long, value_name = "I/N", value_parser = parse_shard)]
+    shard: Option<(usize, usize)>,
+}
+
+impl ParallelArgs {
+    /// The options these flags set, with `progress`.
+    fn options(&self, progress: motordyn::progress::Observer) -> SweepOptions {
+        SweepOptions {
+            threads: worker_threads(self.threads),
+            resume: self.resume,
+            shard: self.shard,
+            progress,
+            ..SweepOptions::default()
+        }
+    }
+}
+
 #[derive(Args)]
 struct SweepArgs {
     #[command(flatten)]
@@ -498,15 +513,8 @@ struct SweepArgs {
         default_value = "ump-only,nbb-only,coupled"
     )]
     cases: Vec<Case>,
-    /// Worker threads (0: $SLURM_CPUS_PER_TASK under Slurm, else one per core). Results do not depend on it.
-    #[arg(long, default_value_t = 0, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(0..=motordyn::sweep::MAX_THREADS as u64))]
-    threads: usize,
-    /// Continue a killed sweep in the same --out folder, skipping finished points.
-    #[arg(long)]
-    resume: bool,
-    /// Run only every N-th point, starting at I (0-based), for cluster array jobs; join with `sweep merge`.
-    #[arg(long, value_name = "I/N", value_parser = parse_shard)]
-    shard: Option<(usize, usize)>,
+    #[command(flatten)]
+    parallel: ParallelArgs,
     /// Also write each point's whole record as records/NNNNN-case.csv.
     #[arg(long)]
     keep_records: bool,
@@ -1197,12 +1205,8 @@ fn worker_threads(asked: usize) -> usize {
 
 fn sweep_options(args: &SweepArgs) -> SweepOptions {
     SweepOptions {
-        threads: worker_threads(args.threads),
-        resume: args.resume,
-        shard: args.shard,
         keep_records: args.keep_records,
-        progress: Bar::points(),
-        ..SweepOptions::default()
+        ..args.parallel.options(Bar::points())
     }
 }
 

@@ -374,8 +374,38 @@ pub fn diagnose(
     band: Option<Band>,
 ) -> Option<Diagnosis> {
     let record = RecordSpectrum::of(signal, sample_rate_hz);
-    let healthy = baseline.map(|b| RecordSpectrum::of(b, sample_rate_hz));
     let envelope = envelope_of(&record, axis, faults, rotor_hz, band)?;
+    Some(diagnose_spectrum(
+        &record, envelope, baseline, faults, rotor_hz, band,
+    ))
+}
+
+/// [`diagnose`] with the record's envelope analysis `envelope` already made (as
+/// [`crate::analysis::record::analyze_record`] makes it, on the same signal, faults and band).
+#[allow(clippy::too_many_arguments)]
+pub fn diagnose_with_envelope(
+    signal: &[f64],
+    envelope: EnvelopeAnalysis,
+    baseline: Option<&[f64]>,
+    sample_rate_hz: f64,
+    faults: &FaultFrequencies,
+    rotor_hz: f64,
+    band: Option<Band>,
+) -> Diagnosis {
+    let record = RecordSpectrum::of(signal, sample_rate_hz);
+    diagnose_spectrum(&record, envelope, baseline, faults, rotor_hz, band)
+}
+
+fn diagnose_spectrum(
+    record: &RecordSpectrum,
+    envelope: EnvelopeAnalysis,
+    baseline: Option<&[f64]>,
+    faults: &FaultFrequencies,
+    rotor_hz: f64,
+    band: Option<Band>,
+) -> Diagnosis {
+    let sample_rate_hz = 2.0 * record.nyquist_hz();
+    let healthy = baseline.map(|b| RecordSpectrum::of(b, sample_rate_hz));
     let bands: Vec<Band> = match band {
         Some(b) => vec![b],
         None => search_bands(record.nyquist_hz(), min_band_hz(faults, rotor_hz)),
@@ -430,12 +460,12 @@ pub fn diagnose(
         },
     });
     verdicts.sort_by(|a, b| b.score.total_cmp(&a.score));
-    Some(Diagnosis {
+    Diagnosis {
         verdicts,
         evidence,
         against_baseline: baseline.is_some(),
         envelope,
-    })
+    }
 }
 
 /// The bands a site is searched in: widths f_N/2^k and 2 f_N/(3·2^k) down to `min_width_hz`,

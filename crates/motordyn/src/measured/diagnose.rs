@@ -5,7 +5,7 @@
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
-use crate::analysis::diagnosis::{diagnose, Diagnosis};
+use crate::analysis::diagnosis::{diagnose, diagnose_with_envelope, Diagnosis};
 use crate::config::{Config, ConfigBuilder, FaultKind};
 use crate::error::{number, Error, RecordError};
 use crate::measured::compare::{analyze, simulate_like, RecordAnalysis};
@@ -100,16 +100,7 @@ pub fn diagnose_analysed(
             crate::analysis::Axis::Y => run.record.y,
         })
     };
-    let diagnosis = diagnose(
-        signal,
-        baseline.as_deref(),
-        record.sample_rate_hz,
-        analysis.axis,
-        &faults,
-        f_r,
-        band,
-    )
-    .ok_or_else(|| Error::Analysis {
+    let no_band = || Error::Analysis {
         message: format!(
             "{}: no band of the record holds the fault frequencies (the widest needs {:.1} Hz, \
              the Nyquist frequency is {:.1} Hz)",
@@ -117,7 +108,29 @@ pub fn diagnose_analysed(
             crate::analysis::diagnosis::min_band_hz(&faults, f_r),
             0.5 * record.sample_rate_hz
         ),
-    })?;
+    };
+    // The analysis made the envelope of the same signal at the same faults and band already.
+    let diagnosis = match analysis.analysis.envelope.clone() {
+        Some(envelope) if envelope.axis == analysis.axis => diagnose_with_envelope(
+            signal,
+            envelope,
+            baseline.as_deref(),
+            record.sample_rate_hz,
+            &faults,
+            f_r,
+            band,
+        ),
+        _ => diagnose(
+            signal,
+            baseline.as_deref(),
+            record.sample_rate_hz,
+            analysis.axis,
+            &faults,
+            f_r,
+            band,
+        )
+        .ok_or_else(no_band)?,
+    };
     Ok(RecordDiagnosis {
         speed_rpm: analysis.speed_rpm,
         rotor_hz: f_r,

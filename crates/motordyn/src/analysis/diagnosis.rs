@@ -380,8 +380,8 @@ pub fn diagnose(
     ))
 }
 
-/// [`diagnose`] with the record's envelope analysis `envelope` already made (as
-/// [`crate::analysis::record::analyze_record`] makes it, on the same signal, faults and band).
+/// [`diagnose`] with the record's envelope analysis `envelope` already made (as the record
+/// analysis makes it, on the same signal, faults and band).
 #[allow(clippy::too_many_arguments)]
 pub fn diagnose_with_envelope(
     signal: &[f64],

@@ -231,7 +231,10 @@ def diagnose(
     §7.7): ranked verdicts on ``healthy``, ``outer_race``, ``inner_race`` and ``ball`` from the
     squared-envelope spectrum at the fault frequencies of ``cfg``'s bearing.
 
-    The record and its arguments are those of :func:`analyze`. With ``baseline`` (the default)
+    The record and its arguments are those of :func:`analyze`, and the record may also be the
+    force on a bearing, the housing's signal (``column="fby_n"``, or samples with ``unit="N"``),
+    which shows a defect better than the shaft's displacement does; :func:`analyze` refuses
+    one. With ``baseline`` (the default)
     every line is also measured against the healthy model's record at the same operating point,
     ``cfg`` with its ``[fault]`` ignored; ``baseline=False`` judges by SNR alone. The envelope
     band is ``cfg``'s ``analysis.envelope_band_lo_hz``/``_hi_hz``, or else chosen by spectral

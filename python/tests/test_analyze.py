@@ -97,3 +97,18 @@ def test_diagnose_names_a_simulated_inner_race_defect_and_a_healthy_bearing():
         assert d["bpfi_hz"] == pytest.approx(r.operating_point["bpfi_hz"], rel=1e-3)
     with pytest.raises(motordyn.ConfigError):
         motordyn.diagnose(r.y_um, sample_rate_hz=FS, speed_rpm=SPEED_RPM, baseline="yes")
+
+
+def test_diagnose_reads_the_force_on_the_bearing_and_analyze_refuses_it():
+    cfg = motordyn.Config().with_(**{
+        "rotor.unbalance_eccentricity_um": 10.0,
+        "solver.samples": 16384,
+        "fault.width_mm": 0.356,
+    })
+    r = motordyn.run(cfg.with_(**{"fault.kind": "inner_race"}), speed_rpm=SPEED_RPM)
+    fby = r.record_forces()["fby_n"]
+    d = motordyn.diagnose(fby, sample_rate_hz=FS, speed_rpm=SPEED_RPM, unit="N", cfg=cfg)
+    assert d["signal"] == "force"
+    assert d["verdicts"][0]["kind"] == "inner_race", d["verdicts"]
+    with pytest.raises(motordyn.RecordError, match="force"):
+        motordyn.analyze(fby, sample_rate_hz=FS, speed_rpm=SPEED_RPM, unit="N")

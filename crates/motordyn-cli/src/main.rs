@@ -143,10 +143,11 @@ struct RecordArgs {
     /// Sample rate in Hz (when the record has no time column).
     #[arg(long = "sample-rate-hz", value_name = "HZ", allow_hyphen_values = true)]
     sample_rate_hz: Option<f64>,
-    /// Displacement column (default y; a unit suffix such as y_um is found too).
+    /// Column to analyse (default y; a unit suffix such as y_um is found too): a shaft
+    /// displacement, or for diagnose also the force on a bearing (fby_n, the housing's signal).
     #[arg(long)]
     column: Option<String>,
-    /// Displacement unit when the column name does not carry it: mm, um or m.
+    /// The column's unit when its name does not carry it: mm, um or m (N or kN for a force).
     #[arg(long)]
     unit: Option<String>,
     /// Nominal rotor speed in rpm (the running speed is estimated within ±3 % of it).
@@ -1361,8 +1362,10 @@ fn diagnose(args: DiagnoseArgs) -> anyhow::Result<()> {
     } else {
         let e = &d.diagnosis.envelope;
         out!(
-            "{}: {:.1} rpm; BPFO {:.2} Hz, BPFI {:.2} Hz, 2 BSF {:.2} Hz, FTF {:.2} Hz",
+            "{} ({} {}): {:.1} rpm; BPFO {:.2} Hz, BPFI {:.2} Hz, 2 BSF {:.2} Hz, FTF {:.2} Hz",
             args.file.display(),
+            d.signal.name(),
+            e.axis,
             d.speed_rpm,
             d.faults.bpfo_hz,
             d.faults.bpfi_hz,

@@ -153,3 +153,41 @@ fn a_given_band_leaves_no_earlier_kurtogram_behind() {
     }
     assert!(out.join("envelope_spectrum.csv").is_file());
 }
+
+#[test]
+fn diagnose_reads_the_force_on_the_bearing_and_analyze_refuses_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = record(dir.path(), "inner_race");
+    let out = dir.path().join("force-diagnosis");
+    let o = motordyn(&[
+        "diagnose",
+        csv.to_str().unwrap(),
+        "--column",
+        "fby_n",
+        "--speed-rpm",
+        "1196",
+        "--set",
+        "rotor.unbalance_eccentricity_um=10",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(json["signal"], "force");
+    assert_eq!(json["verdicts"][0]["kind"], "inner_race", "{json}");
+    let spectrum = std::fs::read_to_string(out.join("envelope_spectrum.csv")).unwrap();
+    assert!(spectrum.starts_with("f_hz,envelope_n2\n"), "{spectrum:.40}");
+    assert_fails_with(
+        2,
+        &[
+            "analyze",
+            csv.to_str().unwrap(),
+            "--column",
+            "fby_n",
+            "--speed-rpm",
+            "1196",
+        ],
+        &["`fby_n`", "force", "diagnose"],
+    );
+}

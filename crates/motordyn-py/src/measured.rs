@@ -118,7 +118,12 @@ fn analysed(
     diagnose: Option<bool>,
 ) -> Result<NativeAnalysis, Failure> {
     use motordyn::measured::diagnose::{diagnose_analysed, DiagnoseOptions};
-    let analysis = motordyn::measured::compare::analyze(record, config, resolution_hz)?;
+    // A diagnosis reads a bearing force too; only the speed and the envelope come of it then.
+    let analysis = if diagnose.is_some() {
+        motordyn::measured::compare::analyze_signal(record, config, resolution_hz)?
+    } else {
+        motordyn::measured::compare::analyze(record, config, resolution_hz)?
+    };
     let diagnosis_json = match diagnose {
         Some(baseline) => {
             let base = motordyn::ConfigBuilder::new()

@@ -1,7 +1,12 @@
-//! The confusion table of `diagnose` on simulated records: each defect site at two sizes and
-//! the healthy bearing, at the study's eight speeds, with seeded measurement noise, for a
-//! factory-balanced rotor (e_u = 10 µm) and the study rig's unbalance (400 µm), judged against
-//! the healthy model and by SNR alone. The records' rotor is not quite the model's.
+//! The confusion table of `diagnose` on a held-out set of simulated records: the healthy
+//! bearing and each defect site, at the study's eight speeds, for a factory-balanced rotor
+//! (e_u = 10 µm) and the study rig's unbalance (400 µm). Nothing here was used to choose the
+//! diagnosis's thresholds: the widths, defect positions, noise and the records' departures from
+//! the judging model are drawn afresh, from their own seed.
+//!
+//! Each record is judged on the force on the bearing (the housing's signal, as an
+//! accelerometer on it reads it) at 12 kHz, the rate of the CWRU drive-end records, and, for
+//! comparison, on the shaft displacement at the default 2049 Hz.
 //!
 //! cargo run --release --example diagnose_confusion
 
@@ -11,20 +16,40 @@ use motordyn::config::FaultKind;
 use motordyn::Config;
 
 const SPEEDS_RPM: [f64; 8] = [597.0, 897.0, 1196.0, 1496.0, 1796.0, 2096.0, 2395.0, 2695.0];
-const NOISE_UM: f64 = 0.01;
-/// The records' rotor differs from the diagnosis's model: 10 % more unbalance, and 1 µm more
-/// bearing play than the default 10 µm.
-const MISMATCH_UNBALANCE: f64 = 1.1;
-const MISMATCH_CLEARANCE_UM: f64 = 1.0;
+/// Records of each condition at each speed.
+const PER_CONDITION: usize = 2;
+/// The seed of the set's draws: not one that chose the thresholds.
+const SEED: u64 = 0x5eed_2026_1217;
 
-fn config(kind: FaultKind, width_mm: f64, rpm: f64, unbalance_um: f64) -> Config {
+/// How a record is measured.
+#[derive(Clone, Copy)]
+struct Channel {
+    name: &'static str,
+    force: bool,
+    sample_rate_hz: f64,
+    /// Gaussian measurement noise, in the signal's SI unit: 0.01 µm, or 0.2 N (0.01 µm through
+    /// a 2e7 N/m bearing).
+    noise: f64,
+}
+
+const CHANNELS: [Channel; 2] = [
+    Channel {
+        name: "force on the bearing, 12 kHz",
+        force: true,
+        sample_rate_hz: 12_000.0,
+        noise: 0.2,
+    },
+    Channel {
+        name: "shaft displacement, 2049 Hz",
+        force: false,
+        sample_rate_hz: 2049.0,
+        noise: 0.01e-6,
+    },
+];
+
+fn config(rpm: f64, unbalance_um: f64, channel: Channel) -> Config {
     let mut c = Config::default();
-    let set = |c: &mut Config, k: &str, v: toml::Value| c.set(k, v).unwrap();
-    set(&mut c, "fault.kind", kind.name().into());
-    set(&mut c, "fault.width_mm", width_mm.into());
-    if kind == FaultKind::OuterRace {
-        set(&mut c, "fault.position_deg", (-90.0).into());
-    }
+    let set = |c: &mut Config, k: &str, v: toml::Value| c.set(k, v).expect("a valid key");
     set(&mut c, "operating.speed_rpm", rpm.into());
     set(
         &mut c,
@@ -32,65 +57,91 @@ fn config(kind: FaultKind, width_mm: f64, rpm: f64, unbalance_um: f64) -> Config
         unbalance_um.into(),
     );
     set(&mut c, "solver.samples", 16384_i64.into());
+    set(
+        &mut c,
+        "solver.sample_rate_hz",
+        channel.sample_rate_hz.into(),
+    );
     c
 }
 
+fn signal(r: &motordyn::RunResult, channel: Channel) -> &[f64] {
+    if channel.force {
+        &r.record.bearing_y
+    } else {
+        &r.record.y
+    }
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    for unbalance_um in [10.0, 400.0] {
-        for with_baseline in [true, false] {
+    let conditions = [
+        FaultKind::None,
+        FaultKind::OuterRace,
+        FaultKind::InnerRace,
+        FaultKind::Ball,
+    ];
+    for channel in CHANNELS {
+        for unbalance_um in [10.0, 400.0] {
+            let mut rng = fastrand::Rng::with_seed(SEED);
             let mut table = [[0usize; 4]; 4];
             let mut by_speed = vec![(0usize, 0usize); SPEEDS_RPM.len()];
-            let mut seed = 0u64;
             for (i, &rpm) in SPEEDS_RPM.iter().enumerate() {
-                let healthy = motordyn::run(&config(FaultKind::None, 0.356, rpm, unbalance_um))?;
+                let model = config(rpm, unbalance_um, channel);
+                let healthy = motordyn::run(&model)?;
                 let op = healthy.summary.operating_point.clone();
-                let cases = [
-                    (FaultKind::None, 0.356),
-                    (FaultKind::None, 0.356),
-                    (FaultKind::OuterRace, 0.356),
-                    (FaultKind::OuterRace, 0.533),
-                    (FaultKind::InnerRace, 0.356),
-                    (FaultKind::InnerRace, 0.533),
-                    (FaultKind::Ball, 0.356),
-                    (FaultKind::Ball, 0.533),
-                ];
-                for (kind, width) in cases {
-                    let mut c = config(kind, width, rpm, unbalance_um * MISMATCH_UNBALANCE);
-                    c.set("bearing.radial_clearance_um", 10.0 + MISMATCH_CLEARANCE_UM)?;
-                    let r = motordyn::run(&c)?;
-                    seed += 1;
-                    let mut rng = fastrand::Rng::with_seed(seed);
-                    let y: Vec<f64> = r
-                        .record
-                        .y
-                        .iter()
-                        .map(|v| {
-                            let (u1, u2) = (rng.f64().max(1e-300), rng.f64());
-                            let g = (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos();
-                            v + NOISE_UM * 1e-6 * g
-                        })
-                        .collect();
-                    let baseline = with_baseline.then_some(healthy.record.y.as_slice());
-                    let rate = r.record.sample_rate_hz;
-                    let d = diagnose(&y, baseline, rate, Axis::Y, &op.faults, op.rotor_hz, None)
+                for &kind in conditions.iter() {
+                    for _ in 0..PER_CONDITION {
+                        let mut c = model.clone();
+                        // The rotor is not quite the model's: ±10 % unbalance, ±1 µm play.
+                        let unbalance = unbalance_um * (0.9 + 0.2 * rng.f64());
+                        c.set("rotor.unbalance_eccentricity_um", unbalance)?;
+                        c.set("bearing.radial_clearance_um", 9.0 + 2.0 * rng.f64())?;
+                        c.set("fault.kind", kind.name())?;
+                        // Between the CWRU sizes 0.178 and 0.533 mm.
+                        c.set("fault.width_mm", 0.178 + (0.533 - 0.178) * rng.f64())?;
+                        // An outer-race defect in the load zone, within ±30° of the bottom;
+                        // the others anywhere.
+                        let position = if kind == FaultKind::OuterRace {
+                            -90.0 + 60.0 * (rng.f64() - 0.5)
+                        } else {
+                            360.0 * rng.f64()
+                        };
+                        c.set("fault.position_deg", position)?;
+                        let r = motordyn::run(&c)?;
+                        let noisy: Vec<f64> = signal(&r, channel)
+                            .iter()
+                            .map(|v| {
+                                let (u1, u2) = (rng.f64().max(1e-300), rng.f64());
+                                let g =
+                                    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos();
+                                v + channel.noise * g
+                            })
+                            .collect();
+                        let d = diagnose(
+                            &noisy,
+                            Some(signal(&healthy, channel)),
+                            channel.sample_rate_hz,
+                            Axis::Y,
+                            &op.faults,
+                            op.rotor_hz,
+                            None,
+                        )
                         .ok_or("no band holds the fault frequencies")?;
-                    let truth = Condition::from(kind);
-                    let said = d.most_likely();
-                    let index = |c: Condition| Condition::ALL.iter().position(|&a| a == c).unwrap();
-                    table[index(truth)][index(said)] += 1;
-                    by_speed[i].1 += 1;
-                    by_speed[i].0 += usize::from(truth == said);
+                        let index =
+                            |c: Condition| Condition::ALL.iter().position(|&a| a == c).unwrap();
+                        let truth = Condition::from(kind);
+                        table[index(truth)][index(d.most_likely())] += 1;
+                        by_speed[i].1 += 1;
+                        by_speed[i].0 += usize::from(truth == d.most_likely());
+                    }
                 }
             }
             let right: usize = (0..4).map(|i| table[i][i]).sum();
             let all: usize = table.iter().flatten().sum();
             println!(
-                "e_u = {unbalance_um} µm, noise {NOISE_UM} µm, {}: {right}/{all} right ({:.0} %)",
-                if with_baseline {
-                    "against the healthy model"
-                } else {
-                    "SNR alone"
-                },
+                "{}, e_u = {unbalance_um} µm, against the healthy model: {right}/{all} right \
+                 ({:.0} %)",
+                channel.name,
                 100.0 * right as f64 / all as f64
             );
             println!("  true \\ said  healthy outer_race inner_race  ball");

@@ -226,3 +226,103 @@ fn a_faulty_record_converges_in_the_tolerance() {
     assert!(change(figures[0].0, figures[1].0) < 2e-3, "{figures:?}");
     assert!(change(figures[0].1, figures[1].1) < 2e-3, "{figures:?}");
 }
+
+/// A record's forces on the bearing as the text of a CSV with the columns `t_s`, `fbx_<unit>`,
+/// `fby_<unit>`, each force multiplied by `per_n`.
+fn force_csv(r: &motordyn::run::RunResult, unit: &str, per_n: f64) -> Vec<u8> {
+    let mut text = format!("t_s,fbx_{unit},fby_{unit}\n");
+    for i in 0..r.record.t.len() {
+        text.push_str(&format!(
+            "{},{},{}\n",
+            r.record.t[i],
+            r.record.bearing_x[i] * per_n,
+            r.record.bearing_y[i] * per_n
+        ));
+    }
+    text.into_bytes()
+}
+
+fn sidecar(column: &str) -> motordyn::measured::Sidecar {
+    motordyn::measured::Sidecar {
+        speed_rpm: Some(2695.0),
+        column: Some(column.into()),
+        ..Default::default()
+    }
+}
+
+/// At 2695 rpm a small defect's lines in the shaft's displacement are often within the
+/// varying compliance's (docs/model.md §7.7); the force on the bearing, sampled at 12 kHz,
+/// carries each impact. Read
+/// from a CSV through `diagnose`'s own path, against a judging model that differs from the
+/// record's rotor (10 µm against 11 µm unbalance, 10 µm against 11 µm play).
+#[test]
+fn the_force_on_the_bearing_names_each_defect_at_the_highest_speed() {
+    use motordyn::measured::diagnose::{diagnose_record, DiagnoseOptions};
+    let base = motordyn::ConfigBuilder::new()
+        .with_set("rotor.unbalance_eccentricity_um=10")
+        .unwrap()
+        .with_set("solver.sample_rate_hz=12000")
+        .unwrap();
+    for kind in [
+        FaultKind::None,
+        FaultKind::OuterRace,
+        FaultKind::InnerRace,
+        FaultKind::Ball,
+    ] {
+        let mut c = Config::default();
+        c.set("fault.kind", kind.name()).unwrap();
+        c.set("fault.width_mm", 0.3).unwrap();
+        if kind == FaultKind::OuterRace {
+            c.set("fault.position_deg", -80.0).unwrap();
+        }
+        c.set("operating.speed_rpm", 2695.0).unwrap();
+        c.set("rotor.unbalance_eccentricity_um", 11.0).unwrap();
+        c.set("bearing.radial_clearance_um", 11.0).unwrap();
+        c.set("solver.samples", 16384).unwrap();
+        c.set("solver.sample_rate_hz", 12000.0).unwrap();
+        let r = motordyn::run(&c).unwrap();
+        let path = std::path::Path::new("force.csv");
+        let record =
+            motordyn::measured::parse(path, &force_csv(&r, "n", 1.0), &sidecar("fby_n")).unwrap();
+        assert_eq!(record.quantity, motordyn::analysis::Quantity::Force);
+        let d = diagnose_record(&record, &base, &DiagnoseOptions::default()).unwrap();
+        assert_eq!(d.signal, motordyn::analysis::Quantity::Force);
+        assert_eq!(
+            d.diagnosis.most_likely(),
+            Condition::from(kind),
+            "{kind:?}: {:?}",
+            d.diagnosis.verdicts
+        );
+    }
+}
+
+/// A force column is read in N from its unit, pairs fbx with fby, and is refused by the
+/// displacement analysis, whose lines would be in N where it says µm.
+#[test]
+fn a_force_column_reads_in_newtons_and_only_the_diagnosis_takes_it() {
+    let mut c = Config::default();
+    c.set("solver.samples", 4096).unwrap();
+    let r = motordyn::run(&c).unwrap();
+    let path = std::path::Path::new("force.csv");
+    let record =
+        motordyn::measured::parse(path, &force_csv(&r, "kn", 1e-3), &sidecar("fby")).unwrap();
+    let y = record.y.as_ref().unwrap();
+    let x = record.x.as_ref().expect("fbx_kn pairs with fby_kn");
+    for (got, want) in y.iter().zip(&r.record.bearing_y).take(100) {
+        assert!(
+            (got - want).abs() <= 1e-9 * want.abs().max(1.0),
+            "{got} {want}"
+        );
+    }
+    assert!((x[7] - r.record.bearing_x[7]).abs() <= 1e-9 * r.record.bearing_x[7].abs().max(1.0));
+    let horizontal =
+        motordyn::measured::parse(path, &force_csv(&r, "kn", 1e-3), &sidecar("fbx_kn")).unwrap();
+    assert_eq!(horizontal.analysed_axis(), Axis::X);
+    let e = motordyn::measured::compare::analyze(&record, &c, None)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("`fby`") && e.contains("force") && e.contains("diagnose"),
+        "{e}"
+    );
+}

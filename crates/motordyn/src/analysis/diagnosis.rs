@@ -207,7 +207,7 @@ pub fn min_band_hz(faults: &FaultFrequencies, rotor_hz: f64) -> f64 {
         * 1.1
 }
 
-/// The envelope analysis of `signal` (metres, at `sample_rate_hz`, on `axis`) at the fault
+/// The envelope analysis of `signal` (m or N, at `sample_rate_hz`, on `axis`) at the fault
 /// frequencies `faults` of the rotor frequency `rotor_hz`, in `band` or, when `None`, in the
 /// band of the largest spectral kurtosis no narrower than [`min_band_hz`]. `None` when the band
 /// holds fewer than two bins, or no band is wide enough.
@@ -356,10 +356,11 @@ pub struct Diagnosis {
     pub envelope: EnvelopeAnalysis,
 }
 
-/// Diagnose the bearing from `signal` (metres at `sample_rate_hz`, on `axis`) with the fault
-/// frequencies `faults` at `rotor_hz`. Each defect site's evidence is read in `band`, or else
-/// in the band of the kurtogram's tree where it scores highest (a targeted band, after Smith et
-/// al., "Optimal demodulation-band selection for envelope-based diagnostics", MSSP 134, 2019).
+/// Diagnose the bearing from `signal` (a displacement in m or a bearing force in N, at
+/// `sample_rate_hz`, on `axis`) with the fault frequencies `faults` at `rotor_hz`. Each defect
+/// site's evidence is read in `band`, or else in the band of the kurtogram's tree where it
+/// scores highest (a targeted band, after Smith et al., "Optimal demodulation-band selection
+/// for envelope-based diagnostics", MSSP 134, 2019).
 /// With `baseline`, the healthy model's record at the same operating point, a line also counts
 /// only by its excess over the model's line: the varying compliance of a healthy bearing puts
 /// lines at BPFO that are no fault (§3.1). A site is named when its score reaches

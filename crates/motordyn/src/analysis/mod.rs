@@ -41,6 +41,46 @@ impl Axis {
     }
 }
 
+/// What a signal measures: the shaft's displacement (m), or the force the rotor puts on a
+/// bearing (N), which a rigid housing passes to its mounting: the housing's signal, read by an
+/// accelerometer on it (docs/model.md §7.7).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Quantity {
+    /// Shaft displacement, m.
+    #[default]
+    Displacement,
+    /// Force on a bearing, N.
+    Force,
+}
+
+impl Quantity {
+    /// `displacement` or `force`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Quantity::Displacement => "displacement",
+            Quantity::Force => "force",
+        }
+    }
+
+    /// The unit a squared signal is written in, as a column name ends (`um2`, `n2`), and that
+    /// unit per SI unit (m², N²).
+    pub fn squared_unit(self) -> (&'static str, f64) {
+        match self {
+            Quantity::Displacement => ("um2", 1e12),
+            Quantity::Force => ("n2", 1.0),
+        }
+    }
+
+    /// The squared unit as a figure's axis writes it (µm², N²).
+    pub fn squared_label(self) -> &'static str {
+        match self {
+            Quantity::Displacement => "µm²",
+            Quantity::Force => "N²",
+        }
+    }
+}
+
 impl std::fmt::Display for Axis {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.name())

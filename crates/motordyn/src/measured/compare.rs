@@ -11,7 +11,7 @@ use crate::analysis::record::{
     analyze_record, Analysis, AnalysisSettings, Displacements, EnvelopeRequest,
 };
 use crate::analysis::{
-    amplitude_spectrum, joint_fit_normal, median, Axis, FitStatus, JointFit, QuickFit,
+    amplitude_spectrum, joint_fit_normal, median, Axis, FitStatus, JointFit, Quantity, QuickFit,
 };
 use crate::config::{Config, ConfigBuilder, OperatingOverride, OperatingSpec};
 use crate::error::{number, Error, Setting};
@@ -176,9 +176,33 @@ pub(crate) fn nominal_operating_point(
     Ok(OperatingPoint::from_config(&op, config.motor.pole_pairs)?)
 }
 
-/// Analyse a record: the mean-removed spectrum, the running speed, and the named lines by the
-/// joint fit. `resolution_hz` is the line spacing the record must resolve (1/(4T) ≤ it).
+/// Analyse a displacement record: the mean-removed spectrum, the running speed, and the named
+/// lines by the joint fit. `resolution_hz` is the line spacing the record must resolve
+/// (1/(4T) ≤ it). A record of bearing forces is refused: its lines are not displacements
+/// (`diagnose` reads it, [`crate::measured::diagnose::diagnose_record`]).
 pub fn analyze(
+    record: &MeasuredRecord,
+    config: &Config,
+    resolution_hz: Option<f64>,
+) -> Result<RecordAnalysis, Error> {
+    if record.quantity != Quantity::Displacement {
+        return Err(RecordError::Format {
+            path: record.path.display().to_string(),
+            message: format!(
+                "column `{}` is a {} (N): analyze, compare and calibrate read shaft \
+                 displacements (m, mm, um); diagnose reads bearing forces too",
+                crate::error::echo(record.meta.column.as_deref().unwrap_or("y")),
+                record.quantity.name()
+            ),
+        }
+        .into());
+    }
+    analyze_signal(record, config, resolution_hz)
+}
+
+/// [`analyze`] on a record of either quantity: the lines of a force record are in N where
+/// the analysis says m. For the diagnosis, which reads only the speed and the envelope.
+pub fn analyze_signal(
     record: &MeasuredRecord,
     config: &Config,
     resolution_hz: Option<f64>,

@@ -6,9 +6,10 @@ use serde::Serialize;
 use std::path::{Path, PathBuf};
 
 use crate::analysis::diagnosis::{diagnose, diagnose_with_envelope, Diagnosis};
+use crate::analysis::{Axis, Quantity};
 use crate::config::{Config, ConfigBuilder, FaultKind};
 use crate::error::{number, Error, RecordError};
-use crate::measured::compare::{analyze, simulate_like, RecordAnalysis};
+use crate::measured::compare::{analyze_signal, simulate_like, RecordAnalysis};
 use crate::measured::files::write_envelope;
 use crate::measured::MeasuredRecord;
 use crate::model::bearing::BearingGeometry;
@@ -31,6 +32,8 @@ pub struct RecordDiagnosis {
     pub speed_rpm: f64,
     /// The rotor frequency f_r, Hz.
     pub rotor_hz: f64,
+    /// What the diagnosed column measures: the shaft's displacement, or the force on a bearing.
+    pub signal: Quantity,
     /// The fault frequencies of the configured bearing at f_r (§3.1), Hz.
     #[serde(flatten)]
     pub faults: FaultFrequencies,
@@ -39,20 +42,23 @@ pub struct RecordDiagnosis {
     pub diagnosis: Diagnosis,
 }
 
-/// Diagnose `record` with the bearing of `base` (its `[fault]` group is ignored: the healthy
-/// model is the baseline), in the envelope band of its `[analysis]` group if given.
+/// Diagnose `record`, a shaft displacement or the force on a bearing (the housing's signal),
+/// with the bearing of `base` (its `[fault]` group is ignored: the healthy model is the
+/// baseline, on the record's axis and quantity), in the envelope band of its `[analysis]`
+/// group if given.
 pub fn diagnose_record(
     record: &MeasuredRecord,
     base: &ConfigBuilder,
     options: &DiagnoseOptions,
 ) -> Result<RecordDiagnosis, Error> {
     let config: Config = base.clone().build()?;
-    let analysis = analyze(record, &config, options.resolution_hz)?;
+    let analysis = analyze_signal(record, &config, options.resolution_hz)?;
     diagnose_analysed(record, base, &analysis, options)
 }
 
-/// [`diagnose_record`] on the record's analysis `analysis` (of [`analyze`] with `base`'s
-/// configuration), when the caller has it already.
+/// [`diagnose_record`] on the record's analysis `analysis` (of
+/// [`crate::measured::compare::analyze`] with `base`'s configuration), when the caller has it
+/// already.
 pub fn diagnose_analysed(
     record: &MeasuredRecord,
     base: &ConfigBuilder,
@@ -95,9 +101,11 @@ pub fn diagnose_analysed(
             .clone()
             .with_value("fault.kind", FaultKind::None.name())?;
         let run = simulate_like(&healthy, record, analysis)?;
-        Some(match analysis.axis {
-            crate::analysis::Axis::X => run.record.x,
-            crate::analysis::Axis::Y => run.record.y,
+        Some(match (record.quantity, analysis.axis) {
+            (Quantity::Displacement, Axis::X) => run.record.x,
+            (Quantity::Displacement, Axis::Y) => run.record.y,
+            (Quantity::Force, Axis::X) => run.record.bearing_x,
+            (Quantity::Force, Axis::Y) => run.record.bearing_y,
         })
     };
     let no_band = || Error::Analysis {
@@ -134,6 +142,7 @@ pub fn diagnose_analysed(
     Ok(RecordDiagnosis {
         speed_rpm: analysis.speed_rpm,
         rotor_hz: f_r,
+        signal: record.quantity,
         faults,
         diagnosis,
     })
@@ -146,6 +155,11 @@ pub fn write_diagnosis(dir: &Path, d: &RecordDiagnosis) -> Result<Vec<PathBuf>, 
     let json = dir.join("diagnosis.json");
     write_json(&json, d)?;
     let mut written = vec![json];
-    written.extend(write_envelope(dir, &d.diagnosis.envelope, d.speed_rpm)?);
+    written.extend(write_envelope(
+        dir,
+        &d.diagnosis.envelope,
+        d.signal,
+        d.speed_rpm,
+    )?);
     Ok(written)
 }

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use crate::analysis::diagnosis::EnvelopeAnalysis;
 use crate::analysis::lines::{Line, Peak};
-use crate::analysis::Axis;
+use crate::analysis::{Axis, Quantity};
 use crate::config::ConfigBuilder;
 use crate::error::Error;
 use crate::measured::calibrate::{calibrated_config, Calibration, ResidualRow};
@@ -233,28 +233,31 @@ pub fn write_analysis(dir: &Path, a: &RecordAnalysis) -> Result<Vec<PathBuf>, Er
     )?;
     let mut written = vec![json, spectrum];
     if let Some(e) = &a.analysis.envelope {
-        written.extend(write_envelope(dir, e, a.speed_rpm)?);
+        written.extend(write_envelope(dir, e, Quantity::Displacement, a.speed_rpm)?);
     }
     Ok(written)
 }
 
-/// `envelope_spectrum.csv` (f_hz, envelope_um2), `kurtogram.csv` (level, lo_hz, hi_hz,
-/// kurtosis) when the kurtogram chose the band, and the figures `envelope_spectrum.svg`,
-/// `kurtogram.svg` with their PNGs, for a record at `speed_rpm`.
+/// `envelope_spectrum.csv` (f_hz, envelope_um2, or envelope_n2 for a force), `kurtogram.csv`
+/// (level, lo_hz, hi_hz, kurtosis) when the kurtogram chose the band, and the figures
+/// `envelope_spectrum.svg`, `kurtogram.svg` with their PNGs, for a record of `quantity` at
+/// `speed_rpm`.
 pub fn write_envelope(
     dir: &Path,
     e: &EnvelopeAnalysis,
+    quantity: Quantity,
     speed_rpm: f64,
 ) -> Result<Vec<PathBuf>, Error> {
     let spectrum = dir.join("envelope_spectrum.csv");
+    let (unit, per_si) = quantity.squared_unit();
     write_csv(
         &spectrum,
-        &["f_hz", "envelope_um2"],
+        &["f_hz", &format!("envelope_{unit}")],
         e.spectrum
             .frequency_hz
             .iter()
             .zip(&e.spectrum.amplitude)
-            .map(|(f, a)| [format!("{f:.9e}"), format!("{:.9e}", a * 1e12)]),
+            .map(|(f, a)| [format!("{f:.9e}"), format!("{:.9e}", a * per_si)]),
     )?;
     let mut written = vec![spectrum];
     let title = format!(
@@ -263,7 +266,7 @@ pub fn write_envelope(
     );
     let mut figures = vec![(
         "envelope_spectrum",
-        envelope_spectrum_svg(e, &title).map_err(|x| Error::output(dir, x))?,
+        envelope_spectrum_svg(e, quantity, &title).map_err(|x| Error::output(dir, x))?,
     )];
     if e.kurtogram.is_none() {
         // A given band has no kurtogram: an earlier call's must not pass for this one's.

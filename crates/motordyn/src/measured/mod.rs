@@ -10,45 +10,62 @@ pub mod files;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-use crate::analysis::Axis;
+use crate::analysis::{Axis, Quantity};
 pub use crate::error::RecordError;
 use crate::error::Setting;
 
-/// Length units a record may carry.
+/// Units a record's analysed column may carry: lengths for a shaft displacement, forces for the
+/// force on a bearing (the housing's signal, docs/model.md §7.7).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
-pub(crate) enum LengthUnit {
+pub(crate) enum RecordUnit {
     /// Metres.
     M,
     /// Millimetres.
     Mm,
     /// Micrometres.
     Um,
+    /// Newtons.
+    N,
+    /// Kilonewtons.
+    Kn,
 }
 
-impl LengthUnit {
-    /// Read a unit name: `m`, `mm`, or `um` (also `µm`, `micron`, `microns`), in any case.
+impl RecordUnit {
+    /// Read a unit name: `m`, `mm`, `um` (also `µm`, `micron`, `microns`), `n` or `kn`, in any
+    /// case.
     pub(crate) fn parse(s: &str) -> Result<Self, RecordError> {
         match s.trim().to_ascii_lowercase().as_str() {
-            "m" => Ok(LengthUnit::M),
-            "mm" => Ok(LengthUnit::Mm),
-            "um" | "µm" | "micron" | "microns" => Ok(LengthUnit::Um),
+            "m" => Ok(RecordUnit::M),
+            "mm" => Ok(RecordUnit::Mm),
+            "um" | "µm" | "micron" | "microns" => Ok(RecordUnit::Um),
+            "n" => Ok(RecordUnit::N),
+            "kn" => Ok(RecordUnit::Kn),
             _ => Err(RecordError::Unit {
                 unit: s.to_string(),
             }),
         }
     }
 
-    /// Metres per unit.
+    /// SI units (m or N) per unit.
     pub(crate) fn to_si(self) -> f64 {
         match self {
-            LengthUnit::M => 1.0,
-            LengthUnit::Mm => 1e-3,
-            LengthUnit::Um => 1e-6,
+            RecordUnit::M | RecordUnit::N => 1.0,
+            RecordUnit::Mm => 1e-3,
+            RecordUnit::Um => 1e-6,
+            RecordUnit::Kn => 1e3,
         }
     }
 
-    /// The unit a column name carries: `y_um`, `y_mm`, `y (mm)`, `y[um]`.
+    /// What a column in this unit measures.
+    pub(crate) fn quantity(self) -> Quantity {
+        match self {
+            RecordUnit::M | RecordUnit::Mm | RecordUnit::Um => Quantity::Displacement,
+            RecordUnit::N | RecordUnit::Kn => Quantity::Force,
+        }
+    }
+
+    /// The unit a column name carries: `y_um`, `y_mm`, `y (mm)`, `y[um]`, `fby_n`.
     fn from_name(name: &str) -> Option<Self> {
         let n = normalized(name);
         let (_, suffix) = n.rsplit_once('_')?;
@@ -59,8 +76,8 @@ impl LengthUnit {
     }
 }
 
-/// The units a column's name may end with (`y_um`).
-const UNIT_SUFFIXES: [&str; 4] = ["um", "µm", "mm", "m"];
+/// The units a column's name may end with (`y_um`, `fby_n`).
+const UNIT_SUFFIXES: [&str; 6] = ["um", "µm", "mm", "m", "n", "kn"];
 
 /// Metadata beside a record: `FILE.csv` pairs with `FILE.toml`.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -74,9 +91,10 @@ pub struct Sidecar {
     pub temperature_c: Option<f64>,
     /// Sample rate, in Hz, for a record without a time column (checked against one if both exist).
     pub sample_rate_hz: Option<f64>,
-    /// The displacement column to analyse (default `y`); a name starting with `x` is horizontal.
+    /// The column to analyse (default `y`): a shaft displacement, or the force on a bearing
+    /// (`fby_n`, read by `diagnose` alone); a name starting with `x` (`fbx`) is horizontal.
     pub column: Option<String>,
-    /// Displacement unit, for a column whose name does not carry it.
+    /// The column's unit (m, mm, um, N, kN), for a column whose name does not carry it.
     pub unit: Option<String>,
 }
 
@@ -112,9 +130,10 @@ impl Sidecar {
     }
 }
 
-/// A measured record in SI units, its displacements by axis (docs/model.md §0): the analysed
-/// column on its axis ([`MeasuredRecord::analysed_axis`]), and the horizontal column paired with
-/// a vertical one when the record has it.
+/// A measured record in SI units, its signals by axis (docs/model.md §0): the analysed column
+/// on its axis ([`MeasuredRecord::analysed_axis`]), and the horizontal column paired with a
+/// vertical one when the record has it. The columns are shaft displacements (m), or the forces
+/// on a bearing (N) when the analysed column's unit is a force.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MeasuredRecord {
     /// The file it was read from.
@@ -123,18 +142,24 @@ pub struct MeasuredRecord {
     pub sample_rate_hz: f64,
     /// Time of the first sample, s (0 without a time column).
     pub start_time_s: f64,
-    /// Horizontal displacement, m: the analysed column when it is horizontal, else the `x…`
-    /// column paired with the vertical one, when the record has it.
+    /// Horizontal signal, m or N: the analysed column when it is horizontal, else the `x…`
+    /// (`fbx…`) column paired with the vertical one, when the record has it.
     pub x: Option<Vec<f64>>,
-    /// Vertical displacement, m: the analysed column unless it is horizontal.
+    /// Vertical signal, m or N: the analysed column unless it is horizontal.
     pub y: Option<Vec<f64>>,
+    /// What the columns measure.
+    pub quantity: Quantity,
     /// The record's metadata after flags overrode the sidecar.
     pub meta: Sidecar,
 }
 
-/// Whether a displacement column of that name is horizontal: its name starts with `x`.
+/// Whether a column of that name is horizontal: its name starts with `x`, or with `fbx` for the
+/// force on a bearing.
 fn is_horizontal(column: Option<&str>) -> bool {
-    column.is_some_and(|c| c.trim().to_ascii_lowercase().starts_with('x'))
+    column.is_some_and(|c| {
+        let c = c.trim().to_ascii_lowercase();
+        c.starts_with('x') || c.starts_with("fbx")
+    })
 }
 
 impl MeasuredRecord {
@@ -625,7 +650,7 @@ pub fn parse(path: &Path, bytes: &[u8], meta: &Sidecar) -> Result<MeasuredRecord
 fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord, RecordError> {
     let p = || path.display().to_string();
     let meta = meta.clone();
-    let flag_unit = meta.unit.as_deref().map(LengthUnit::parse).transpose()?;
+    let flag_unit = meta.unit.as_deref().map(RecordUnit::parse).transpose()?;
     let wanted = meta.column.clone().unwrap_or_else(|| "y".into());
     let axis = if is_horizontal(meta.column.as_deref()) {
         Axis::X
@@ -655,7 +680,7 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
                 };
                 let prefixed = |i: &usize| {
                     n[*i].strip_prefix(&want).is_some_and(|rest| {
-                        rest.starts_with('_') && LengthUnit::from_name(&n[*i]).is_some()
+                        rest.starts_with('_') && RecordUnit::from_name(&n[*i]).is_some()
                     })
                 };
                 for kind in [&with_unit as &dyn Fn(&usize) -> bool, &prefixed] {
@@ -684,10 +709,12 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
                 available: crate::error::echo(&names.join(", ")),
             })?;
             let y_name = &n[yi];
-            // x pairs with y: the same name with its leading "y" replaced by "x".
-            let xi = y_name
-                .strip_prefix('y')
-                .and_then(|rest| n.iter().position(|c| *c == format!("x{rest}")));
+            // x pairs with y: the same name with its leading "y" ("fby") replaced by "x" ("fbx").
+            let xi = ["y", "fby"].iter().find_map(|lead| {
+                let rest = y_name.strip_prefix(lead)?;
+                let x = format!("{}x{rest}", &lead[..lead.len() - 1]);
+                n.iter().position(|c| *c == x)
+            });
             let times: Vec<usize> = (0..n.len())
                 .filter(|&i| TIME_NAMES.contains(&n[i].as_str()))
                 .collect();
@@ -722,7 +749,7 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
                     ),
                 });
             }
-            let unit = LengthUnit::from_name(&names[yi]).or(flag_unit);
+            let unit = RecordUnit::from_name(&names[yi]).or(flag_unit);
             let time = ti.map(|i| {
                 let scale = if n[i].ends_with("ms") { 1e-3 } else { 1.0 };
                 let mut t = std::mem::take(&mut table.columns[i]);
@@ -770,8 +797,8 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
     };
     let unit = unit.ok_or_else(|| RecordError::NeedsSetting {
         path: p(),
-        message: "the displacement unit is unknown: name the column with its unit (y_um, y_mm, \
-                  y_m) or give the unit"
+        message: "the column's unit is unknown: name the column with its unit (y_um, y_mm, y_m, \
+                  fby_n) or give the unit"
             .into(),
         setting: Setting::Unit,
     })?;
@@ -857,9 +884,10 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
         });
     }
     let si = unit.to_si();
+    let quantity = unit.quantity();
     let analysed: Vec<f64> = analysed.iter().map(|v| v * si).collect();
     let paired: Option<Vec<f64>> = paired.map(|x| x.iter().map(|v| v * si).collect());
-    check_signal(path, axis.name(), &analysed)?;
+    check_signal(path, axis.name(), &analysed, quantity)?;
     if let Some(x) = &paired {
         if x.len() != analysed.len() {
             return Err(RecordError::Format {
@@ -871,7 +899,7 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
                 ),
             });
         }
-        check_signal(path, "x", x)?;
+        check_signal(path, "x", x, quantity)?;
     }
     // Only a vertical column has an x paired with it (a horizontal one is x itself).
     let (x, y) = match axis {
@@ -884,18 +912,24 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
         start_time_s,
         x,
         y,
+        quantity,
         meta,
     })
 }
 
-/// A displacement signal must vary, and stay below a metre (anything larger is a unit error).
-fn check_signal(path: &Path, name: &str, v: &[f64]) -> Result<(), RecordError> {
+/// A signal must vary, and stay below a metre for a displacement or a meganewton for a force
+/// (anything larger is a unit error).
+fn check_signal(path: &Path, name: &str, v: &[f64], quantity: Quantity) -> Result<(), RecordError> {
     let p = || path.display().to_string();
-    if let Some(i) = v.iter().position(|a| a.abs() >= 1.0) {
+    let (limit, unit, what) = match quantity {
+        Quantity::Displacement => (1.0, "m", "a shaft displacement"),
+        Quantity::Force => (1e6, "N", "a bearing force"),
+    };
+    if let Some(i) = v.iter().position(|a| a.abs() >= limit) {
         return Err(RecordError::Format {
             path: p(),
             message: format!(
-                "{name} = {:.3e} m at sample {}: not a shaft displacement; check the unit",
+                "{name} = {:.3e} {unit} at sample {}: not {what}; check the unit",
                 v[i],
                 i + 1
             ),
@@ -911,7 +945,7 @@ fn check_signal(path: &Path, name: &str, v: &[f64]) -> Result<(), RecordError> {
         return Err(RecordError::Format {
             path: p(),
             message: format!(
-                "{name} does not vary (range {:.3e} m): there is no vibration to analyse",
+                "{name} does not vary (range {:.3e} {unit}): there is no vibration to analyse",
                 hi - lo
             ),
         });

@@ -6,6 +6,7 @@ use plotters::prelude::*;
 use super::{render, PlotError, PlotResult};
 use crate::analysis::diagnosis::{Condition, EnvelopeAnalysis, HARMONICS};
 use crate::analysis::envelope::Kurtogram;
+use crate::analysis::Quantity;
 
 fn colour(kind: Condition) -> RGBColor {
     match kind {
@@ -16,9 +17,10 @@ fn colour(kind: Condition) -> RGBColor {
     }
 }
 
-/// The squared-envelope spectrum of `e` (µm²) up to the highest marked harmonic, each defect
-/// site's harmonics marked in its colour.
-pub fn envelope_spectrum_svg(e: &EnvelopeAnalysis, title: &str) -> PlotResult {
+/// The squared-envelope spectrum of `e`, a signal of `quantity` (in µm² or N²), up to the
+/// highest marked harmonic, each defect site's harmonics marked in its colour.
+pub fn envelope_spectrum_svg(e: &EnvelopeAnalysis, quantity: Quantity, title: &str) -> PlotResult {
+    let (_, per_si) = quantity.squared_unit();
     let s = &e.spectrum;
     if s.amplitude.iter().any(|a| !a.is_finite()) {
         return Err(PlotError::Data(
@@ -39,7 +41,7 @@ pub fn envelope_spectrum_svg(e: &EnvelopeAnalysis, title: &str) -> PlotResult {
         .zip(&s.amplitude)
         .skip(1)
         .take_while(|(&f, _)| f <= f_max)
-        .map(|(&f, &a)| (f, a * 1e12))
+        .map(|(&f, &a)| (f, a * per_si))
         .collect();
     let peak = points.iter().fold(0.0_f64, |m, p| m.max(p.1)).max(1e-18);
     render(|root| {
@@ -52,7 +54,7 @@ pub fn envelope_spectrum_svg(e: &EnvelopeAnalysis, title: &str) -> PlotResult {
         chart
             .configure_mesh()
             .x_desc("frequency f (Hz)")
-            .y_desc("squared envelope (µm²)")
+            .y_desc(format!("squared envelope ({})", quantity.squared_label()))
             .draw()?;
         chart.draw_series(LineSeries::new(points.iter().copied(), &BLUE))?;
         for f in &e.faults {

@@ -24,6 +24,12 @@ def test_the_dataset_loads_with_numpy(cli, tmp_path):
     assert np.isfinite(signals).all()
     # y sags under gravity by some µm: the unit is µm, not m.
     assert -20 < signals[:, 1].mean() < -1
+    forces = ds["forces_n"]
+    assert forces.dtype == np.float32 and forces.shape == (2, 2, 2048)
+    # The rotor presses down on the bearings with its weight, 5 kg × 9.81 m/s² = 49 N, and the
+    # pull toward the gap its sag narrows: the unit is N.
+    assert -150 < forces[:, 1].mean() < -49.05, forces[:, 1].mean()
+    assert float(ds["noise_n"]) == 1.0
     assert list(ds["kind"]) == ["none", "inner_race"]
     assert list(ds["kind_names"][ds["kind_code"]]) == ["none", "inner_race"]
     assert float(ds["sample_rate_hz"]) == 2049.0

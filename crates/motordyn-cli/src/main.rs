@@ -15,7 +15,7 @@ use motordyn::model::bearing::BearingReport;
 use motordyn::output::check_folder;
 use motordyn::sweep::faults::{
     is_dataset_folder, merge_faults, run_faults, DatasetOutcome, FaultGrid, CWRU_WIDTHS_MM,
-    DEFAULT_NOISE_UM, DEFAULT_SAMPLES, DEFAULT_SLIPS, LOAD_ZONE_DEG,
+    DEFAULT_NOISE_N, DEFAULT_NOISE_UM, DEFAULT_SAMPLES, DEFAULT_SLIPS, LOAD_ZONE_DEG,
 };
 use motordyn::sweep::{
     inclusive_range, run_sweep, speed_points, temperature_points, Heated, SpeedList, SweepOptions,
@@ -371,6 +371,9 @@ struct FaultsArgs {
     /// Standard deviation of the Gaussian measurement noise added to x and y, µm (0: none).
     #[arg(long = "noise-um", value_name = "UM", default_value_t = DEFAULT_NOISE_UM, allow_hyphen_values = true)]
     noise_um: f64,
+    /// Standard deviation of the Gaussian noise added to the forces on the bearing, N (0: none).
+    #[arg(long = "noise-n", value_name = "N", default_value_t = DEFAULT_NOISE_N, allow_hyphen_values = true)]
+    noise_n: f64,
     /// Seed of the noise and the jitter; each record draws from a stream of (seed, record).
     #[arg(long, default_value_t = 0, allow_hyphen_values = true)]
     seed: u64,
@@ -406,6 +409,7 @@ fn grid_flag(field: GridField) -> &'static str {
         GridField::HealthyRepeats => "--healthy-repeats",
         GridField::Samples => "--samples",
         GridField::NoiseUm => "--noise-um",
+        GridField::NoiseN => "--noise-n",
     }
 }
 
@@ -426,6 +430,7 @@ fn sweep_faults(args: FaultsArgs) -> anyhow::Result<()> {
         healthy_repeats: args.healthy_repeats,
         samples: Some(args.samples),
         noise_um: args.noise_um,
+        noise_n: args.noise_n,
         seed: args.seed,
     };
     let options = args.parallel.options(Bar::records());

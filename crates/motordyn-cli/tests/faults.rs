@@ -109,20 +109,30 @@ impl Dataset {
         }
     }
 
-    /// `signals_um` and its shape [records, 2, samples].
-    fn signals(&self) -> (&[u64], &[f32]) {
-        let (shape, array) = self.get("signals_um");
+    /// The float32 array `name` (`signals_um`, `forces_n`) and its shape [records, 2, samples].
+    fn channels(&self, name: &str) -> (&[u64], &[f32]) {
+        let (shape, array) = self.get(name);
         match array {
             Array::F32(v) => (shape, v),
-            other => panic!("signals_um: {other:?}"),
+            other => panic!("{name}: {other:?}"),
         }
     }
 
-    /// Axis `axis` (0 x, 1 y) of record `r`.
-    fn signal(&self, r: usize, axis: usize) -> &[f32] {
-        let (shape, v) = self.signals();
+    /// `signals_um` and its shape [records, 2, samples].
+    fn signals(&self) -> (&[u64], &[f32]) {
+        self.channels("signals_um")
+    }
+
+    /// Axis `axis` (0 x, 1 y) of record `r` in the array `name`.
+    fn channel(&self, name: &str, r: usize, axis: usize) -> &[f32] {
+        let (shape, v) = self.channels(name);
         let n = shape[2] as usize;
         &v[(2 * r + axis) * n..(2 * r + axis + 1) * n]
+    }
+
+    /// Axis `axis` (0 x, 1 y) of record `r`'s displacement.
+    fn signal(&self, r: usize, axis: usize) -> &[f32] {
+        self.channel("signals_um", r, axis)
     }
 }
 
@@ -213,7 +223,11 @@ fn a_small_grid_gives_its_records_and_their_labels() {
         "{drop:?}"
     );
     assert_eq!(d.f64s("depth_um")[4], 50.0);
-    for (name, value) in [("sample_rate_hz", 2049.0), ("noise_um", 0.05)] {
+    for (name, value) in [
+        ("sample_rate_hz", 2049.0),
+        ("noise_um", 0.05),
+        ("noise_n", 1.0),
+    ] {
         assert_eq!(d.get(name), &(vec![], Array::F64(vec![value])));
     }
     assert_eq!(d.get("seed"), &(vec![], Array::U64(vec![0])));
@@ -339,8 +353,14 @@ fn the_noise_is_the_seeds_and_of_the_asked_deviation() {
         "--samples",
         "4096",
     ];
-    faults(&[&grid[..], &["--noise-um", "0"]].concat(), &d("clean"));
-    faults(&[&grid[..], &["--noise-um", "1"]].concat(), &d("noisy"));
+    faults(
+        &[&grid[..], &["--noise-um", "0", "--noise-n", "0"]].concat(),
+        &d("clean"),
+    );
+    faults(
+        &[&grid[..], &["--noise-um", "1", "--noise-n", "2"]].concat(),
+        &d("noisy"),
+    );
     faults(
         &[&grid[..], &["--noise-um", "1", "--seed", "1"]].concat(),
         &d("other"),
@@ -369,6 +389,21 @@ fn the_noise_is_the_seeds_and_of_the_asked_deviation() {
     // x and y draw apart: uncorrelated within 4 standard errors (1/√4096).
     let corr = x.iter().zip(&y).map(|(a, b)| a * b).sum::<f64>() / (x.len() as f64 * std * std);
     assert!(corr.abs() < 0.0625, "x-y noise correlation {corr}");
+    // The forces' noise, of its own deviation.
+    let f: Vec<f64> = (0..2)
+        .flat_map(|axis| {
+            noisy
+                .channel("forces_n", 0, axis)
+                .iter()
+                .zip(clean.channel("forces_n", 0, axis))
+                .map(|(a, b)| f64::from(*a) - f64::from(*b))
+        })
+        .collect();
+    let f_std = (f.iter().map(|v| v * v).sum::<f64>() / f.len() as f64).sqrt();
+    assert!(
+        (f_std - 2.0).abs() < 0.06,
+        "force noise std {f_std} N, asked 2 N"
+    );
     // Another seed, another noise on the same record.
     let o = noise(&other, 0);
     let differ = x.iter().zip(&o).filter(|(a, b)| a != b).count();
@@ -400,6 +435,8 @@ fn without_noise_a_record_is_the_simulated_one() {
             "--cage-angle-jitter-deg",
             "10",
             "--noise-um",
+            "0",
+            "--noise-n",
             "0",
             "--samples",
             "4096",
@@ -446,6 +483,17 @@ fn without_noise_a_record_is_the_simulated_one() {
                 .filter(|(s, m)| s.to_bits() != ((**m * 1e6) as f32).to_bits())
                 .count();
             assert_eq!(differ, 0, "{kind}, axis {axis}: {differ} samples differ");
+        }
+        let forces = [&result.record.bearing_x, &result.record.bearing_y];
+        for (axis, simulated) in forces.into_iter().enumerate() {
+            let stored = d.channel("forces_n", r, axis);
+            assert_eq!(stored.len(), simulated.len());
+            let differ = stored
+                .iter()
+                .zip(simulated)
+                .filter(|(s, m)| s.to_bits() != (**m as f32).to_bits())
+                .count();
+            assert_eq!(differ, 0, "{kind}, force axis {axis}: {differ} differ");
         }
         assert_eq!(
             d.f64s("supply_hz")[r],
@@ -528,6 +576,7 @@ fn bad_input_names_the_flag() {
         (&["--samples", "-5"], &["--samples", "-5"]),
         (&["--seed", "-1"], &["--seed", "-1"]),
         (&["--noise-um", "-1"], &["--noise-um -1", "[0, 10000]"]),
+        (&["--noise-n", "-2"], &["--noise-n -2", "[0, 1e6] N"]),
         (
             &["--noise-um", "nan"],
             &["--noise-um NaN", "not a finite number"],

@@ -521,6 +521,8 @@ pub enum GridField {
     Samples,
     /// The measurement noise's standard deviation, µm.
     NoiseUm,
+    /// The force channels' noise, N.
+    NoiseN,
 }
 
 impl GridField {
@@ -540,6 +542,7 @@ impl GridField {
             GridField::HealthyRepeats => "healthy_repeats",
             GridField::Samples => "samples",
             GridField::NoiseUm => "noise_um",
+            GridField::NoiseN => "noise_n",
         }
     }
 }

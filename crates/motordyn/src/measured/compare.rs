@@ -179,7 +179,7 @@ pub(crate) fn nominal_operating_point(
 /// Analyse a displacement record: the mean-removed spectrum, the running speed, and the named
 /// lines by the joint fit. `resolution_hz` is the line spacing the record must resolve
 /// (1/(4T) ≤ it). A record of bearing forces is refused: its lines are not displacements
-/// (`diagnose` reads it, [`crate::measured::diagnose::diagnose_record`]).
+/// (`diagnose` reads it).
 pub fn analyze(
     record: &MeasuredRecord,
     config: &Config,

@@ -38,6 +38,9 @@ pub const DEFAULT_SLIPS: [f64; 3] = [0.0033, 0.02, 0.04];
 pub const DEFAULT_SAMPLES: u64 = 16384;
 /// The measurement noise's standard deviation unless the grid says otherwise, µm.
 pub const DEFAULT_NOISE_UM: f64 = 0.05;
+/// The force channels' noise unless the grid says otherwise, N: about 0.05 µm through the
+/// bearing's stiffness of 2.7e7 N/m.
+pub const DEFAULT_NOISE_N: f64 = 1.0;
 /// The outer-race defect's angle unless the grid says otherwise: the bottom of the race, where
 /// gravity loads the balls, degrees.
 pub const LOAD_ZONE_DEG: f64 = -90.0;
@@ -48,7 +51,9 @@ const DATASET: &str = "dataset.npz";
 const LABELS: &str = "labels.csv";
 const FAILED: &str = "failed.csv";
 /// The first bytes of a record file.
-const MAGIC: &[u8; 8] = b"MDFREC01";
+const MAGIC: &[u8; 8] = b"MDFREC02";
+/// Signal channels of a record: x, y (µm), then the forces on the bearing fbx, fby (N).
+const CHANNELS: usize = 4;
 
 /// What the grid replaces in the base configuration (the refusal of a key assigned otherwise).
 const REPLACES: &str = "a fault dataset gives each record its fault.kind, fault.width_mm and \
@@ -90,6 +95,8 @@ pub struct FaultGrid {
     /// Standard deviation of the Gaussian noise added to x and y, µm; 0 leaves the simulated
     /// record.
     pub noise_um: f64,
+    /// Standard deviation of the Gaussian noise added to the forces on the bearing, N.
+    pub noise_n: f64,
     /// The seed of every record's stream of draws (noise, jitter).
     pub seed: u64,
 }
@@ -113,6 +120,7 @@ impl Default for FaultGrid {
             healthy_repeats: None,
             samples: Some(DEFAULT_SAMPLES),
             noise_um: DEFAULT_NOISE_UM,
+            noise_n: DEFAULT_NOISE_N,
             seed: 0,
         }
     }
@@ -124,6 +132,8 @@ pub const MAX_REPEATS: u32 = 1_000_000;
 const MAX_JITTER_DEG: f64 = 180.0;
 /// Largest noise, µm.
 const MAX_NOISE_UM: f64 = 1e4;
+/// Largest force noise, N.
+const MAX_NOISE_N: f64 = 1e6;
 
 fn grid_error(
     field: GridField,
@@ -263,6 +273,7 @@ impl FaultGrid {
             check_value(GridField::Samples, n as f64, "solver.samples", "")?;
         }
         check_range(GridField::NoiseUm, self.noise_um, 0.0, MAX_NOISE_UM, " µm")?;
+        check_range(GridField::NoiseN, self.noise_n, 0.0, MAX_NOISE_N, " N")?;
         Ok(())
     }
 
@@ -307,7 +318,7 @@ impl FaultGrid {
     }
 
     /// The record's stream of draws, ChaCha12 of (seed, record index): its jitter first, then
-    /// its noise, x then y. It is the same whatever shard, thread or resume runs the record.
+    /// its noise, x, y, fbx then fby. It is the same whatever shard, thread or resume runs the record.
     fn stream(&self, index: usize) -> (Jitter, ChaCha12Rng) {
         let mut rng = ChaCha12Rng::seed_from_u64(self.seed);
         rng.set_stream(index as u64);
@@ -621,7 +632,7 @@ fn read_head(path: &Path) -> Result<(RecordHead, u64), String> {
         serde_json::from_slice(&json).map_err(|e| format!("a damaged record head: {e}"))?;
     let offset = 16 + length;
     let signals = if head.labels.is_some() {
-        8 * head.samples
+        4 * CHANNELS as u64 * head.samples
     } else {
         0
     };
@@ -797,16 +808,21 @@ fn run_record(
         Err(e) => return (head(None, Some(e.to_string())), Vec::new()),
     };
     let (_, mut rng) = grid.stream(spec.index);
-    let noise = Normal::new(0.0, grid.noise_um).expect("a finite, non-negative deviation");
-    let mut signals = Vec::with_capacity(8 * record.x.len());
-    for axis in [&record.x, &record.y] {
-        for &v in axis {
-            let mut um = v * 1e6;
+    let mut signals = Vec::with_capacity(4 * CHANNELS * record.x.len());
+    for (channel, per_si, deviation) in [
+        (&record.x, 1e6, grid.noise_um),
+        (&record.y, 1e6, grid.noise_um),
+        (&record.bearing_x, 1.0, grid.noise_n),
+        (&record.bearing_y, 1.0, grid.noise_n),
+    ] {
+        let noise = Normal::new(0.0, deviation).expect("a finite, non-negative deviation");
+        for &v in channel {
+            let mut value = v * per_si;
             // Noise 0 leaves the simulated record as it is, and draws nothing.
-            if grid.noise_um > 0.0 {
-                um += noise.sample(&mut rng);
+            if deviation > 0.0 {
+                value += noise.sample(&mut rng);
             }
-            signals.extend((um as f32).to_le_bytes());
+            signals.extend((value as f32).to_le_bytes());
         }
     }
     let labels = RecordLabels::of(config, &model, spec.index, spec.repeat);
@@ -1035,20 +1051,27 @@ fn write_dataset(
         npz.array("noise_um", Dtype::F8, &[], |w| {
             w.write_all(&manifest.grid.noise_um.to_le_bytes())
         })?;
+        npz.array("noise_n", Dtype::F8, &[], |w| {
+            w.write_all(&manifest.grid.noise_n.to_le_bytes())
+        })?;
         npz.array("seed", Dtype::U8, &[], |w| {
             w.write_all(&manifest.grid.seed.to_le_bytes())
         })?;
-        // Last and streamed, record by record: the signals need not fit in memory.
-        npz.array("signals_um", Dtype::F4, &[ok.len(), 2, samples], |w| {
-            let mut buffer = vec![0u8; 8 * samples];
-            for (f, _) in &ok {
-                let mut file = File::open(&f.file)?;
-                std::io::Seek::seek(&mut file, io::SeekFrom::Start(f.offset))?;
-                file.read_exact(&mut buffer)?;
-                w.write_all(&buffer)?;
-            }
-            Ok(())
-        })?;
+        // Last and streamed, record by record: the signals need not fit in memory. A record
+        // file holds x, y, then fbx, fby: two channels of float32 each half.
+        for (name, half) in [("signals_um", 0), ("forces_n", 1)] {
+            npz.array(name, Dtype::F4, &[ok.len(), 2, samples], |w| {
+                let mut buffer = vec![0u8; 8 * samples];
+                for (f, _) in &ok {
+                    let mut file = File::open(&f.file)?;
+                    let start = f.offset + (half * buffer.len()) as u64;
+                    std::io::Seek::seek(&mut file, io::SeekFrom::Start(start))?;
+                    file.read_exact(&mut buffer)?;
+                    w.write_all(&buffer)?;
+                }
+                Ok(())
+            })?;
+        }
         npz.finish()
     })?;
     let csv_rows = rows.iter().map(|r| {

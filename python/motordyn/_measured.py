@@ -166,7 +166,8 @@ def analyze(
         speed_rpm: the nominal rotor speed, rpm (or give ``supply_hz``).
         supply_hz: the supply frequency, Hz.
         x: for an array record, the horizontal displacement, as long as ``record``.
-        unit: the displacement unit, ``"um"``, ``"mm"`` or ``"m"`` (an array's default is
+        unit: the displacement unit, ``"um"``, ``"mm"`` or ``"m"`` (``"N"`` or ``"kN"`` for a
+            force on the bearing, which only :func:`diagnose` reads) (an array's default is
             ``"um"``; a file's column name may carry it, as ``y_um``).
         column: for a file, the displacement column (default ``y``).
         resolution_hz: the line spacing the record must resolve, Hz (default 2 s f_s; 0: none).

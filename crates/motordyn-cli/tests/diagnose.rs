@@ -155,6 +155,50 @@ fn a_given_band_leaves_no_earlier_kurtogram_behind() {
 }
 
 #[test]
+fn diagnose_reads_a_short_accelerometer_rate_record_of_the_force() {
+    // 16,384 samples at 12 kHz (1.4 s): too short to resolve the pull's sidebands 2 s f_s
+    // apart at 1196 rpm, which the diagnosis does not need.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r");
+    let o = motordyn(&[
+        "run",
+        "--speed-rpm",
+        "1196",
+        "--set",
+        "rotor.unbalance_eccentricity_um=10",
+        "--set",
+        "solver.samples=16384",
+        "--set",
+        "solver.sample_rate_hz=12000",
+        "--set",
+        "fault.kind=\"outer_race\"",
+        "--set",
+        "fault.position_deg=-90",
+        "--set",
+        "fault.width_mm=0.178",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = motordyn(&[
+        "diagnose",
+        out.join("response.csv").to_str().unwrap(),
+        "--column",
+        "fby",
+        "--speed-rpm",
+        "1196",
+        "--set",
+        "rotor.unbalance_eccentricity_um=10",
+        "--set",
+        "solver.sample_rate_hz=12000",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(json["verdicts"][0]["kind"], "outer_race", "{json}");
+}
+
+#[test]
 fn diagnose_reads_the_force_on_the_bearing_and_analyze_refuses_it() {
     let dir = tempfile::tempdir().unwrap();
     let csv = record(dir.path(), "inner_race");
@@ -176,6 +220,15 @@ fn diagnose_reads_the_force_on_the_bearing_and_analyze_refuses_it() {
     let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(json["signal"], "force");
     assert_eq!(json["verdicts"][0]["kind"], "inner_race", "{json}");
+    // Every line of the evidence is in N², none in µm².
+    for lines in [
+        &json["evidence"][0]["lines"],
+        &json["envelope"]["faults"][1]["sidebands"],
+    ] {
+        let first = &lines[0];
+        assert!(first["amplitude_n2"].as_f64().is_some(), "{first}");
+        assert!(first.get("amplitude_um2").is_none(), "{first}");
+    }
     let spectrum = std::fs::read_to_string(out.join("envelope_spectrum.csv")).unwrap();
     assert!(spectrum.starts_with("f_hz,envelope_n2\n"), "{spectrum:.40}");
     assert_fails_with(

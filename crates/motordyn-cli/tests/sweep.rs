@@ -878,3 +878,34 @@ fn a_resume_of_another_shard_or_sweep_is_a_typed_error_without_script_hints() {
         assert!(!text.contains(word), "{text}");
     }
 }
+
+#[test]
+fn a_case_that_cannot_hold_the_defect_is_refused_before_the_sweep_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s");
+    let args = |cases: &'static str| {
+        vec![
+            "sweep".to_string(),
+            "speed".into(),
+            "--speeds-rpm".into(),
+            "597,1196".into(),
+            "--cases".into(),
+            cases.into(),
+            "--set".into(),
+            "fault.kind=\"ball\"".into(),
+            "--set".into(),
+            "solver.samples=1024".into(),
+            "--out".into(),
+            out.to_str().unwrap().into(),
+        ]
+    };
+    // The ump-only case has linear springs for balls: every one of its points is refused.
+    let refused = args("ump-only,coupled");
+    let refused: Vec<&str> = refused.iter().map(String::as_str).collect();
+    common::assert_fails_with(2, &refused, &["fault.kind", "operating.case", "ump-only"]);
+    assert!(!out.exists(), "a refused sweep makes no folder");
+    let ran = args("nbb-only,coupled");
+    let ran: Vec<&str> = ran.iter().map(String::as_str).collect();
+    let o = motordyn(&ran);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}

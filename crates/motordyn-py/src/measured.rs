@@ -120,6 +120,8 @@ fn analysed(
     use motordyn::measured::diagnose::{diagnose_analysed, DiagnoseOptions};
     // A diagnosis reads a bearing force too; only the speed and the envelope come of it then.
     let analysis = if diagnose.is_some() {
+        // As `diagnose_record`: no resolution asked for unless given.
+        let resolution_hz = Some(resolution_hz.unwrap_or(0.0));
         motordyn::measured::compare::analyze_signal(record, config, resolution_hz)?
     } else {
         motordyn::measured::compare::analyze(record, config, resolution_hz)?

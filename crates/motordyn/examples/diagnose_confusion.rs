@@ -27,8 +27,8 @@ struct Channel {
     name: &'static str,
     force: bool,
     sample_rate_hz: f64,
-    /// Gaussian measurement noise, in the signal's SI unit: 0.01 µm, or 0.2 N (0.01 µm through
-    /// a 2e7 N/m bearing).
+    /// Gaussian measurement noise, in the signal's SI unit: 0.01 µm, or 0.27 N (0.01 µm through
+    /// the bearing's 2.7e7 N/m).
     noise: f64,
 }
 
@@ -37,7 +37,7 @@ const CHANNELS: [Channel; 2] = [
         name: "force on the bearing, 12 kHz",
         force: true,
         sample_rate_hz: 12_000.0,
-        noise: 0.2,
+        noise: 0.27,
     },
     Channel {
         name: "shaft displacement, 2049 Hz",

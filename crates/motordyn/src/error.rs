@@ -560,7 +560,7 @@ pub enum Setting {
     Shard,
     /// A record's sample rate (`sample_rate_hz`).
     SampleRate,
-    /// A record's displacement unit (`unit`).
+    /// A record's unit (`unit`).
     Unit,
     /// A record's running speed (`speed_rpm` or `supply_frequency_hz`).
     Speed,
@@ -636,8 +636,8 @@ pub enum RecordError {
         /// The time at that row, in s.
         next: f64,
     },
-    /// A displacement unit that is not known.
-    #[error("unit `{}` is not known; allowed: m, mm, um (µm)", echo(.unit))]
+    /// A unit that is not known.
+    #[error("unit `{}` is not known; allowed: m, mm, um (µm) for a displacement, N, kN for a force", echo(.unit))]
     Unit {
         /// The unit as given.
         unit: String,

@@ -10,8 +10,8 @@ use crate::analysis::record::{
     analyze_record, Analysis, AnalysisSettings, Displacements, EnvelopeRequest,
 };
 use crate::analysis::summary::{
-    BearingSummary, FaultFrequencies, ForceSummary, OperatingSummary, RunParts, SolverSummary,
-    StaticSummary, Summary, ThermalSummary, UmpSummary,
+    BearingSummary, DefectSummary, FaultFrequencies, ForceSummary, OperatingSummary, RunParts,
+    SolverSummary, StaticSummary, Summary, ThermalSummary, UmpSummary,
 };
 use crate::analysis::{amplitude_spectrum, NamedFrequency, SignalStats, Spectrum};
 use crate::config::{Config, SolverMethod, UmpModelKind, Window};
@@ -249,17 +249,6 @@ impl Model {
         let geometry = BearingGeometry::from_config(&config.bearing)?;
         let b = &config.bearing;
         let r = &config.rotor;
-        if !config.fault.is_healthy() && !case.has_nbb() {
-            return Err(ConfigError::Inconsistent {
-                keys: "fault.kind, operating.case".into(),
-                message: format!(
-                    "a {} defect acts through the balls, and the {case} case has linear springs \
-                     in their place: run the coupled or nbb-only case",
-                    config.fault.kind.name().replace('_', " ")
-                ),
-            }
-            .into());
-        }
         let cage_speed = op.rotor_angular_speed() * geometry.cage_ratio();
         let nbb = |clearance: f64| {
             NbbBearing::new(
@@ -544,6 +533,23 @@ impl Model {
         FaultFrequencies::of(&self.geometry.fault_ratios(), self.operating.rotor_hz)
     }
 
+    /// The simulated defect (§3.6), `None` for a healthy bearing.
+    pub fn defect(&self) -> Option<DefectSummary> {
+        let Support::Nbb(b) = &self.system.support else {
+            return None;
+        };
+        let d = b.defect.as_ref()?;
+        let f = &self.config.fault;
+        Some(DefectSummary {
+            kind: f.kind,
+            width_mm: f.width_mm,
+            depth_um: f.depth_um,
+            drop_um: d.depth.min(d.geometric_limit()) * 1e6,
+            position_deg: f.position_deg,
+            bearing_index: f.bearing_index,
+        })
+    }
+
     /// Integrate, then analyse (§7).
     pub fn simulate(&self) -> Result<RunResult, Error> {
         let started = Instant::now();
@@ -639,6 +645,7 @@ impl Model {
                 gravity_sag_um: self.springs.gravity_sag * 1e6,
                 cage_ratio: self.geometry.cage_ratio(),
                 ball_pass_ratio: self.geometry.ball_pass_ratio(),
+                defect: self.defect(),
             },
             ump: UmpSummary {
                 model: self.config.motor.ump_model,

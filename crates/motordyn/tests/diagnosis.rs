@@ -219,7 +219,9 @@ fn a_faulty_record_converges_in_the_tolerance() {
             None,
         )
         .unwrap();
-        let line = d.evidence[1].lines[0].amplitude_um2;
+        let line = d.evidence[1].lines[0]
+            .amplitude_um2
+            .expect("a displacement's line");
         figures.push((r.analysis.response.y.unwrap().pp_um, line));
     }
     let change = |a: f64, b: f64| (a / b - 1.0).abs();
@@ -322,7 +324,25 @@ fn a_force_column_reads_in_newtons_and_only_the_diagnosis_takes_it() {
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("`fby`") && e.contains("force") && e.contains("diagnose"),
+        e.contains("`fby_kn`") && e.contains("force") && e.contains("diagnose"),
         "{e}"
     );
+    // A force whose name gives no axis (the pull fuy, or fx), and a unit flag that contradicts
+    // the name, are refused rather than guessed.
+    let text = |header: &str| format!("t_s,{header}\n0,1.5\n0.001,2.5\n0.002,1.0\n").into_bytes();
+    for (header, column, unit, names) in [
+        ("fuy_n", "fuy_n", None, ["`fuy_n`", "fby"]),
+        ("fx_n", "fx_n", None, ["`fx_n`", "fbx"]),
+        ("fby_n", "fby_n", Some("um"), ["`fby_n`", "unit = um"]),
+        ("y_um", "y", Some("mm"), ["`y_um`", "unit = mm"]),
+    ] {
+        let meta = motordyn::measured::Sidecar {
+            unit: unit.map(String::from),
+            ..sidecar(column)
+        };
+        let e = motordyn::measured::parse(path, &text(header), &meta)
+            .unwrap_err()
+            .to_string();
+        assert!(names.iter().all(|n| e.contains(n)), "{header}: {e}");
+    }
 }

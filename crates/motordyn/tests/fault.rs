@@ -291,3 +291,39 @@ fn an_inner_race_defect_shows_rotor_sidebands_around_its_lines() {
         );
     }
 }
+
+#[test]
+fn the_summary_names_the_simulated_defect_and_its_drop() {
+    let (g, _, _) = bearing();
+    let r = g.ball_diameter / 2.0;
+    // The outer race's two-circle construction of the geometric limit, as above.
+    let c = 0.533e-3 / 2.0;
+    let big_r = g.pitch_diameter / 2.0 + r;
+    let limit_um = (big_r * (c / big_r).asin().cos() - (r * r - c * c).sqrt() - (big_r - r)) * 1e6;
+    for (depth_um, drop_um) in [(50.0, limit_um), (2.0, 2.0)] {
+        let mut config = short_record(FaultKind::OuterRace, 0.533, depth_um, -80.0);
+        config.set("solver.samples", 2048).unwrap();
+        let summary = motordyn::run(&config).unwrap().summary;
+        let d = summary.bearing.defect.clone().expect("the defect is named");
+        assert_eq!(d.kind, FaultKind::OuterRace);
+        assert_eq!(
+            (d.width_mm, d.depth_um, d.position_deg),
+            (0.533, depth_um, -80.0)
+        );
+        assert!(
+            (d.drop_um / drop_um - 1.0).abs() < 1e-9,
+            "{} vs {drop_um}",
+            d.drop_um
+        );
+        let json = serde_json::to_value(&summary).unwrap();
+        assert_eq!(json["bearing"]["defect"]["kind"], "outer_race");
+    }
+    let mut healthy = Config::default();
+    healthy.set("solver.samples", 2048).unwrap();
+    let json = serde_json::to_value(motordyn::run(&healthy).unwrap().summary).unwrap();
+    assert!(
+        json["bearing"].get("defect").is_none(),
+        "{}",
+        json["bearing"]
+    );
+}

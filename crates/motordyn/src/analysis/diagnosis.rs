@@ -126,16 +126,20 @@ pub struct FaultEvidence {
     pub score: f64,
 }
 
-/// One line of the envelope spectrum as evidence, in µm² (the squared envelope of a
-/// displacement in µm).
+/// One line of the envelope spectrum as evidence: of a displacement in µm², or of a force in
+/// N² once [`EvidenceLine::of_force`] has said so.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct EvidenceLine {
     /// The harmonic h of the fault frequency it belongs to.
     pub harmonic: u32,
     /// Where it was found, Hz.
     pub hz: f64,
-    /// Its amplitude, µm².
-    pub amplitude_um2: f64,
+    /// Its amplitude, µm², for a displacement.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub amplitude_um2: Option<f64>,
+    /// Its amplitude, N², for a force on the bearing.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub amplitude_n2: Option<f64>,
     /// Its SNR over the local median, dB.
     pub snr_db: f64,
     /// Its excess over the healthy model's line in the same band, dB, when a diagnosis has the
@@ -148,9 +152,19 @@ impl EvidenceLine {
         EvidenceLine {
             harmonic: line.harmonic,
             hz: line.hz,
-            amplitude_um2: line.amplitude * 1e12,
+            amplitude_um2: Some(line.amplitude * 1e12),
+            amplitude_n2: None,
             snr_db: line.snr_db,
             above_baseline_db: None,
+        }
+    }
+
+    /// The line of a force's envelope, whose squared SI unit is N² where [`Self::of`] took m².
+    pub fn of_force(self) -> Self {
+        EvidenceLine {
+            amplitude_um2: None,
+            amplitude_n2: self.amplitude_um2.map(|a| a * 1e-12).or(self.amplitude_n2),
+            ..self
         }
     }
 

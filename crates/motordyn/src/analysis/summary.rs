@@ -8,7 +8,7 @@ use crate::analysis::diagnosis::EnvelopeAnalysis;
 use crate::analysis::lines::{Line, Peak};
 use crate::analysis::record::{Analysis, ResponseStatistics};
 use crate::analysis::Axis;
-use crate::config::{Case, SolverMethod, ThermalMode, UmpModelKind};
+use crate::config::{Case, FaultKind, SolverMethod, ThermalMode, UmpModelKind};
 
 /// The summary of one run (docs/model.md §9.2), serialised as `summary.json`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -145,6 +145,26 @@ pub struct BearingSummary {
     pub cage_ratio: f64,
     /// f_vc / f_r.
     pub ball_pass_ratio: f64,
+    /// The localized defect simulated (§3.6); absent for a healthy bearing.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub defect: Option<DefectSummary>,
+}
+
+/// A simulated bearing defect (docs/model.md §3.6): the `[fault]` group and the drop it gives.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DefectSummary {
+    /// Its site: `outer_race`, `inner_race` or `ball`.
+    pub kind: FaultKind,
+    /// Its width along the rolling direction, mm.
+    pub width_mm: f64,
+    /// Its depth, µm.
+    pub depth_um: f64,
+    /// How far a ball drops into it: min(depth, the geometric limit of its width), µm.
+    pub drop_um: f64,
+    /// Where it sits at t = 0, degrees (§3.6).
+    pub position_deg: f64,
+    /// Which bearing holds it, from 0.
+    pub bearing_index: u32,
 }
 
 /// The magnetic pull (docs/model.md §4).

@@ -1063,6 +1063,17 @@ impl Config {
         }
         let f = &self.fault;
         if !f.is_healthy() {
+            let case = self.operating.case;
+            if !case.has_nbb() {
+                return inconsistent(
+                    "fault.kind, operating.case",
+                    format!(
+                        "a {} defect acts through the balls, and the {case} case has linear \
+                         springs in their place: run the coupled or nbb-only case",
+                        f.kind.name().replace('_', " ")
+                    ),
+                );
+            }
             if f.bearing_index >= b.count {
                 return inconsistent(
                     "fault.bearing_index, bearing.count",

@@ -189,9 +189,9 @@ pub fn analyze(
         return Err(RecordError::Format {
             path: record.path.display().to_string(),
             message: format!(
-                "column `{}` is a {} (N): analyze, compare and calibrate read shaft \
+                "column `{}` is a {}: analyze, compare and calibrate read shaft \
                  displacements (m, mm, um); diagnose reads bearing forces too",
-                crate::error::echo(record.meta.column.as_deref().unwrap_or("y")),
+                crate::error::echo(&record.column_name),
                 record.quantity.name()
             ),
         }

@@ -21,7 +21,9 @@ use crate::output::{create_dir, write_json};
 pub struct DiagnoseOptions {
     /// Leave out the healthy model's record: each line counts by its SNR alone.
     pub without_baseline: bool,
-    /// The line spacing the record must resolve, Hz (as `analyze`).
+    /// The line spacing the record must resolve, Hz (as `analyze`); `None` asks for none: the
+    /// diagnosis reads the envelope's lines, not the pull's sidebands 2 s f_s from f_r that
+    /// `analyze` resolves by default.
     pub resolution_hz: Option<f64>,
 }
 
@@ -52,7 +54,7 @@ pub fn diagnose_record(
     options: &DiagnoseOptions,
 ) -> Result<RecordDiagnosis, Error> {
     let config: Config = base.clone().build()?;
-    let analysis = analyze_signal(record, &config, options.resolution_hz)?;
+    let analysis = analyze_signal(record, &config, Some(options.resolution_hz.unwrap_or(0.0)))?;
     diagnose_analysed(record, base, &analysis, options)
 }
 
@@ -139,6 +141,17 @@ pub fn diagnose_analysed(
         )
         .ok_or_else(no_band)?,
     };
+    let mut diagnosis = diagnosis;
+    if record.quantity == Quantity::Force {
+        let Diagnosis {
+            evidence, envelope, ..
+        } = &mut diagnosis;
+        for site in evidence.iter_mut().chain(envelope.faults.iter_mut()) {
+            for line in site.lines.iter_mut().chain(site.sidebands.iter_mut()) {
+                *line = line.of_force();
+            }
+        }
+    }
     Ok(RecordDiagnosis {
         speed_rpm: analysis.speed_rpm,
         rotor_hz: f_r,

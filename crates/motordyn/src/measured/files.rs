@@ -261,8 +261,12 @@ pub fn write_envelope(
     )?;
     let mut written = vec![spectrum];
     let title = format!(
-        "Squared-envelope spectrum, {} in {:.0}-{:.0} Hz, {:.0} rpm",
-        e.axis, e.band.lo_hz, e.band.hi_hz, speed_rpm
+        "Squared-envelope spectrum, {} {} in {:.0}-{:.0} Hz, {:.0} rpm",
+        quantity.name(),
+        e.axis,
+        e.band.lo_hz,
+        e.band.hi_hz,
+        speed_rpm
     );
     let mut figures = vec![(
         "envelope_spectrum",

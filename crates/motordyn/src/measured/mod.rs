@@ -149,6 +149,8 @@ pub struct MeasuredRecord {
     pub y: Option<Vec<f64>>,
     /// What the columns measure.
     pub quantity: Quantity,
+    /// The analysed column's name in the file (the one asked for when the file has no header).
+    pub column_name: String,
     /// The record's metadata after flags overrode the sidecar.
     pub meta: Sidecar,
 }
@@ -660,8 +662,9 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
     // The columns move out of the table (no copies: a long record is large).
     let mut table = table;
     let names = table.names.take();
-    // The analysed column, the x column paired with a vertical one, and the unit.
-    let (t, analysed, paired, unit) = match &names {
+    // The analysed column, the x column paired with a vertical one, the unit, and the two
+    // columns' names.
+    let (t, analysed, paired, unit, names_of) = match &names {
         Some(names) => {
             let n: Vec<String> = names.iter().map(|s| normalized(s)).collect();
             // The column of that name; else the one that is it with a unit (`y` finds `y_um`);
@@ -732,7 +735,7 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
             if ti == Some(yi) {
                 return Err(RecordError::Format {
                     path: p(),
-                    message: format!("`{}` is the time column, not a displacement", names[yi]),
+                    message: format!("`{}` is the time column, not a signal", names[yi]),
                 });
             }
             // (A MATLAB array may be empty, 0×0.)
@@ -749,7 +752,21 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
                     ),
                 });
             }
-            let unit = RecordUnit::from_name(&names[yi]).or(flag_unit);
+            let named = RecordUnit::from_name(&names[yi]);
+            if let (Some(named), Some(flag)) = (named, flag_unit) {
+                if named != flag {
+                    return Err(RecordError::Format {
+                        path: p(),
+                        message: format!(
+                            "column `{}` carries its unit in its name, and unit = {} says \
+                             otherwise: give one of them",
+                            crate::error::echo(&names[yi]),
+                            crate::error::echo(meta.unit.as_deref().unwrap_or_default())
+                        ),
+                    });
+                }
+            }
+            let unit = named.or(flag_unit);
             let time = ti.map(|i| {
                 let scale = if n[i].ends_with("ms") { 1e-3 } else { 1.0 };
                 let mut t = std::mem::take(&mut table.columns[i]);
@@ -761,6 +778,10 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
                 std::mem::take(&mut table.columns[yi]),
                 xi.map(|i| std::mem::take(&mut table.columns[i])),
                 unit,
+                (
+                    names[yi].clone(),
+                    xi.map_or_else(String::new, |i| names[i].clone()),
+                ),
             )
         }
         None => {
@@ -782,7 +803,7 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
                 return Err(RecordError::Format {
                     path: p(),
                     message: format!(
-                        "`column = {}` takes the record's one displacement column as horizontal, \
+                        "`column = {}` takes the record's one signal column as horizontal, \
                          but this record without a header has {} (t y x): give a header naming \
                          the columns",
                         crate::error::echo(&wanted),
@@ -792,9 +813,16 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
             }
             let time = (offset == 1).then(|| std::mem::take(&mut c[0]));
             let x = c.get_mut(offset + 1).map(std::mem::take);
-            (time, std::mem::take(&mut c[offset]), x, flag_unit)
+            (
+                time,
+                std::mem::take(&mut c[offset]),
+                x,
+                flag_unit,
+                (wanted.clone(), "x".to_string()),
+            )
         }
     };
+    let (column_name, paired_name) = names_of;
     let unit = unit.ok_or_else(|| RecordError::NeedsSetting {
         path: p(),
         message: "the column's unit is unknown: name the column with its unit (y_um, y_mm, y_m, \
@@ -885,9 +913,24 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
     }
     let si = unit.to_si();
     let quantity = unit.quantity();
+    // A force's axis comes from its name: fbx/x horizontal, fby/y vertical. Any other (the pull
+    // fux, fuy, say, or fx) is not known to be the force on the bearing, nor on which axis.
+    let known_axis = ["fbx", "fby", "x", "y"]
+        .iter()
+        .any(|lead| normalized(&column_name).starts_with(lead));
+    if quantity == Quantity::Force && !known_axis {
+        return Err(RecordError::Format {
+            path: p(),
+            message: format!(
+                "column `{}` is a force, and its name does not say which: name the force on \
+                 the bearing fbx… (horizontal) or fby… (vertical), as response.csv does",
+                crate::error::echo(&column_name)
+            ),
+        });
+    }
     let analysed: Vec<f64> = analysed.iter().map(|v| v * si).collect();
     let paired: Option<Vec<f64>> = paired.map(|x| x.iter().map(|v| v * si).collect());
-    check_signal(path, axis.name(), &analysed, quantity)?;
+    check_signal(path, &column_name, &analysed, quantity)?;
     if let Some(x) = &paired {
         if x.len() != analysed.len() {
             return Err(RecordError::Format {
@@ -899,7 +942,7 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
                 ),
             });
         }
-        check_signal(path, "x", x, quantity)?;
+        check_signal(path, &paired_name, x, quantity)?;
     }
     // Only a vertical column has an x paired with it (a horizontal one is x itself).
     let (x, y) = match axis {
@@ -913,6 +956,7 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
         x,
         y,
         quantity,
+        column_name,
         meta,
     })
 }
@@ -925,11 +969,13 @@ fn check_signal(path: &Path, name: &str, v: &[f64], quantity: Quantity) -> Resul
         Quantity::Displacement => (1.0, "m", "a shaft displacement"),
         Quantity::Force => (1e6, "N", "a bearing force"),
     };
+    let name = crate::error::echo(name);
     if let Some(i) = v.iter().position(|a| a.abs() >= limit) {
         return Err(RecordError::Format {
             path: p(),
             message: format!(
-                "{name} = {:.3e} {unit} at sample {}: not {what}; check the unit",
+                "column `{name}` = {:.3e} {unit} at sample {}: not {what}, which stays below \
+                 {limit:e} {unit}; check the unit",
                 v[i],
                 i + 1
             ),
@@ -945,7 +991,8 @@ fn check_signal(path: &Path, name: &str, v: &[f64], quantity: Quantity) -> Resul
         return Err(RecordError::Format {
             path: p(),
             message: format!(
-                "{name} does not vary (range {:.3e} {unit}): there is no vibration to analyse",
+                "column `{name}` does not vary (range {:.3e} {unit}): there is no vibration to \
+                 analyse",
                 hi - lo
             ),
         });

@@ -23,9 +23,7 @@ use super::{
 };
 use crate::config::{check_key_range, Config, ConfigBuilder, FaultKind, OperatingOverride};
 use crate::error::{number, ConfigError, Error, GridField, Setting};
-use crate::model::bearing::Defect;
 use crate::model::operating::SPEED_TABLE;
-use crate::model::rotor::Support;
 use crate::output::{create_dir, csv_table, write_atomic, write_atomic_with, write_json};
 use crate::run::Model;
 
@@ -95,7 +93,9 @@ pub struct FaultGrid {
     /// Standard deviation of the Gaussian noise added to x and y, µm; 0 leaves the simulated
     /// record.
     pub noise_um: f64,
-    /// Standard deviation of the Gaussian noise added to the forces on the bearing, N.
+    /// Standard deviation of the Gaussian noise added to the forces on the bearing, N (a
+    /// dataset's manifest without it, from before the forces joined, reads the default).
+    #[serde(default = "default_noise_n")]
     pub noise_n: f64,
     /// The seed of every record's stream of draws (noise, jitter).
     pub seed: u64,
@@ -134,6 +134,10 @@ const MAX_JITTER_DEG: f64 = 180.0;
 const MAX_NOISE_UM: f64 = 1e4;
 /// Largest force noise, N.
 const MAX_NOISE_N: f64 = 1e6;
+
+fn default_noise_n() -> f64 {
+    DEFAULT_NOISE_N
+}
 
 fn grid_error(
     field: GridField,
@@ -488,13 +492,7 @@ impl RecordLabels {
     fn of(config: &Config, model: &Model, index: usize, repeat: u32) -> Self {
         let f = &config.fault;
         let healthy = f.is_healthy();
-        let drop_um = match &model.system.support {
-            Support::Nbb(b) => b
-                .defect
-                .as_ref()
-                .map_or(0.0, |d: &Defect| d.depth.min(d.geometric_limit()) * 1e6),
-            Support::Linear { .. } => 0.0,
-        };
+        let drop_um = model.defect().map_or(0.0, |d| d.drop_um);
         let op = &model.operating;
         let faults = model.fault_frequencies();
         let size = |v: f64| if healthy { 0.0 } else { v };
@@ -591,7 +589,7 @@ struct RecordHead {
 }
 
 /// `records/NNNNNN.rec`: a finished record: [`MAGIC`], the head's length (u64 LE), the head as
-/// JSON, then x and y in µm as float32 LE (none for a failed record). One file, written
+/// JSON, then x and y in µm and fbx and fby in N as float32 LE (none for a failed record). One file, written
 /// whole, so that a record is either finished or absent.
 fn record_path(dir: &Path, index: usize) -> PathBuf {
     dir.join(RECORDS).join(format!("{index:06}.rec"))
@@ -754,17 +752,6 @@ fn record_configs(
     specs: &[RecordSpec],
 ) -> Result<(Config, Vec<Config>), Error> {
     let base_config = base.clone().build()?;
-    if !base_config.operating.case.has_nbb() && grid.kinds.iter().any(|k| *k != FaultKind::None) {
-        return Err(ConfigError::Inconsistent {
-            keys: "fault.kind, operating.case".into(),
-            message: format!(
-                "a defect acts through the balls, and the {} case has linear springs in their \
-                 place: run the coupled or nbb-only case",
-                base_config.operating.case
-            ),
-        }
-        .into());
-    }
     // In order, so that the error is the first record's.
     let configs = specs
         .iter()

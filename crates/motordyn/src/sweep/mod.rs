@@ -821,13 +821,20 @@ pub fn run_sweep(
     options.check()?;
     let base_config = base.clone().build()?.to_toml_string();
     let configs: Vec<_> = points.iter().map(|p| p.builder(base).build()).collect();
-    // A sweep none of whose points has a valid configuration is bad input: refused with the
-    // first point's error before a folder is made, not run into a table of failures.
-    if let Some(Err(first)) = configs
-        .first()
-        .filter(|_| configs.iter().all(Result::is_err))
-    {
-        return Err(first.clone().into());
+    // A sweep with a case none of whose points has a valid configuration (a bearing defect in
+    // a case without balls, say) is bad input: refused with that case's first error before a
+    // folder is made, not run into a table of failures.
+    for case in Case::ALL {
+        let mut of_case = points
+            .iter()
+            .zip(&configs)
+            .filter(|(p, _)| p.case == case)
+            .map(|(_, c)| c);
+        if let Some(Err(first)) = of_case.next() {
+            if of_case.all(Result::is_err) {
+                return Err(first.clone().into());
+            }
+        }
     }
     refuse_foreign_folder(out)?;
     // One sweep per folder at a time: a second one gets a clear error instead of mixing its

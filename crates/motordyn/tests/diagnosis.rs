@@ -346,3 +346,22 @@ fn a_force_column_reads_in_newtons_and_only_the_diagnosis_takes_it() {
         assert!(names.iter().all(|n| e.contains(n)), "{header}: {e}");
     }
 }
+
+#[path = "support/held_out.rs"]
+mod held_out;
+
+/// The accuracy the diagnosis reaches on a held-out set (docs/model.md §7.7): the force on the
+/// bearing at 12 kHz of a factory-balanced rotor, at the study's speeds, 64 records over the
+/// four conditions. At least 95 % are right, and no healthy bearing is called faulty.
+#[test]
+fn diagnose_is_right_on_a_held_out_set_of_a_balanced_rotor() {
+    let c = held_out::confusion(held_out::FORCE_12_KHZ, 10.0).unwrap();
+    let (right, all) = c.right();
+    assert_eq!(all, 64);
+    assert!(right * 100 >= 95 * all, "{right}/{all}: {:?}", c.table);
+    assert_eq!(
+        c.table[0][0], 16,
+        "healthy records called faulty: {:?}",
+        c.table
+    );
+}

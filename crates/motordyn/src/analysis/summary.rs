@@ -167,6 +167,20 @@ pub struct DefectSummary {
     pub bearing_index: u32,
 }
 
+impl DefectSummary {
+    /// No defect: kind `none`, every figure 0 (a healthy record's labels).
+    pub fn healthy() -> Self {
+        DefectSummary {
+            kind: FaultKind::None,
+            width_mm: 0.0,
+            depth_um: 0.0,
+            drop_um: 0.0,
+            position_deg: 0.0,
+            bearing_index: 0,
+        }
+    }
+}
+
 /// The magnetic pull (docs/model.md §4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct UmpSummary {

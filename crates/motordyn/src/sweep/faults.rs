@@ -21,6 +21,7 @@ use super::{
     check_shard, config_hash, lock_folder, missing_message, read_json, same_json, thread_pool,
     MergedFolder, SweepOptions,
 };
+use crate::analysis::summary::DefectSummary;
 use crate::config::{check_key_range, Config, ConfigBuilder, FaultKind, OperatingOverride};
 use crate::error::{number, ConfigError, Error, GridField, Setting};
 use crate::model::operating::SPEED_TABLE;
@@ -437,19 +438,10 @@ impl RecordSpec {
 pub struct RecordLabels {
     /// Position in the grid, from 0.
     pub record_index: usize,
-    /// The fault kind.
-    pub kind: FaultKind,
-    /// Defect width, mm.
-    pub width_mm: f64,
-    /// Defect depth, µm.
-    pub depth_um: f64,
-    /// How far a ball drops into the defect at most: the depth or the geometric limit of
-    /// docs/model.md §3.6, whichever is smaller, µm.
-    pub drop_um: f64,
-    /// The defect's angle (docs/model.md §3.6), degrees.
-    pub position_deg: f64,
-    /// The bearing with the defect, from 0.
-    pub bearing_index: u32,
+    /// The defect: its kind, size, drop, angle and bearing, each 0 (kind `none`) for a healthy
+    /// bearing.
+    #[serde(flatten)]
+    pub defect: DefectSummary,
     /// Which record of its cell, from 0.
     pub repeat: u32,
     /// θ0 of ball 1 at t = 0, degrees.
@@ -490,20 +482,11 @@ const KIND_WIDTH: usize = 10;
 
 impl RecordLabels {
     fn of(config: &Config, model: &Model, index: usize, repeat: u32) -> Self {
-        let f = &config.fault;
-        let healthy = f.is_healthy();
-        let drop_um = model.defect().map_or(0.0, |d| d.drop_um);
         let op = &model.operating;
         let faults = model.fault_frequencies();
-        let size = |v: f64| if healthy { 0.0 } else { v };
         RecordLabels {
             record_index: index,
-            kind: f.kind,
-            width_mm: size(f.width_mm),
-            depth_um: size(f.depth_um),
-            drop_um,
-            position_deg: size(f.position_deg),
-            bearing_index: if healthy { 0 } else { f.bearing_index },
+            defect: model.defect().unwrap_or_else(DefectSummary::healthy),
             repeat,
             cage_angle_deg: config.bearing.initial_cage_angle_deg,
             speed_rpm: op.speed_rpm,
@@ -525,13 +508,16 @@ impl RecordLabels {
         use Cell::{Integer, Kind, Number};
         vec![
             ("record_index", Integer(self.record_index as i64)),
-            ("kind", Kind(self.kind)),
-            ("kind_code", Integer(self.kind as i64)),
-            ("width_mm", Number(self.width_mm)),
-            ("depth_um", Number(self.depth_um)),
-            ("drop_um", Number(self.drop_um)),
-            ("position_deg", Number(self.position_deg)),
-            ("bearing_index", Integer(i64::from(self.bearing_index))),
+            ("kind", Kind(self.defect.kind)),
+            ("kind_code", Integer(self.defect.kind as i64)),
+            ("width_mm", Number(self.defect.width_mm)),
+            ("depth_um", Number(self.defect.depth_um)),
+            ("drop_um", Number(self.defect.drop_um)),
+            ("position_deg", Number(self.defect.position_deg)),
+            (
+                "bearing_index",
+                Integer(i64::from(self.defect.bearing_index)),
+            ),
             ("repeat", Integer(i64::from(self.repeat))),
             ("cage_angle_deg", Number(self.cage_angle_deg)),
             ("speed_rpm", Number(self.speed_rpm)),
@@ -553,12 +539,7 @@ impl RecordLabels {
     fn columns() -> Vec<(&'static str, Cell)> {
         RecordLabels {
             record_index: 0,
-            kind: FaultKind::None,
-            width_mm: 0.0,
-            depth_um: 0.0,
-            drop_um: 0.0,
-            position_deg: 0.0,
-            bearing_index: 0,
+            defect: DefectSummary::healthy(),
             repeat: 0,
             cage_angle_deg: 0.0,
             speed_rpm: 0.0,

@@ -17,6 +17,8 @@ Quick start::
   arrays, ``summary.json`` as dicts, spectra, pandas and matplotlib helpers.
 - :func:`sweep`: speed and temperature sweeps in parallel in Rust → :class:`Table`; Ctrl-C stops
   them cleanly.
+- :func:`fault_dataset`: a labelled fault dataset in parallel in Rust, as ``motordyn sweep
+  faults`` → :class:`Dataset`, the arrays of its ``dataset.npz``.
 - :func:`bearing`: the bearing calculator.
 - :func:`analyze`: a measured record (a file or an array) analysed as a simulated one →
   :class:`Analysis`.
@@ -33,7 +35,7 @@ from ._config import Config
 from ._errors import ConfigError, InternalError, MotordynError, RecordError, SolveError
 from ._measured import Analysis, analyze, diagnose
 from ._run import Result, bearing, run
-from ._sweep import Table, sweep
+from ._sweep import Dataset, Table, fault_dataset, sweep
 
 __version__: str = _core.__version__
 
@@ -43,6 +45,8 @@ __all__ = [
     "Result",
     "sweep",
     "Table",
+    "fault_dataset",
+    "Dataset",
     "bearing",
     "analyze",
     "diagnose",

@@ -60,6 +60,15 @@ def sweep(
     resume: bool = False,
     progress: Optional[Callable[[int, int], Any]] = None,
 ) -> Tuple[int, int, int, float]: ...
+def fault_dataset(
+    out: str,
+    grid_json: str,
+    config: Optional[NativeConfig] = None,
+    set: Sequence[Tuple[str, Any]] = ...,
+    threads: int = 0,
+    resume: bool = False,
+    progress: Optional[Callable[[int, int], Any]] = None,
+) -> Tuple[int, int, int, float]: ...
 def bearing(config: Optional[NativeConfig] = None, load_n: Optional[float] = None) -> str: ...
 def analyze_file(
     path: str,

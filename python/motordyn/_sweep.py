@@ -9,7 +9,7 @@ import os
 import sys
 import tempfile
 from pathlib import Path
-from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Union
+from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -18,7 +18,7 @@ from ._config import Config, native
 from ._errors import ConfigError
 from ._run import _set_items, optional
 
-__all__ = ["Table", "sweep"]
+__all__ = ["Dataset", "Table", "fault_dataset", "sweep"]
 
 Progress = Union[bool, Callable[[int, int], Any], None]
 
@@ -92,13 +92,14 @@ class Table(Dict[str, np.ndarray]):
 
 
 class _TextProgress:
-    """``sweep: 5/24 points`` on one line of stderr, updated in place."""
+    """``motordyn sweep: 5/24 points`` on one line of stderr, updated in place."""
 
-    def __init__(self) -> None:
+    def __init__(self, units: str) -> None:
         self.open = False
+        self.units = units
 
     def __call__(self, done: int, total: int) -> None:
-        sys.stderr.write(f"\rmotordyn sweep: {done}/{total} points")
+        sys.stderr.write(f"\rmotordyn sweep: {done}/{total} {self.units}")
         self.open = done < total
         if not self.open:
             sys.stderr.write("\n")
@@ -129,6 +130,34 @@ def _floats(name: str, values: Union[None, float, Iterable[float]]) -> Optional[
         raise ConfigError(
             f"`{name}` = {values!r} must be a number or a sequence of numbers", key=name, value=repr(values)
         ) from e
+
+
+def _threads(threads: Optional[int]) -> int:
+    """The worker threads asked for: 0 (one per core) for ``None``, else 1 to 1024."""
+    if threads is None:
+        return 0
+    if isinstance(threads, bool) or not isinstance(threads, numbers.Integral) or not 1 <= threads <= 1024:
+        raise ConfigError(
+            f"`threads` = {threads!r} must be a whole number in [1, 1024] (or None: one per core)",
+            key="threads",
+            value=repr(threads),
+            allowed="[1, 1024] or None",
+        )
+    return int(threads)
+
+
+def _progress(
+    progress: Progress, units: str
+) -> Tuple[Optional[_TextProgress], Optional[Callable[[int, int], Any]]]:
+    """The text line to close afterwards (for ``True``) and the callback to pass."""
+    if progress is True:
+        printer = _TextProgress(units)
+        return printer, printer
+    if progress is False or progress is None:
+        return None, None
+    if callable(progress):
+        return None, progress
+    raise TypeError(f"progress must be True, False or a callable(done, total), not {progress!r}")
 
 
 def sweep(
@@ -185,30 +214,9 @@ def sweep(
             refused.
         OSError: ``out`` cannot be used (it holds other files, or another sweep writes there).
     """
-    if threads is None:
-        threads = 0
-    elif (
-        isinstance(threads, bool)
-        or not isinstance(threads, numbers.Integral)
-        or not 1 <= threads <= 1024
-    ):
-        raise ConfigError(
-            f"`threads` = {threads!r} must be a whole number in [1, 1024] (or None: one per core)",
-            key="threads",
-            value=repr(threads),
-            allowed="[1, 1024] or None",
-        )
+    threads_n = _threads(threads)
     case_names = [cases] if isinstance(cases, str) else [str(c) for c in cases]
-    printer = _TextProgress() if progress is True else None
-    callback: Optional[Callable[[int, int], Any]]
-    if progress is True:
-        callback = printer
-    elif progress is False or progress is None:
-        callback = None
-    elif callable(progress):
-        callback = progress
-    else:
-        raise TypeError(f"progress must be True, False or a callable(done, total), not {progress!r}")
+    printer, callback = _progress(progress, "points")
     folder: Any = (
         tempfile.TemporaryDirectory(prefix="motordyn-sweep-")
         if out is None
@@ -226,7 +234,7 @@ def sweep(
                 _floats("supply_hz", supply_hz),
                 _floats("temperatures_c", temperatures_c),
                 which,
-                int(threads),
+                threads_n,
                 bool(resume),
                 callback,
             )
@@ -239,3 +247,153 @@ def sweep(
         raise RuntimeError(f"sweep.json has {table.rows} rows for {points} points")
     table.failed, table.resumed, table.wall_s = failed, resumed, wall_s
     return table
+
+
+class Dataset(Dict[str, np.ndarray]):
+    """A fault dataset of :func:`fault_dataset`: the arrays of its ``dataset.npz``, as
+    ``motordyn sweep faults`` writes them: ``signals_um`` (float32 [records, 2, samples], x then
+    y, µm), ``forces_n`` (the forces on the bearing, fbx then fby, N), the scalars
+    ``sample_rate_hz``, ``noise_um``, ``noise_n`` and ``seed``, ``kind_names``, and one array
+    per label (``kind``, ``kind_code``, ``width_mm``, ``speed_rpm``, ``slip``, ``bpfo_hz``, …).
+
+    Attributes:
+        failed: records whose run failed (left out; ``failed.csv`` in ``out`` lists them).
+        resumed: records found finished in ``out`` and not run again.
+        wall_s: the run's wall time, s.
+    """
+
+    failed: int
+    resumed: int
+    wall_s: float
+
+    @property
+    def records(self) -> int:
+        """The number of records."""
+        return int(self["signals_um"].shape[0])
+
+    def __repr__(self) -> str:
+        shape = self["signals_um"].shape
+        return f"<motordyn.Dataset {shape[0]} records × {shape[2]} samples, {len(self)} arrays>"
+
+
+def _grid_value(name: str, value: Any) -> Any:
+    """A grid field as JSON takes it: a list for a sequence (a single number or name becomes a
+    list of one), a number or a string as it is; the library checks the rest."""
+    listed = {"kinds", "widths_mm", "speeds_rpm", "slips", "temperatures_c"}
+    if name in listed:
+        if isinstance(value, (str, numbers.Real)) and not isinstance(value, bool):
+            return [value]
+        if isinstance(value, (bytes, Mapping)) or not isinstance(value, Iterable):
+            raise ConfigError(
+                f"`{name}` = {value!r} must be a value or a sequence of them", key=name, value=repr(value)
+            )
+        value = list(value)
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, list):
+        value = [v.item() if isinstance(v, np.generic) else v for v in value]
+    return value
+
+
+def fault_dataset(
+    out: Union[None, str, "os.PathLike[str]"] = None,
+    *,
+    kinds: Union[None, str, Iterable[str]] = None,
+    widths_mm: Union[None, float, Iterable[float]] = None,
+    depth_um: Optional[float] = None,
+    speeds_rpm: Union[None, float, Iterable[float]] = None,
+    slips: Union[None, float, Iterable[float]] = None,
+    temperatures_c: Union[None, float, Iterable[float]] = None,
+    outer_race_position_deg: Optional[float] = None,
+    position_jitter_deg: Optional[float] = None,
+    cage_angle_jitter_deg: Optional[float] = None,
+    repeats: Optional[int] = None,
+    healthy_repeats: Optional[int] = None,
+    samples: Optional[int] = None,
+    noise_um: Optional[float] = None,
+    noise_n: Optional[float] = None,
+    seed: Optional[int] = None,
+    cfg: Optional[Config] = None,
+    set: Optional[Mapping[str, Any]] = None,
+    threads: Optional[int] = None,
+    progress: Progress = True,
+    resume: bool = False,
+) -> Dataset:
+    """Simulate a labelled fault dataset in parallel (in Rust, without the GIL), as
+    ``motordyn sweep faults`` does (docs/model.md §9.5): every record equals :func:`run` with
+    its keys, and the seeded noise makes it the same whatever the thread count or a resume.
+
+    Args:
+        out: a folder to keep the dataset in (``dataset.npz``, ``labels.csv``, ``failed.csv``,
+            ``records/``); ``None`` uses a temporary folder, removed afterwards.
+        kinds: ``"none"``, ``"outer_race"``, ``"inner_race"``, ``"ball"`` (default all).
+        widths_mm: defect widths (default the CWRU 0.178, 0.356, 0.533 mm).
+        depth_um: the defect depth (default the configuration's ``fault.depth_um``).
+        speeds_rpm: rotor speeds (default the study's eight).
+        slips: the load, as slips (default 0.0033, 0.02, 0.04).
+        temperatures_c: balls and core prescribed together (default the configuration's).
+        outer_race_position_deg: the outer-race defect's angle (default -90, the load zone).
+        position_jitter_deg, cage_angle_jitter_deg: each record's defect angle and initial
+            cage angle move by a uniform draw within ± this (default 0).
+        repeats: records per faulty cell (default 1); ``healthy_repeats`` per healthy cell
+            (default ``repeats``).
+        samples: samples per record (default 16,384).
+        noise_um, noise_n: Gaussian noise on x and y (default 0.05 µm) and on the forces
+            (default 1 N).
+        seed: the seed of every record's draws (default 0).
+        cfg, set: the base configuration and its overrides, as for :func:`sweep`.
+        threads, progress, resume: as for :func:`sweep` (the progress counts records).
+
+    Returns:
+        The :class:`Dataset`: a dict of numpy arrays, loaded from ``dataset.npz``.
+
+    Raises:
+        KeyboardInterrupt: Ctrl-C; no further record starts, and ``resume=True`` continues.
+        ConfigError: a grid value out of its range (named), or a base configuration refused.
+        OSError: ``out`` cannot be used (it holds another dataset or a sweep).
+    """
+    grid: Dict[str, Any] = {}
+    for name, value in (
+        ("kinds", kinds),
+        ("widths_mm", widths_mm),
+        ("depth_um", depth_um),
+        ("speeds_rpm", speeds_rpm),
+        ("slips", slips),
+        ("temperatures_c", temperatures_c),
+        ("outer_race_position_deg", outer_race_position_deg),
+        ("position_jitter_deg", position_jitter_deg),
+        ("cage_angle_jitter_deg", cage_angle_jitter_deg),
+        ("repeats", repeats),
+        ("healthy_repeats", healthy_repeats),
+        ("samples", samples),
+        ("noise_um", noise_um),
+        ("noise_n", noise_n),
+        ("seed", seed),
+    ):
+        if value is not None:
+            grid[name] = _grid_value(name, value)
+    try:
+        grid_json = json.dumps(grid, allow_nan=False)
+    except (TypeError, ValueError) as e:
+        raise ConfigError(f"the grid {grid!r} holds a value that is not a finite number or a name: {e}") from e
+    threads_n = _threads(threads)
+    printer, callback = _progress(progress, "records")
+    folder: Any = (
+        tempfile.TemporaryDirectory(prefix="motordyn-faults-")
+        if out is None
+        else contextlib.nullcontext(os.fspath(out))
+    )
+    try:
+        with folder as path:
+            records, failed, resumed, wall_s = _core.fault_dataset(
+                path, grid_json, native(cfg), _set_items(set), threads_n, bool(resume), callback
+            )
+            with np.load(Path(path, "dataset.npz")) as npz:
+                dataset = Dataset({name: npz[name] for name in npz.files})
+    finally:
+        if printer is not None:
+            printer.close()
+    if dataset.records != records:
+        raise RuntimeError(f"dataset.npz holds {dataset.records} records for {records}")
+    dataset.failed, dataset.resumed, dataset.wall_s = failed, resumed, wall_s
+    return dataset

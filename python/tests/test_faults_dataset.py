@@ -50,3 +50,42 @@ def test_the_dataset_loads_with_numpy(cli, tmp_path):
     assert shown.returncode == 0, shown.stderr
     assert shown.stdout.startswith("2 records of 2048 samples at 2049 Hz"), shown.stdout
     assert "records per kind: none 1, outer_race 0, inner_race 1, ball 0" in shown.stdout
+
+
+def test_fault_dataset_equals_the_command_lines(cli, tmp_path):
+    import motordyn
+
+    grid = dict(kinds=["none", "inner_race"], widths_mm=0.178, speeds_rpm=[1196], slips=0.02, samples=2048)
+    out = tmp_path / "cli"
+    run_cli(cli, "sweep", "faults", "--kinds", "none,inner_race", "--widths-mm", "0.178",
+            "--speeds-rpm", "1196", "--slips", "0.02", "--samples", "2048", "--out", str(out))
+    expected = np.load(out / "dataset.npz")
+    ds = motordyn.fault_dataset(**grid, progress=False)
+    assert isinstance(ds, motordyn.Dataset) and ds.records == 2 and ds.failed == 0
+    assert sorted(ds) == sorted(expected.files)
+    for name in expected.files:
+        assert np.array_equal(ds[name], expected[name]), name
+    # Kept in a folder, resumed there: nothing runs again.
+    kept = tmp_path / "kept"
+    motordyn.fault_dataset(kept, **grid, progress=False)
+    again = motordyn.fault_dataset(kept, **grid, progress=False, resume=True)
+    assert again.resumed == 2 and np.array_equal(again["forces_n"], expected["forces_n"])
+
+
+def test_fault_dataset_names_a_bad_grid_value():
+    import pytest
+
+    import motordyn
+
+    for kwargs, key in (
+        (dict(kinds="rust"), "kinds"),
+        (dict(speeds_rpm=[-5.0]), "speeds_rpm"),
+        (dict(noise_n=-1.0), "noise_n"),
+        (dict(repeats=0), "repeats"),
+        (dict(widths_mm="wide"), "widths_mm"),
+    ):
+        with pytest.raises(motordyn.ConfigError) as e:
+            motordyn.fault_dataset(samples=1024, progress=False, **kwargs)
+        assert e.value.key == key, (kwargs, e.value)
+    with pytest.raises(motordyn.ConfigError):
+        motordyn.fault_dataset(noise_um=float("nan"), progress=False)

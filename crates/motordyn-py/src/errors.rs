@@ -225,10 +225,13 @@ impl Failure {
                 Error::Threads { .. } => PyRuntimeError::new_err(e.to_string()),
                 Error::Cancelled { .. } => PyKeyboardInterrupt::new_err(e.to_string()),
                 Error::Analysis { .. } => raise(py, "RecordError", e.to_string(), |_| Ok(())),
-                Error::TooFewLines { .. }
-                | Error::TooManyThreads { .. }
-                | Error::Shard { .. }
-                | Error::Grid { .. } => PyValueError::new_err(e.to_string()),
+                Error::Grid { field, value, .. } => raise(py, "ConfigError", e.to_string(), |kw| {
+                    kw.set_item("key", field.name())?;
+                    kw.set_item("value", value)
+                }),
+                Error::TooFewLines { .. } | Error::TooManyThreads { .. } | Error::Shard { .. } => {
+                    PyValueError::new_err(e.to_string())
+                }
                 Error::ShardMismatch { .. } | Error::OtherSweep { .. } => {
                     PyOSError::new_err(e.to_string())
                 }

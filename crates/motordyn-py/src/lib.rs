@@ -36,7 +36,7 @@ mod core {
     #[pymodule_export]
     use crate::run::{run, runs_in_progress, time_library_run, NativeRun};
     #[pymodule_export]
-    use crate::sweep::sweep;
+    use crate::sweep::{fault_dataset, sweep};
 
     use pyo3::prelude::*;
 

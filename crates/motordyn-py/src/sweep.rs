@@ -1,8 +1,9 @@
-//! [`sweep`]: `motordyn sweep speed` and `motordyn sweep temperature`, run by the library on its
-//! own threads while the calling thread waits without the GIL. Between waits it reports the
-//! progress to a Python callback and checks for Ctrl-C; either one stopping the sweep sets the
-//! library's cancellation flag ([`motordyn::progress::Progress::cancelled`]), waits for the
-//! running points to finish, and raises.
+//! [`sweep`]: `motordyn sweep speed` and `motordyn sweep temperature`, and [`fault_dataset`]:
+//! `motordyn sweep faults`, run by the library on its own threads while the calling thread
+//! waits without the GIL. Between waits it reports the progress to a Python callback and checks
+//! for Ctrl-C; either one stopping the run sets the library's cancellation flag
+//! ([`motordyn::progress::Progress::cancelled`]), waits for the running points or records to
+//! finish, and raises.
 
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -10,9 +11,10 @@ use std::sync::{Arc, Condvar, Mutex};
 use std::time::Duration;
 
 use motordyn::progress::{Observer, Progress};
+use motordyn::sweep::faults::{run_faults, FaultGrid};
 use motordyn::sweep::{
     inclusive_range, run_sweep, speed_points, temperature_points, Heated, SpeedList, SweepOptions,
-    SweepOutcome, SweepPoint,
+    SweepPoint,
 };
 use motordyn::{Case, ConfigError};
 use pyo3::prelude::*;
@@ -127,59 +129,24 @@ fn points(
     Ok(points)
 }
 
-/// Run a sweep into `out` (`points/`, `sweep.csv`, `sweep.json`) as `motordyn sweep KIND` runs
-/// it. Returns (points, failed points, resumed points, wall time in s). `progress(done, total)`
-/// is called from the calling thread whenever the count changes; an exception from it, or
-/// Ctrl-C, stops the sweep and is raised once the running points have finished.
-#[pyfunction]
-#[pyo3(signature = (kind, out, config=None, set=Vec::new(), cases=None, speeds_rpm=None, supply_hz=None, temperatures_c=None, which="both", threads=0, resume=false, progress=None))]
-#[allow(clippy::too_many_arguments)]
-pub fn sweep(
+/// Run `job` with a progress observer on a thread of its own, while the calling thread waits
+/// without the GIL, reporting `progress(done, total)` and checking for Ctrl-C between waits;
+/// either one stopping it cancels the job, waits for it, and raises.
+fn run_watched<T: Send + 'static>(
     py: Python<'_>,
-    kind: &str,
-    out: PathBuf,
-    config: Option<PyRef<'_, NativeConfig>>,
-    set: Vec<(String, Bound<'_, PyAny>)>,
-    cases: Option<Vec<String>>,
-    speeds_rpm: Option<Vec<f64>>,
-    supply_hz: Option<Vec<f64>>,
-    temperatures_c: Option<Vec<f64>>,
-    which: &str,
-    threads: usize,
-    resume: bool,
     progress: Option<Bound<'_, PyAny>>,
-) -> PyResult<(usize, usize, usize, f64)> {
-    let cases: Vec<Case> = match cases {
-        Some(names) => names
-            .iter()
-            .map(|c| parse_case(c))
-            .collect::<Result<_, _>>()
-            .or_raise(py)?,
-        None => vec![Case::UmpOnly, Case::NbbOnly, Case::Coupled],
-    };
-    let points = points(kind, &cases, speeds_rpm, supply_hz, temperatures_c, which).or_raise(py)?;
-    let base = Layers {
-        config: config.as_deref().map(|c| &c.0),
-        set: &set,
-    }
-    .builder()
-    .or_raise(py)?;
-    drop(config);
+    job: impl FnOnce(Observer) -> Result<T, Failure> + Send + 'static,
+) -> PyResult<T> {
     let watch = Arc::new(Watch::default());
-    let options = SweepOptions {
-        threads,
-        resume,
-        progress: Observer::new(Watcher(watch.clone())),
-        ..SweepOptions::default()
-    };
-    type Slot = (Mutex<Option<Result<SweepOutcome, Failure>>>, Condvar);
-    let slot: Arc<Slot> = Arc::new((Mutex::new(None), Condvar::new()));
+    let observer = Observer::new(Watcher(watch.clone()));
+    type Slot<T> = (Mutex<Option<Result<T, Failure>>>, Condvar);
+    let slot: Arc<Slot<T>> = Arc::new((Mutex::new(None), Condvar::new()));
     let worker = {
         let slot = slot.clone();
         std::thread::Builder::new()
             .name("motordyn-sweep".into())
             .spawn(move || {
-                let r = guarded(|| Ok(run_sweep(&base, &points, &out, &options)?));
+                let r = guarded(|| job(observer));
                 let (result, done) = &*slot;
                 *result.lock().unwrap_or_else(|p| p.into_inner()) = Some(r);
                 done.notify_all();
@@ -234,8 +201,133 @@ pub fn sweep(
     }
     let outcome = outcome.or_raise(py)?;
     report(counts())?;
+    Ok(outcome)
+}
+
+/// Run a sweep into `out` (`points/`, `sweep.csv`, `sweep.json`) as `motordyn sweep KIND` runs
+/// it. Returns (points, failed points, resumed points, wall time in s). `progress(done, total)`
+/// is called from the calling thread whenever the count changes; an exception from it, or
+/// Ctrl-C, stops the sweep and is raised once the running points have finished.
+#[pyfunction]
+#[pyo3(signature = (kind, out, config=None, set=Vec::new(), cases=None, speeds_rpm=None, supply_hz=None, temperatures_c=None, which="both", threads=0, resume=false, progress=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn sweep(
+    py: Python<'_>,
+    kind: &str,
+    out: PathBuf,
+    config: Option<PyRef<'_, NativeConfig>>,
+    set: Vec<(String, Bound<'_, PyAny>)>,
+    cases: Option<Vec<String>>,
+    speeds_rpm: Option<Vec<f64>>,
+    supply_hz: Option<Vec<f64>>,
+    temperatures_c: Option<Vec<f64>>,
+    which: &str,
+    threads: usize,
+    resume: bool,
+    progress: Option<Bound<'_, PyAny>>,
+) -> PyResult<(usize, usize, usize, f64)> {
+    let cases: Vec<Case> = match cases {
+        Some(names) => names
+            .iter()
+            .map(|c| parse_case(c))
+            .collect::<Result<_, _>>()
+            .or_raise(py)?,
+        None => vec![Case::UmpOnly, Case::NbbOnly, Case::Coupled],
+    };
+    let points = points(kind, &cases, speeds_rpm, supply_hz, temperatures_c, which).or_raise(py)?;
+    let base = Layers {
+        config: config.as_deref().map(|c| &c.0),
+        set: &set,
+    }
+    .builder()
+    .or_raise(py)?;
+    drop(config);
+    let outcome = run_watched(py, progress, move |observer| {
+        let options = SweepOptions {
+            threads,
+            resume,
+            progress: observer,
+            ..SweepOptions::default()
+        };
+        Ok(run_sweep(&base, &points, &out, &options)?)
+    })?;
     Ok((
         outcome.records.len(),
+        outcome.failed,
+        outcome.resumed,
+        outcome.wall_s,
+    ))
+}
+
+/// The grid of a fault dataset: [`FaultGrid::default`] with the fields `fields_json` (a JSON
+/// object of `FaultGrid`'s fields) gives, each checked by itself so that an error names it.
+fn fault_grid(fields_json: &str) -> Result<FaultGrid, Failure> {
+    let invalid = |key: &str, value: String, message: String| ConfigError::Invalid {
+        key: key.into(),
+        value,
+        message,
+    };
+    let given: serde_json::Map<String, serde_json::Value> = serde_json::from_str(fields_json)
+        .map_err(|e| invalid("grid", fields_json.into(), e.to_string()))?;
+    let default =
+        serde_json::to_value(FaultGrid::default()).map_err(|e| Failure::Internal(e.to_string()))?;
+    let serde_json::Value::Object(mut fields) = default else {
+        return Err(Failure::Internal("a grid is a JSON object".into()));
+    };
+    for (key, value) in given {
+        if !fields.contains_key(&key) {
+            let known: Vec<&str> = fields.keys().map(String::as_str).collect();
+            let message = format!("allowed: {}", known.join(", "));
+            return Err(invalid(&key, value.to_string(), message).into());
+        }
+        let mut one = fields.clone();
+        one.insert(key.clone(), value.clone());
+        serde_json::from_value::<FaultGrid>(serde_json::Value::Object(one))
+            .map_err(|e| invalid(&key, value.to_string(), e.to_string()))?;
+        fields.insert(key, value);
+    }
+    let grid: FaultGrid = serde_json::from_value(serde_json::Value::Object(fields))
+        .map_err(|e| Failure::Internal(e.to_string()))?;
+    grid.check().map_err(Failure::from)?;
+    Ok(grid)
+}
+
+/// Write a labelled fault dataset into `out` (`dataset.npz`, `labels.csv`, `records/`) as
+/// `motordyn sweep faults` writes it, over the grid `grid_json` (a JSON object of
+/// `FaultGrid`'s fields; the others keep their defaults). Returns (records, failed records,
+/// resumed records, wall time in s). Progress and Ctrl-C as [`sweep`].
+#[pyfunction]
+#[pyo3(signature = (out, grid_json, config=None, set=Vec::new(), threads=0, resume=false, progress=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn fault_dataset(
+    py: Python<'_>,
+    out: PathBuf,
+    grid_json: &str,
+    config: Option<PyRef<'_, NativeConfig>>,
+    set: Vec<(String, Bound<'_, PyAny>)>,
+    threads: usize,
+    resume: bool,
+    progress: Option<Bound<'_, PyAny>>,
+) -> PyResult<(usize, usize, usize, f64)> {
+    let grid = fault_grid(grid_json).or_raise(py)?;
+    let base = Layers {
+        config: config.as_deref().map(|c| &c.0),
+        set: &set,
+    }
+    .builder()
+    .or_raise(py)?;
+    drop(config);
+    let outcome = run_watched(py, progress, move |observer| {
+        let options = SweepOptions {
+            threads,
+            resume,
+            progress: observer,
+            ..SweepOptions::default()
+        };
+        Ok(run_faults(&base, &grid, &out, &options)?)
+    })?;
+    Ok((
+        outcome.records,
         outcome.failed,
         outcome.resumed,
         outcome.wall_s,

@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import contextlib
+import decimal
 import json
+import math
 import numbers
 import os
 import sys
@@ -146,6 +148,13 @@ def _threads(threads: Optional[int]) -> int:
     return int(threads)
 
 
+def _flag(name: str, value: Any) -> bool:
+    """A yes/no argument: True or False, nothing that merely reads as one."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise ConfigError(f"`{name}` = {value!r} must be True or False", key=name, value=repr(value))
+    return bool(value)
+
+
 def _progress(
     progress: Progress, units: str
 ) -> Tuple[Optional[_TextProgress], Optional[Callable[[int, int], Any]]]:
@@ -235,7 +244,7 @@ def sweep(
                 _floats("temperatures_c", temperatures_c),
                 which,
                 threads_n,
-                bool(resume),
+                _flag("resume", resume),
                 callback,
             )
             rows = json.loads(Path(path, "sweep.json").read_text(encoding="utf-8"))
@@ -277,22 +286,42 @@ class Dataset(Dict[str, np.ndarray]):
 
 
 def _grid_value(name: str, value: Any) -> Any:
-    """A grid field as JSON takes it: a list for a sequence (a single number or name becomes a
-    list of one), a number or a string as it is; the library checks the rest."""
+    """A grid field as JSON takes it: a list for a sequence field (a single value becomes a list
+    of one, a 1-d numpy array its list), numpy scalars as Python numbers, finite numbers only.
+    The library checks the rest, naming the field."""
+
+    def scalar(v: Any) -> Any:
+        if isinstance(v, np.ndarray):
+            if v.ndim > 0:
+                raise ConfigError(f"`{name}` holds an array {v!r} where a value belongs", key=name, value=repr(v))
+            v = v.item()
+        if isinstance(v, np.generic):
+            v = v.item()
+        if isinstance(v, (bool, str)) or v is None:
+            return v
+        if isinstance(v, numbers.Integral):
+            return int(v)
+        if isinstance(v, (numbers.Real, decimal.Decimal)):
+            f = float(v)
+            if not math.isfinite(f):
+                raise ConfigError(f"`{name}` = {v!r} must be a finite number", key=name, value=repr(v))
+            return f
+        return v
+
     listed = {"kinds", "widths_mm", "speeds_rpm", "slips", "temperatures_c"}
-    if name in listed:
-        if isinstance(value, (str, numbers.Real)) and not isinstance(value, bool):
-            return [value]
-        if isinstance(value, (bytes, Mapping)) or not isinstance(value, Iterable):
+    if name not in listed:
+        return scalar(value)
+    if isinstance(value, np.ndarray):
+        if value.ndim > 1:
             raise ConfigError(
-                f"`{name}` = {value!r} must be a value or a sequence of them", key=name, value=repr(value)
+                f"`{name}` is a {value.ndim}-d array: give a value or a sequence of them", key=name, value=repr(value)
             )
-        value = list(value)
-    if isinstance(value, np.generic):
-        value = value.item()
-    if isinstance(value, list):
-        value = [v.item() if isinstance(v, np.generic) else v for v in value]
-    return value
+        value = value.reshape(-1).tolist()
+    elif isinstance(value, (str, numbers.Real, decimal.Decimal, np.generic)) and not isinstance(value, bool):
+        value = [value]
+    elif isinstance(value, (bytes, Mapping)) or not isinstance(value, Iterable):
+        raise ConfigError(f"`{name}` = {value!r} must be a value or a sequence of them", key=name, value=repr(value))
+    return [scalar(v) for v in value]
 
 
 def fault_dataset(
@@ -341,7 +370,11 @@ def fault_dataset(
         noise_um, noise_n: Gaussian noise on x and y (default 0.05 µm) and on the forces
             (default 1 N).
         seed: the seed of every record's draws (default 0).
-        cfg, set: the base configuration and its overrides, as for :func:`sweep`.
+        cfg, set: the base configuration and its overrides, as for :func:`sweep`. The grid
+            gives each record its ``fault.kind``, ``fault.width_mm`` and ``fault.position_deg``
+            (and ``fault.depth_um`` and ``solver.samples`` where it gives them): one of them in
+            ``set`` with another value is refused; ``cfg``'s are the base the grid replaces, as
+            a sweep's axis replaces the configuration's speed.
         threads, progress, resume: as for :func:`sweep` (the progress counts records).
 
     Returns:
@@ -372,10 +405,14 @@ def fault_dataset(
     ):
         if value is not None:
             grid[name] = _grid_value(name, value)
-    try:
-        grid_json = json.dumps(grid, allow_nan=False)
-    except (TypeError, ValueError) as e:
-        raise ConfigError(f"the grid {grid!r} holds a value that is not a finite number or a name: {e}") from e
+    for name, value in grid.items():
+        try:
+            json.dumps(value, allow_nan=False)
+        except (TypeError, ValueError) as e:
+            raise ConfigError(
+                f"`{name}` = {value!r} must be a number, a name, or a sequence of them", key=name, value=repr(value)
+            ) from e
+    grid_json = json.dumps(grid)
     threads_n = _threads(threads)
     printer, callback = _progress(progress, "records")
     folder: Any = (
@@ -386,7 +423,7 @@ def fault_dataset(
     try:
         with folder as path:
             records, failed, resumed, wall_s = _core.fault_dataset(
-                path, grid_json, native(cfg), _set_items(set), threads_n, bool(resume), callback
+                path, grid_json, native(cfg), _set_items(set), threads_n, _flag("resume", resume), callback
             )
             with np.load(Path(path, "dataset.npz")) as npz:
                 dataset = Dataset({name: npz[name] for name in npz.files})

@@ -87,5 +87,17 @@ def test_fault_dataset_names_a_bad_grid_value():
         with pytest.raises(motordyn.ConfigError) as e:
             motordyn.fault_dataset(samples=1024, progress=False, **kwargs)
         assert e.value.key == key, (kwargs, e.value)
-    with pytest.raises(motordyn.ConfigError):
-        motordyn.fault_dataset(noise_um=float("nan"), progress=False)
+    for kwargs, key in (
+        (dict(noise_um=float("nan")), "noise_um"),
+        (dict(speeds_rpm=np.array([1196.0, np.inf])), "speeds_rpm"),
+        (dict(speeds_rpm=np.array([[1196.0]])), "speeds_rpm"),
+        (dict(resume="no"), "resume"),
+        (dict(set={"fault.width_mm": 0.5}), "fault.width_mm"),
+    ):
+        with pytest.raises(motordyn.ConfigError) as e:
+            motordyn.fault_dataset(kinds="ball", samples=1024, progress=False, **kwargs)
+        assert e.value.key == key, (kwargs, e.value)
+    # numpy scalars and 0-d arrays are values like any other.
+    ds = motordyn.fault_dataset(kinds=np.array("none"), speeds_rpm=np.array(1196.0), slips=np.float64(0.02),
+                                samples=np.int64(1024), progress=False)
+    assert ds.records == 1

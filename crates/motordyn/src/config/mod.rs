@@ -1068,9 +1068,13 @@ impl Config {
                 return inconsistent(
                     "fault.kind, operating.case",
                     format!(
-                        "a {} defect acts through the balls, and the {case} case has linear \
-                         springs in their place: run the coupled or nbb-only case",
-                        f.kind.name().replace('_', " ")
+                        "{} acts through the balls, and the {case} case has linear springs \
+                         in their place: run the coupled or nbb-only case",
+                        match f.kind {
+                            FaultKind::OuterRace => "an outer-race defect",
+                            FaultKind::InnerRace => "an inner-race defect",
+                            _ => "a ball defect",
+                        }
                     ),
                 );
             }
@@ -1087,20 +1091,23 @@ impl Config {
             // §3.6: one ball at a time crosses a race defect, and the ball spans the defect.
             let (d, dm) = (b.ball_diameter_mm, b.pitch_diameter_mm);
             let spacing = std::f64::consts::PI * (dm - d) / b.balls as f64;
-            let (limit, what) = match f.kind {
-                FaultKind::Ball => (d, format!("the ball diameter {} mm", number(d))),
+            let by_ball = "fault.width_mm, bearing.ball_diameter_mm";
+            let (limit, what, keys) = match f.kind {
+                FaultKind::Ball => (d, format!("the ball diameter {} mm", number(d)), by_ball),
                 _ if spacing < d => (
                     spacing,
                     format!(
                         "the balls' spacing on the inner race {} mm",
                         number(spacing)
                     ),
+                    "fault.width_mm, bearing.pitch_diameter_mm, bearing.ball_diameter_mm, \
+                     bearing.balls",
                 ),
-                _ => (d, format!("the ball diameter {} mm", number(d))),
+                _ => (d, format!("the ball diameter {} mm", number(d)), by_ball),
             };
             if f.width_mm >= limit {
                 return inconsistent(
-                    "fault.width_mm",
+                    keys,
                     format!(
                         "a defect {} mm wide must be narrower than {what}",
                         number(f.width_mm)

@@ -739,9 +739,10 @@ fn record_configs(
         .map(|s| {
             let built = grid.record_builder(base, &base_config, s)?.build();
             built.map_err(|e| match (e, s.width_mm) {
-                // A width that does not fit the bearing is the grid's error, named so.
+                // A width that does not fit the bearing is the grid's error, named so (a width
+                // assigned one by one and replaced by the grid stays the key's own error).
                 (ConfigError::Inconsistent { keys, message }, Some(w))
-                    if keys == "fault.width_mm" =>
+                    if keys.starts_with("fault.width_mm, ") =>
                 {
                     grid_error(GridField::WidthsMm, number(w), message)
                 }

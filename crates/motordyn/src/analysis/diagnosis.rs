@@ -159,7 +159,7 @@ impl EvidenceLine {
         }
     }
 
-    /// The line of a force's envelope, whose squared SI unit is N² where [`Self::of`] took m².
+    /// The line of a force's envelope, whose squared SI unit is N² where the line took m².
     pub fn of_force(self) -> Self {
         EvidenceLine {
             amplitude_um2: None,

@@ -4,6 +4,12 @@ mod common;
 use common::{assert_fails_with, motordyn};
 
 fn record(dir: &std::path::Path, kind: &str) -> std::path::PathBuf {
+    record_with(dir, kind, &["--set", "fault.width_mm=0.356"])
+}
+
+/// A run at 1196 rpm, factory-balanced, of 16,384 samples, with the defect `kind` and `extra`
+/// arguments: its response.csv.
+fn record_with(dir: &std::path::Path, kind: &str, extra: &[&str]) -> std::path::PathBuf {
     let out = dir.join(kind);
     let mut args = vec![
         "run",
@@ -13,11 +19,10 @@ fn record(dir: &std::path::Path, kind: &str) -> std::path::PathBuf {
         "rotor.unbalance_eccentricity_um=10",
         "--set",
         "solver.samples=16384",
-        "--set",
-        "fault.width_mm=0.356",
         "--out",
         out.to_str().unwrap(),
     ];
+    args.extend(extra);
     let kind_set = format!("fault.kind={kind}");
     args.extend(["--set", kind_set.as_str()]);
     let o = motordyn(&args);
@@ -159,30 +164,21 @@ fn diagnose_reads_a_short_accelerometer_rate_record_of_the_force() {
     // 16,384 samples at 12 kHz (1.4 s): too short to resolve the pull's sidebands 2 s f_s
     // apart at 1196 rpm, which the diagnosis does not need.
     let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("r");
-    let o = motordyn(&[
-        "run",
-        "--speed-rpm",
-        "1196",
-        "--set",
-        "rotor.unbalance_eccentricity_um=10",
-        "--set",
-        "solver.samples=16384",
-        "--set",
-        "solver.sample_rate_hz=12000",
-        "--set",
-        "fault.kind=\"outer_race\"",
-        "--set",
-        "fault.position_deg=-90",
-        "--set",
-        "fault.width_mm=0.178",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = record_with(
+        dir.path(),
+        "outer_race",
+        &[
+            "--set",
+            "solver.sample_rate_hz=12000",
+            "--set",
+            "fault.position_deg=-90",
+            "--set",
+            "fault.width_mm=0.178",
+        ],
+    );
     let o = motordyn(&[
         "diagnose",
-        out.join("response.csv").to_str().unwrap(),
+        csv.to_str().unwrap(),
         "--column",
         "fby",
         "--speed-rpm",

@@ -16,7 +16,7 @@ use motordyn::sweep::{
     inclusive_range, run_sweep, speed_points, temperature_points, Heated, SpeedList, SweepOptions,
     SweepPoint,
 };
-use motordyn::{Case, ConfigError};
+use motordyn::{Case, ConfigBuilder, ConfigError, Error};
 use pyo3::prelude::*;
 
 use crate::config::{parse_case, Layers, NativeConfig};
@@ -129,16 +129,37 @@ fn points(
     Ok(points)
 }
 
-/// Run `job` with a progress observer on a thread of its own, while the calling thread waits
-/// without the GIL, reporting `progress(done, total)` and checking for Ctrl-C between waits;
-/// either one stopping it cancels the job, waits for it, and raises.
+/// The base configuration of a sweep or a dataset: `config` with `set` over it.
+fn base_of(
+    py: Python<'_>,
+    config: Option<PyRef<'_, NativeConfig>>,
+    set: &[(String, Bound<'_, PyAny>)],
+) -> PyResult<ConfigBuilder> {
+    Layers {
+        config: config.as_deref().map(|c| &c.0),
+        set,
+    }
+    .builder()
+    .or_raise(py)
+}
+
+/// Run `job` with sweep options of `threads`, `resume` and a progress observer, on a thread of
+/// its own, while the calling thread waits without the GIL, reporting `progress(done, total)`
+/// and checking for Ctrl-C between waits; either one stopping it cancels the job, waits for
+/// it, and raises.
 fn run_watched<T: Send + 'static>(
     py: Python<'_>,
+    (threads, resume): (usize, bool),
     progress: Option<Bound<'_, PyAny>>,
-    job: impl FnOnce(Observer) -> Result<T, Failure> + Send + 'static,
+    job: impl FnOnce(&SweepOptions) -> Result<T, Error> + Send + 'static,
 ) -> PyResult<T> {
     let watch = Arc::new(Watch::default());
-    let observer = Observer::new(Watcher(watch.clone()));
+    let options = SweepOptions {
+        threads,
+        resume,
+        progress: Observer::new(Watcher(watch.clone())),
+        ..SweepOptions::default()
+    };
     type Slot<T> = (Mutex<Option<Result<T, Failure>>>, Condvar);
     let slot: Arc<Slot<T>> = Arc::new((Mutex::new(None), Condvar::new()));
     let worker = {
@@ -146,7 +167,7 @@ fn run_watched<T: Send + 'static>(
         std::thread::Builder::new()
             .name("motordyn-sweep".into())
             .spawn(move || {
-                let r = guarded(|| job(observer));
+                let r = guarded(|| Ok(job(&options)?));
                 let (result, done) = &*slot;
                 *result.lock().unwrap_or_else(|p| p.into_inner()) = Some(r);
                 done.notify_all();
@@ -235,21 +256,9 @@ pub fn sweep(
         None => vec![Case::UmpOnly, Case::NbbOnly, Case::Coupled],
     };
     let points = points(kind, &cases, speeds_rpm, supply_hz, temperatures_c, which).or_raise(py)?;
-    let base = Layers {
-        config: config.as_deref().map(|c| &c.0),
-        set: &set,
-    }
-    .builder()
-    .or_raise(py)?;
-    drop(config);
-    let outcome = run_watched(py, progress, move |observer| {
-        let options = SweepOptions {
-            threads,
-            resume,
-            progress: observer,
-            ..SweepOptions::default()
-        };
-        Ok(run_sweep(&base, &points, &out, &options)?)
+    let base = base_of(py, config, &set)?;
+    let outcome = run_watched(py, (threads, resume), progress, move |options| {
+        run_sweep(&base, &points, &out, options)
     })?;
     Ok((
         outcome.records.len(),
@@ -310,21 +319,9 @@ pub fn fault_dataset(
     progress: Option<Bound<'_, PyAny>>,
 ) -> PyResult<(usize, usize, usize, f64)> {
     let grid = fault_grid(grid_json).or_raise(py)?;
-    let base = Layers {
-        config: config.as_deref().map(|c| &c.0),
-        set: &set,
-    }
-    .builder()
-    .or_raise(py)?;
-    drop(config);
-    let outcome = run_watched(py, progress, move |observer| {
-        let options = SweepOptions {
-            threads,
-            resume,
-            progress: observer,
-            ..SweepOptions::default()
-        };
-        Ok(run_faults(&base, &grid, &out, &options)?)
+    let base = base_of(py, config, &set)?;
+    let outcome = run_watched(py, (threads, resume), progress, move |options| {
+        run_faults(&base, &grid, &out, options)
     })?;
     Ok((
         outcome.records,

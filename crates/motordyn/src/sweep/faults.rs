@@ -323,7 +323,8 @@ impl FaultGrid {
     }
 
     /// The record's stream of draws, ChaCha12 of (seed, record index): its jitter first, then
-    /// its noise, x, y, fbx then fby. It is the same whatever shard, thread or resume runs the record.
+    /// its noise, x, y, fbx then fby. It is the same whatever shard, thread or resume runs the
+    /// record.
     fn stream(&self, index: usize) -> (Jitter, ChaCha12Rng) {
         let mut rng = ChaCha12Rng::seed_from_u64(self.seed);
         rng.set_stream(index as u64);
@@ -570,8 +571,8 @@ struct RecordHead {
 }
 
 /// `records/NNNNNN.rec`: a finished record: [`MAGIC`], the head's length (u64 LE), the head as
-/// JSON, then x and y in µm and fbx and fby in N as float32 LE (none for a failed record). One file, written
-/// whole, so that a record is either finished or absent.
+/// JSON, then x and y in µm and fbx and fby in N as float32 LE (none for a failed record).
+/// One file, written whole, so that a record is either finished or absent.
 fn record_path(dir: &Path, index: usize) -> PathBuf {
     dir.join(RECORDS).join(format!("{index:06}.rec"))
 }

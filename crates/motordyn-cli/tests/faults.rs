@@ -334,7 +334,11 @@ fn threads_shards_and_resume_give_the_same_dataset() {
     let mut a = vec!["sweep", "faults"];
     a.extend(TINY);
     a.extend(["--seed", "1", "--resume", "--out", one.to_str().unwrap()]);
-    assert_fails_with(1, &a, &["holds a different sweep"]);
+    assert_fails_with(
+        1,
+        &a,
+        &["holds another dataset", "what differs: the grid's seed)"],
+    );
 }
 
 #[test]

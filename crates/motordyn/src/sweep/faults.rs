@@ -651,6 +651,31 @@ impl DatasetManifest {
         same_json(&unsharded(self), &unsharded(other))
     }
 
+    /// What differs from `other`, in words: the grid's fields by name, the base configuration,
+    /// the shard.
+    fn differences(&self, other: &DatasetManifest) -> String {
+        let fields = |g: &FaultGrid| match serde_json::to_value(g) {
+            Ok(serde_json::Value::Object(m)) => m,
+            _ => serde_json::Map::new(),
+        };
+        let (mine, theirs) = (fields(&self.grid), fields(&other.grid));
+        let mut differ: Vec<String> = mine
+            .iter()
+            .filter(|(k, v)| theirs.get(*k) != Some(v))
+            .map(|(k, _)| format!("the grid's {k}"))
+            .collect();
+        if self.base_config != other.base_config {
+            differ.push("the base configuration".into());
+        }
+        if self.shard != other.shard {
+            differ.push("the shard".into());
+        }
+        if differ.is_empty() {
+            differ.push("the records' configurations".into());
+        }
+        differ.join(", ")
+    }
+
     fn owns(&self, index: usize) -> bool {
         self.shard.is_none_or(|(i, n)| index % n == i)
     }
@@ -838,7 +863,15 @@ pub fn run_faults(
                         asked: manifest.shard,
                     }
                 }
-                _ => Error::OtherSweep { path },
+                _ => Error::SweepFolder {
+                    path,
+                    message: format!(
+                        "resume: this folder holds another dataset (what differs: {}): run it \
+                         without resume to start over, or choose another output folder",
+                        old.differences(&manifest)
+                    ),
+                    settings: vec![Setting::Resume, Setting::OutputFolder],
+                },
             });
         }
     } else {

@@ -511,6 +511,20 @@ pub fn search_bands(nyquist_hz: f64, min_width_hz: f64) -> Vec<Band> {
 }
 
 impl Diagnosis {
+    /// The diagnosis of a force's envelope: every line of its evidence and of its envelope
+    /// analysis in N² ([`EvidenceLine::of_force`]).
+    pub fn of_force(mut self) -> Self {
+        let Diagnosis {
+            evidence, envelope, ..
+        } = &mut self;
+        for site in evidence.iter_mut().chain(envelope.faults.iter_mut()) {
+            for line in site.lines.iter_mut().chain(site.sidebands.iter_mut()) {
+                *line = line.of_force();
+            }
+        }
+        self
+    }
+
     /// The most likely condition.
     pub fn most_likely(&self) -> Condition {
         self.verdicts[0].kind

@@ -141,17 +141,10 @@ pub fn diagnose_analysed(
         )
         .ok_or_else(no_band)?,
     };
-    let mut diagnosis = diagnosis;
-    if record.quantity == Quantity::Force {
-        let Diagnosis {
-            evidence, envelope, ..
-        } = &mut diagnosis;
-        for site in evidence.iter_mut().chain(envelope.faults.iter_mut()) {
-            for line in site.lines.iter_mut().chain(site.sidebands.iter_mut()) {
-                *line = line.of_force();
-            }
-        }
-    }
+    let diagnosis = match record.quantity {
+        Quantity::Force => diagnosis.of_force(),
+        Quantity::Displacement => diagnosis,
+    };
     Ok(RecordDiagnosis {
         speed_rpm: analysis.speed_rpm,
         rotor_hz: f_r,

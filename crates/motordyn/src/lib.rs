@@ -93,6 +93,7 @@ pub mod analysis;
 pub mod config;
 pub mod convergence;
 pub mod measured;
+pub mod modal;
 pub mod model;
 pub mod output;
 pub mod plot;

@@ -429,3 +429,130 @@ pub fn linear_jeffcott_cases() -> Vec<ReferenceCase> {
         })
         .collect()
 }
+
+/// A uniform beam's section and material, SI: for the closed forms of beam vibration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UniformBeam {
+    /// Length L, m.
+    pub length: f64,
+    /// Young's modulus E, Pa.
+    pub youngs_modulus: f64,
+    /// Shear modulus G, Pa.
+    pub shear_modulus: f64,
+    /// Shear coefficient κ.
+    pub shear_coefficient: f64,
+    /// Density ρ, kg/m³.
+    pub density: f64,
+    /// Area A, m².
+    pub area: f64,
+    /// Second moment of area I, m⁴.
+    pub second_moment: f64,
+}
+
+/// β_n L of the free-free Euler-Bernoulli beam, the roots of cos βL cosh βL = 1 (Blevins,
+/// Formulas for Natural Frequency and Mode Shape, 1979, Table 8-1).
+pub const FREE_FREE_BETA_L: [f64; 4] = [4.730_040_745, 7.853_204_624, 10.995_607_838, 14.137_165_491];
+
+impl UniformBeam {
+    /// √(EI/ρA), m²/s.
+    fn wave_constant(&self) -> f64 {
+        (self.youngs_modulus * self.second_moment / (self.density * self.area)).sqrt()
+    }
+
+    /// The n-th pinned-pinned Euler-Bernoulli natural frequency (nπ/L)² √(EI/ρA), rad/s.
+    pub fn pinned_frequency(&self, n: u32) -> f64 {
+        (f64::from(n) * PI / self.length).powi(2) * self.wave_constant()
+    }
+
+    /// The n-th free-free Euler-Bernoulli natural frequency (β_n L / L)² √(EI/ρA), rad/s
+    /// (n from 1, at most 4).
+    pub fn free_free_frequency(&self, n: usize) -> f64 {
+        (FREE_FREE_BETA_L[n - 1] / self.length).powi(2) * self.wave_constant()
+    }
+
+    /// The n-th pinned-pinned Timoshenko bending frequency, rad/s: with w = W sin kz,
+    /// ψ = Ψ cos kz, k = nπ/L, the lower root in ω² of
+    /// (ρ²AI/(κGA)) ω⁴ − (ρA + ρI k² + ρA EI k²/(κGA)) ω² + EI k⁴ = 0
+    /// (Timoshenko 1921; Han, Benaroya & Wei 1999, J. Sound Vib. 225, 935-988).
+    pub fn timoshenko_pinned_frequency(&self, n: u32) -> f64 {
+        let k = f64::from(n) * PI / self.length;
+        let (ra, ri) = (self.density * self.area, self.density * self.second_moment);
+        let kga = self.shear_coefficient * self.shear_modulus * self.area;
+        let ei = self.youngs_modulus * self.second_moment;
+        let a = ra * ri / kga;
+        let b = ra + ri * k * k + ra * ei * k * k / kga;
+        let c = ei * k.powi(4);
+        // The lower root, written to avoid cancellation: 2c / (b + √(b² − 4ac)).
+        (2.0 * c / (b + (b * b - 4.0 * a * c).sqrt())).sqrt()
+    }
+
+    /// The stiffness of the simply supported beam to a central load, bending and shear:
+    /// 1 / (L³/(48 EI) + L/(4 κ G A)), N/m (Timoshenko & Gere, Mechanics of Materials).
+    pub fn central_stiffness(&self) -> f64 {
+        let l = self.length;
+        1.0 / (l.powi(3) / (48.0 * self.youngs_modulus * self.second_moment)
+            + l / (4.0 * self.shear_coefficient * self.shear_modulus * self.area))
+    }
+
+    /// The tip stiffness of the massless cantilever, coordinates (w, θ): the inverse of the
+    /// flexibility [[L³/3EI + L/κGA, L²/2EI], [L²/2EI, L/EI]] (bending and shear).
+    pub fn cantilever_tip_stiffness(&self) -> [[f64; 2]; 2] {
+        let l = self.length;
+        let ei = self.youngs_modulus * self.second_moment;
+        let kga = self.shear_coefficient * self.shear_modulus * self.area;
+        let f = [
+            [l.powi(3) / (3.0 * ei) + l / kga, l * l / (2.0 * ei)],
+            [l * l / (2.0 * ei), l / ei],
+        ];
+        let det = f[0][0] * f[1][1] - f[0][1] * f[1][0];
+        [
+            [f[1][1] / det, -f[0][1] / det],
+            [-f[1][0] / det, f[0][0] / det],
+        ]
+    }
+}
+
+/// The whirl frequencies (rad/s, ascending) of a rigid disk (mass m, diametral I_d, polar I_p)
+/// at the tip of a massless cantilever of tip stiffness `k`, spinning at Ω: the positive roots ω
+/// of (k₁₁ − m ω²)(k₂₂ − I_d ω² ± I_p Ω ω) − k₁₂² = 0, + for forward whirl and − for backward
+/// (Lalanne & Ferraris, Rotordynamics Prediction in Engineering, 2nd ed. 1998, §2.3; Genta,
+/// Dynamics of Rotating Systems, 2005, §4.6). Found by bisection on a fine grid.
+pub fn overhung_disk_whirl(
+    k: [[f64; 2]; 2],
+    mass: f64,
+    diametral_inertia: f64,
+    polar_inertia: f64,
+    spin: f64,
+    forward: bool,
+) -> Vec<f64> {
+    let sign = if forward { 1.0 } else { -1.0 };
+    let det = |w: f64| {
+        (k[0][0] - mass * w * w)
+            * (k[1][1] - diametral_inertia * w * w + sign * polar_inertia * spin * w)
+            - k[0][1] * k[1][0]
+    };
+    // Above ω_max every term is dominated by m I_d ω⁴ > 0: no root beyond it.
+    let top = 10.0 * ((k[0][0] / mass).sqrt() + (k[1][1] / diametral_inertia).sqrt())
+        + polar_inertia * spin / diametral_inertia;
+    let steps = 200_000;
+    let mut roots = Vec::new();
+    let mut previous = (0.0, det(0.0));
+    for i in 1..=steps {
+        let w = top * f64::from(i) / f64::from(steps);
+        let d = det(w);
+        if d.signum() != previous.1.signum() {
+            let (mut lo, mut hi) = (previous.0, w);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if det(mid).signum() == det(lo).signum() {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            roots.push(0.5 * (lo + hi));
+        }
+        previous = (w, d);
+    }
+    roots
+}

@@ -17,6 +17,7 @@ use crate::analysis::{amplitude_spectrum, NamedFrequency, SignalStats, Spectrum}
 use crate::config::{Config, SolverMethod, UmpModelKind, Window};
 use crate::error::{ConfigError, Error, SolverError};
 use crate::model::bearing::{BearingGeometry, Defect, EquivalentSprings, NbbBearing};
+use crate::model::flexible::FlexibleRotor;
 use crate::model::magnetic::MagneticPull;
 use crate::model::operating::OperatingPoint;
 use crate::model::rotor::{RotorSystem, StaticEquilibrium, StepContext, Support};
@@ -49,6 +50,8 @@ pub struct Model {
     pub equilibrium: StaticEquilibrium,
     /// The integrator and its settings, checked against the step budget (§6.5).
     pub integrator: Integrator,
+    /// The finite-element rotor of `rotor.model = "fe"` (§10); `None` for the rigid rotor.
+    pub flexible: Option<FlexibleRotor>,
 }
 
 /// The integrator of a run and its settings (docs/model.md §6).
@@ -249,6 +252,11 @@ impl Model {
         let geometry = BearingGeometry::from_config(&config.bearing)?;
         let b = &config.bearing;
         let r = &config.rotor;
+        let flexible = config
+            .fe_shaft()
+            .map(|fe| FlexibleRotor::from_config(&fe, r));
+        // The flexible rotor's mass is its shaft's and disks' (§10.2).
+        let mass = flexible.as_ref().map_or(r.mass_kg, |f| f.shaft.total_mass);
         let cage_speed = op.rotor_angular_speed() * geometry.cage_ratio();
         let nbb = |clearance: f64| {
             NbbBearing::new(
@@ -261,7 +269,7 @@ impl Model {
             )
         };
         let system = |support: Support, ump: Option<MagneticPull>, air_gap: f64| RotorSystem {
-            mass: r.mass_kg,
+            mass,
             damping: r.damping_ns_per_m,
             gravity: r.gravity_m_s2,
             unbalance_eccentricity: r.unbalance_eccentricity_um * 1e-6,
@@ -326,7 +334,7 @@ impl Model {
         let expansion = thermal_state.expansion;
 
         let bearing = nbb(expansion.clearance_per_side);
-        let springs = bearing.equivalent_springs(r.mass_kg * r.gravity_m_s2)?;
+        let springs = bearing.equivalent_springs(mass * r.gravity_m_s2)?;
         let linear_stiffness = b.linear_stiffness_n_per_m.unwrap_or(springs.stiffness_y);
         if !case.has_nbb() && linear_stiffness <= 0.0 {
             return Err(ConfigError::Inconsistent {
@@ -374,7 +382,7 @@ impl Model {
         let fastest_hz = (2.0 * op.supply_hz).max(op.rotor_hz * geometry.ball_pass_ratio());
         let record_s = s.transient_s + (s.samples - 1) as f64 / s.sample_rate_hz;
         // The bearing mode ω_n = √(k_b/m), rad/s, that both integrators must resolve.
-        let bearing_mode = (linear_stiffness.max(springs.stiffness_y) / r.mass_kg).sqrt();
+        let bearing_mode = (linear_stiffness.max(springs.stiffness_y) / mass).sqrt();
         let integrator = match s.method {
             SolverMethod::Newmark => {
                 // Newmark's fixed step must resolve the bearing mode too (150-520 Hz).
@@ -423,6 +431,7 @@ impl Model {
             system,
             equilibrium,
             integrator,
+            flexible,
         })
     }
 

@@ -13,7 +13,7 @@ const LAYERS: &[&[&str]] = &[
     &["solve"],
     &["model"],
     &["analysis"],
-    &["run"],
+    &["run", "modal"],
     &["output", "plot"],
     &["measured"],
     &["sweep", "convergence"],

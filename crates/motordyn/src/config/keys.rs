@@ -5,7 +5,8 @@
 use toml::Value;
 
 use super::{
-    Case, Config, FaultKind, Magnetisation, SolverMethod, ThermalMode, UmpModelKind, Window,
+    Case, Config, FaultKind, Magnetisation, RotorModel, SolverMethod, ThermalMode, UmpModelKind,
+    Window,
 };
 use crate::error::{number, ConfigError};
 
@@ -30,16 +31,16 @@ const fn range(lo: f64, hi: f64, lo_closed: bool, hi_closed: bool) -> Range {
         hi_closed,
     }
 }
-const fn closed(lo: f64, hi: f64) -> Range {
+pub(crate) const fn closed(lo: f64, hi: f64) -> Range {
     range(lo, hi, true, true)
 }
-const fn open(lo: f64, hi: f64) -> Range {
+pub(crate) const fn open(lo: f64, hi: f64) -> Range {
     range(lo, hi, false, false)
 }
-const fn open_closed(lo: f64, hi: f64) -> Range {
+pub(crate) const fn open_closed(lo: f64, hi: f64) -> Range {
     range(lo, hi, false, true)
 }
-const fn closed_open(lo: f64, hi: f64) -> Range {
+pub(crate) const fn closed_open(lo: f64, hi: f64) -> Range {
     range(lo, hi, true, false)
 }
 
@@ -275,6 +276,7 @@ pub(crate) const KEYS: &[KeySpec] = &[
     number!(rotor.unbalance_eccentricity_um = 400.0, closed(0.0, 1e4), "µm", "mass eccentricity e_u (the rig's: m e_u ω_r² reaches m g between 1200 and 1800 rpm; 10 is a factory balance)"),
     number!(rotor.unbalance_phase_deg = 0.0, closed(-360.0, 360.0), "degrees", "unbalance phase φ_u"),
     number!(rotor.gravity_m_s2 = 9.81, closed(0.0, 100.0), "m/s²", "gravitational acceleration (acts in -y)"),
+    choice!(rotor.model = RotorModel::Jeffcott, "jeffcott (rigid, 2 DOF) or fe (a finite-element shaft: the [fe] group, or the flexible default motor of `motordyn init --rotor fe`; docs/model.md §10)"),
     KeySpec {
         path: "bearing.designation",
         initial: Initial::Text("6205"),

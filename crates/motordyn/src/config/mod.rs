@@ -12,7 +12,9 @@ use toml::{Table, Value};
 
 use crate::error::{number, ConfigError};
 
+mod fe;
 mod keys;
+pub use fe::{FeConfig, FeDiskConfig, FeElementConfig};
 pub use keys::init_text;
 pub(crate) use keys::{KeySpec, OperatingKey, Range, KEYS};
 
@@ -42,6 +44,10 @@ pub struct Config {
     /// its default.
     #[serde(default = "healthy", skip_serializing_if = "FaultConfig::is_default")]
     pub fault: FaultConfig,
+    /// `[fe]`: the finite-element shaft of `rotor.model = "fe"`; `None` takes the flexible
+    /// default motor (docs/model.md §10.4).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fe: Option<FeConfig>,
 }
 
 fn healthy() -> FaultConfig {
@@ -62,6 +68,30 @@ pub struct RotorConfig {
     pub unbalance_phase_deg: f64,
     /// Gravitational acceleration g, m/s², acting in -y (docs/model.md §0).
     pub gravity_m_s2: f64,
+    /// The rotor's model: rigid (Jeffcott) or a finite-element shaft (docs/model.md §10).
+    pub model: RotorModel,
+}
+
+/// `rotor.model`: how the rotor bends (docs/model.md §5, §10).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RotorModel {
+    /// A rigid rotor with two degrees of freedom, the study's (the default).
+    Jeffcott,
+    /// A Timoshenko finite-element shaft with disks, its bearings at their own nodes.
+    Fe,
+}
+
+impl RotorModel {
+    /// Every model, in the order of declaration.
+    pub const ALL: [RotorModel; 2] = [RotorModel::Jeffcott, RotorModel::Fe];
+    /// The names in the file, in the order of [`RotorModel::ALL`].
+    pub(crate) const NAMES: [&'static str; 2] = ["jeffcott", "fe"];
+
+    /// The model's name in the file.
+    pub fn name(self) -> &'static str {
+        Self::NAMES[self as usize]
+    }
 }
 
 /// `[bearing]`: the n_brg identical deep-groove ball bearings and their housing
@@ -775,6 +805,7 @@ impl Config {
                 unbalance_eccentricity_um: 0.0,
                 unbalance_phase_deg: 0.0,
                 gravity_m_s2: 0.0,
+                model: RotorModel::Jeffcott,
             },
             bearing: BearingConfig {
                 designation: String::new(),
@@ -865,6 +896,19 @@ impl Config {
                 position_deg: 0.0,
                 bearing_index: 0,
             },
+            fe: None,
+        }
+    }
+
+    /// The finite-element shaft when `rotor.model = "fe"`: `[fe]`, or the flexible default
+    /// motor when the file has none; `None` for the rigid rotor.
+    pub fn fe_shaft(&self) -> Option<std::borrow::Cow<'_, FeConfig>> {
+        match self.rotor.model {
+            RotorModel::Jeffcott => None,
+            RotorModel::Fe => Some(match &self.fe {
+                Some(fe) => std::borrow::Cow::Borrowed(fe),
+                None => std::borrow::Cow::Owned(FeConfig::default_motor()),
+            }),
         }
     }
 
@@ -1115,6 +1159,27 @@ impl Config {
                 );
             }
         }
+        match (self.rotor.model, &self.fe) {
+            (RotorModel::Jeffcott, Some(_)) => {
+                return inconsistent(
+                    "fe, rotor.model",
+                    "an [fe] shaft is given but rotor.model is \"jeffcott\": set rotor.model = \"fe\" \
+                     to use it, or leave [fe] out"
+                        .into(),
+                )
+            }
+            (RotorModel::Fe, fe) => {
+                let shaft = fe.clone().unwrap_or_else(FeConfig::default_motor);
+                shaft.validate(b.count)?;
+                if self.fault.kind != FaultKind::None {
+                    return inconsistent(
+                        "fault.kind, rotor.model",
+                        "bearing defects are modelled on the rigid rotor only".into(),
+                    );
+                }
+            }
+            (RotorModel::Jeffcott, None) => {}
+        }
         Ok(())
     }
 }
@@ -1162,6 +1227,8 @@ pub struct ConfigBuilder {
     /// An assigned key that a whole operating point or thermal state replaced, and what
     /// replaced it: `build` refuses.
     replaced_assignment: Option<(&'static str, &'static str)>,
+    /// `[fe]` as given, with `--set fe.KEY` overrides merged in; read at `build`.
+    fe: Option<Table>,
 }
 
 /// What a whole operating point replaces (the refusal of [`ConfigBuilder::build`]).
@@ -1193,6 +1260,16 @@ impl ConfigBuilder {
             })?;
         let mut layer = Vec::new();
         for (group, value) in table {
+            if group == "fe" {
+                let Value::Table(entries) = value else {
+                    return Err(ConfigError::Parse {
+                        origin: source.into(),
+                        message: "`fe` must be a table ([fe])".into(),
+                    });
+                };
+                self.fe = Some(entries);
+                continue;
+            }
             keys::check_group(&group, source)?;
             let Value::Table(entries) = value else {
                 return Err(ConfigError::Parse {
@@ -1236,6 +1313,9 @@ impl ConfigBuilder {
             .split_once('.')
             .ok_or_else(|| bad("expected group.key=value"))?;
         let raw = raw.trim();
+        if group.trim() == "fe" {
+            return self.with_fe_scalar(name.trim(), raw, assignment);
+        }
         let k = keys::key(&format!("{}.{}", group.trim(), name.trim()), assignment)?;
         let mut builder = self;
         builder.assigned.extend(index(k.path));
@@ -1246,6 +1326,48 @@ impl ConfigBuilder {
             .filter(|v| !k.is_text() || v.is_str())
             .unwrap_or_else(|| Value::String(raw.to_string()));
         builder.with_checked(k, value)
+    }
+
+    /// `--set fe.NAME=RAW`: one scalar key of `[fe]`, over the file's `[fe]` or the flexible
+    /// default motor's.
+    fn with_fe_scalar(mut self, name: &str, raw: &str, assignment: &str) -> Result<Self, ConfigError> {
+        let Some((_, range)) = fe::SCALAR_KEYS.iter().find(|(k, _)| *k == name) else {
+            return Err(ConfigError::UnknownKey {
+                key: format!("fe.{name}"),
+                origin: assignment.into(),
+                known: fe::SCALAR_KEYS.map(|(k, _)| k).join(", ")
+                    + " (elements, disks and the node lists go in a file's [fe] group)",
+                suggestion: None,
+            });
+        };
+        let key = format!("fe.{name}");
+        let value: f64 = raw.parse().map_err(|_| ConfigError::WrongType {
+            key: key.clone(),
+            value: raw.into(),
+            expected: "a number".into(),
+        })?;
+        range.check(&key, value)?;
+        let value = if name == "output_node" {
+            if value.fract() != 0.0 {
+                return Err(ConfigError::WrongType {
+                    key,
+                    value: raw.into(),
+                    expected: "a whole number".into(),
+                });
+            }
+            Value::Integer(value as i64)
+        } else {
+            Value::Float(value)
+        };
+        let mut table = self.fe.take().unwrap_or_else(|| {
+            match Value::try_from(FeConfig::default_motor()) {
+                Ok(Value::Table(t)) => t,
+                _ => Table::new(),
+            }
+        });
+        table.insert(name.into(), value);
+        self.fe = Some(table);
+        Ok(self)
     }
 
     /// Give the key `group.key` a value (the typed form of [`ConfigBuilder::with_set`]); the
@@ -1429,6 +1551,14 @@ impl ConfigBuilder {
         }
         for (i, value) in self.user {
             KEYS[i].apply(&mut config, value)?;
+        }
+        if let Some(table) = self.fe {
+            config.fe = Some(
+                FeConfig::deserialize(Value::Table(table)).map_err(|e| ConfigError::Parse {
+                    origin: "[fe]".into(),
+                    message: e.to_string(),
+                })?,
+            );
         }
         config.validate()?;
         Ok(config)

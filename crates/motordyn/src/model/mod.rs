@@ -3,8 +3,10 @@
 //! magnetic pull (§4), and the rotor's equations of motion (§5).
 
 pub mod bearing;
+pub mod flexible;
 pub mod hertz;
 pub mod magnetic;
 pub mod operating;
 pub mod rotor;
 pub mod thermal;
+pub mod shaft;

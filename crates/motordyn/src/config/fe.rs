@@ -1,0 +1,246 @@
+//! `[fe]`: the flexible rotor's finite-element shaft, its disks and where the bearings, the core
+//! and the record sit (docs/model.md §10.1, §10.4). It is read whole from a file (arrays of
+//! tables do not fit `--set`); its scalar keys also take `--set fe.KEY=VALUE`.
+
+use serde::{Deserialize, Serialize};
+
+use super::keys::{closed, open_closed, Range};
+use crate::error::{number, ConfigError};
+
+/// `[fe]`: the shaft's material and elements, its disks, and its special nodes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FeConfig {
+    /// Shaft density ρ, kg/m³.
+    pub density_kg_m3: f64,
+    /// Young's modulus E of the shaft, GPa.
+    pub youngs_modulus_gpa: f64,
+    /// Shear modulus G of the shaft, GPa; ν = E/(2G) − 1 must lie in [0, 0.5).
+    pub shear_modulus_gpa: f64,
+    /// The shaft's elements, element i from node i to node i + 1.
+    pub elements: Vec<FeElementConfig>,
+    /// Rigid disks at nodes.
+    #[serde(default)]
+    pub disks: Vec<FeDiskConfig>,
+    /// The node of each bearing; as many as `bearing.count`.
+    pub bearing_nodes: Vec<usize>,
+    /// The pull acts on the elements from the first of these nodes to the second.
+    pub core_nodes: [usize; 2],
+    /// The node whose x, y are the record (the rig's laser looks at the core).
+    pub output_node: usize,
+}
+
+/// One element of `fe.elements`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FeElementConfig {
+    /// Length, mm.
+    pub length_mm: f64,
+    /// Outer diameter, mm.
+    pub outer_diameter_mm: f64,
+    /// Inner diameter (bore), mm; 0 for a solid shaft.
+    #[serde(default)]
+    pub inner_diameter_mm: f64,
+}
+
+/// One disk of `fe.disks`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FeDiskConfig {
+    /// The node it sits at.
+    pub node: usize,
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Polar moment of inertia I_p, kg·m².
+    pub polar_inertia_kg_m2: f64,
+    /// Diametral moment of inertia I_d, kg·m².
+    pub diametral_inertia_kg_m2: f64,
+    /// Mass eccentricity of this disk's unbalance, µm; when no disk gives one, the rotor's
+    /// `rotor.unbalance_eccentricity_um` acts on the whole rotor mass at the core (§10.2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unbalance_eccentricity_um: Option<f64>,
+    /// Phase of this disk's unbalance, degrees (0 without `unbalance_eccentricity_um`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unbalance_phase_deg: Option<f64>,
+}
+
+/// The scalar keys that `--set fe.KEY=VALUE` takes, with their ranges.
+pub(crate) const SCALAR_KEYS: [(&str, Range); 4] = [
+    ("density_kg_m3", open_closed(0.0, 1e5)),
+    ("youngs_modulus_gpa", open_closed(0.0, 1e4)),
+    ("shear_modulus_gpa", open_closed(0.0, 1e4)),
+    ("output_node", closed(0.0, 1000.0)),
+];
+
+const ELEMENTS: Range = closed(1.0, 1000.0);
+const LENGTH_MM: Range = open_closed(0.0, 1e5);
+const DIAMETER_MM: Range = open_closed(0.0, 1e4);
+const MASS_KG: Range = closed(0.0, 1e5);
+const INERTIA_KG_M2: Range = closed(0.0, 1e4);
+const UNBALANCE_UM: Range = closed(0.0, 1e4);
+const PHASE_DEG: Range = closed(-360.0, 360.0);
+
+impl FeConfig {
+    /// The flexible default motor (docs/model.md §10.4): a Ø25 mm shaft at the 6205 journals,
+    /// Ø30 mm between them, bearings 230 mm apart at nodes 0 and 8, and the Ø71.3 × 80 mm core
+    /// at mid-span, as a disk at node 4 that carries what the shaft does not of the 5 kg rotor.
+    pub fn default_motor() -> Self {
+        let element = |length_mm, outer_diameter_mm| FeElementConfig {
+            length_mm,
+            outer_diameter_mm,
+            inner_diameter_mm: 0.0,
+        };
+        let elements = vec![
+            element(25.0, 25.0),
+            element(25.0, 30.0),
+            element(25.0, 30.0),
+            element(40.0, 30.0),
+            element(40.0, 30.0),
+            element(25.0, 30.0),
+            element(25.0, 30.0),
+            element(25.0, 25.0),
+        ];
+        let (density, rotor_mass) = (7810.0, 5.0);
+        let shaft_mass: f64 = elements
+            .iter()
+            .map(|e| {
+                density * std::f64::consts::PI / 4.0 * (e.outer_diameter_mm * 1e-3).powi(2)
+                    * e.length_mm
+                    * 1e-3
+            })
+            .sum();
+        let core_mass = rotor_mass - shaft_mass;
+        // The core as a hollow cylinder Ø71.3 / Ø30 × 80 mm of that mass.
+        let (r_out, r_in, length) = (0.0713 / 2.0, 0.015, 0.080);
+        let squares = r_out * r_out + r_in * r_in;
+        FeConfig {
+            density_kg_m3: density,
+            youngs_modulus_gpa: 211.0,
+            shear_modulus_gpa: 81.2,
+            elements,
+            disks: vec![FeDiskConfig {
+                node: 4,
+                mass_kg: round6(core_mass),
+                polar_inertia_kg_m2: round6(core_mass * squares / 2.0),
+                diametral_inertia_kg_m2: round6(
+                    core_mass * (3.0 * squares + length * length) / 12.0,
+                ),
+                unbalance_eccentricity_um: None,
+                unbalance_phase_deg: None,
+            }],
+            bearing_nodes: vec![0, 8],
+            core_nodes: [3, 5],
+            output_node: 4,
+        }
+    }
+
+    /// Number of nodes.
+    pub fn nodes(&self) -> usize {
+        self.elements.len() + 1
+    }
+
+    /// Poisson's ratio ν = E/(2G) − 1.
+    pub fn poisson_ratio(&self) -> f64 {
+        self.youngs_modulus_gpa / (2.0 * self.shear_modulus_gpa) - 1.0
+    }
+
+    /// Every key in its range, every node on the shaft; `bearings` is `bearing.count`.
+    pub fn validate(&self, bearings: u32) -> Result<(), ConfigError> {
+        for (name, range) in SCALAR_KEYS.iter().take(3) {
+            range.check(&format!("fe.{name}"), self.scalar(name))?;
+        }
+        let nu = self.poisson_ratio();
+        if !(0.0..0.5).contains(&nu) {
+            return Err(ConfigError::Inconsistent {
+                keys: "fe.youngs_modulus_gpa, fe.shear_modulus_gpa".into(),
+                message: format!(
+                    "they give Poisson's ratio ν = E/(2G) - 1 = {}, outside [0, 0.5)",
+                    number(nu)
+                ),
+            });
+        }
+        ELEMENTS.check("fe.elements (count)", self.elements.len() as f64)?;
+        for (i, e) in self.elements.iter().enumerate() {
+            let key = |k: &str| format!("fe.elements[{i}].{k}");
+            LENGTH_MM.check(&key("length_mm"), e.length_mm)?;
+            DIAMETER_MM.check(&key("outer_diameter_mm"), e.outer_diameter_mm)?;
+            closed_below(e.outer_diameter_mm).check(&key("inner_diameter_mm"), e.inner_diameter_mm)?;
+        }
+        let nodes = self.nodes();
+        let node = |key: String, n: usize| -> Result<(), ConfigError> {
+            if n < nodes {
+                Ok(())
+            } else {
+                Err(ConfigError::OutOfRange {
+                    key,
+                    value: n as f64,
+                    allowed: format!("[0, {}] (the shaft's nodes)", nodes - 1),
+                })
+            }
+        };
+        for (i, d) in self.disks.iter().enumerate() {
+            let key = |k: &str| format!("fe.disks[{i}].{k}");
+            node(key("node"), d.node)?;
+            MASS_KG.check(&key("mass_kg"), d.mass_kg)?;
+            INERTIA_KG_M2.check(&key("polar_inertia_kg_m2"), d.polar_inertia_kg_m2)?;
+            INERTIA_KG_M2.check(&key("diametral_inertia_kg_m2"), d.diametral_inertia_kg_m2)?;
+            if let Some(e) = d.unbalance_eccentricity_um {
+                UNBALANCE_UM.check(&key("unbalance_eccentricity_um"), e)?;
+            }
+            if let Some(p) = d.unbalance_phase_deg {
+                PHASE_DEG.check(&key("unbalance_phase_deg"), p)?;
+            }
+        }
+        if self.bearing_nodes.len() != bearings as usize {
+            return Err(ConfigError::Inconsistent {
+                keys: "fe.bearing_nodes, bearing.count".into(),
+                message: format!(
+                    "{} bearing nodes for {bearings} bearings: give one node per bearing",
+                    self.bearing_nodes.len()
+                ),
+            });
+        }
+        for (i, &n) in self.bearing_nodes.iter().enumerate() {
+            node(format!("fe.bearing_nodes[{i}]"), n)?;
+            if self.bearing_nodes[..i].contains(&n) {
+                return Err(ConfigError::Invalid {
+                    key: format!("fe.bearing_nodes[{i}]"),
+                    value: n.to_string(),
+                    message: "two bearings at one node".into(),
+                });
+            }
+        }
+        node("fe.core_nodes[0]".into(), self.core_nodes[0])?;
+        node("fe.core_nodes[1]".into(), self.core_nodes[1])?;
+        if self.core_nodes[0] >= self.core_nodes[1] {
+            return Err(ConfigError::Invalid {
+                key: "fe.core_nodes".into(),
+                value: format!("[{}, {}]", self.core_nodes[0], self.core_nodes[1]),
+                message: "the first node must lie before the second: the pull acts on the \
+                          elements between them"
+                    .into(),
+            });
+        }
+        node("fe.output_node".into(), self.output_node)?;
+        Ok(())
+    }
+
+    /// The scalar key `name` of [`SCALAR_KEYS`].
+    fn scalar(&self, name: &str) -> f64 {
+        match name {
+            "density_kg_m3" => self.density_kg_m3,
+            "youngs_modulus_gpa" => self.youngs_modulus_gpa,
+            "shear_modulus_gpa" => self.shear_modulus_gpa,
+            _ => self.output_node as f64,
+        }
+    }
+}
+
+/// [0, outer): a bore below the outer diameter.
+fn closed_below(outer: f64) -> Range {
+    super::keys::closed_open(0.0, outer)
+}
+
+fn round6(v: f64) -> f64 {
+    (v * 1e6).round() / 1e6
+}

@@ -1,0 +1,523 @@
+//! Linear rotordynamics (docs/model.md §10.5): the rotor linearised about its static equilibrium,
+//! M q̈ + (C + Ω G) q̇ + K q = 0, its damped modes at a speed, and the Campbell diagram with its
+//! critical speeds and stability threshold. It works for the rigid rotor (2 DOF, where the
+//! results are the closed forms) and for the finite-element rotor.
+//!
+//! The bearings are linearised from the cage-averaged Hertz law at their static load and current
+//! clearance (§5), or are the linear springs of the ump-only and linear cases, or of
+//! `bearing.linear_stiffness_n_per_m` when it is set. The pull enters as the Jacobian of its
+//! time-averaged force, a negative stiffness.
+
+use nalgebra::{Cholesky, DMatrix, DVector, Schur, SymmetricEigen};
+use num_complex::Complex64;
+use serde::Serialize;
+
+use crate::error::{Error, SolverError};
+use crate::model::bearing::ForceAndStiffness;
+use crate::model::flexible::FlexibleRotor;
+use crate::model::rotor::Support;
+use crate::run::Model;
+
+/// Coordinates of one node in the linear system.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct NodeCoordinates {
+    /// Index of x in q.
+    pub x: usize,
+    /// Index of y in q.
+    pub y: usize,
+    /// Axial position, m.
+    pub position_m: f64,
+}
+
+/// M q̈ + (C + Ω G) q̇ + K q = 0 about the static equilibrium.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinearSystem {
+    /// M.
+    pub mass: DMatrix<f64>,
+    /// C (bearing damping).
+    pub damping: DMatrix<f64>,
+    /// G per unit spin.
+    pub gyroscopic: DMatrix<f64>,
+    /// K: shaft, linearised bearings, minus the pull's Jacobian.
+    pub stiffness: DMatrix<f64>,
+    /// The nodes whose translations make the mode shapes.
+    pub nodes: Vec<NodeCoordinates>,
+}
+
+/// The direction of a mode's whirl, relative to the spin (from +x toward +y).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Whirl {
+    /// With the spin.
+    Forward,
+    /// Against the spin.
+    Backward,
+}
+
+impl Whirl {
+    /// "forward" or "backward".
+    pub fn name(self) -> &'static str {
+        match self {
+            Whirl::Forward => "forward",
+            Whirl::Backward => "backward",
+        }
+    }
+}
+
+/// One damped mode λ = −ζ ω_n + i ω_d.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Mode {
+    /// Damped natural frequency ω_d / 2π, Hz.
+    pub frequency_hz: f64,
+    /// Undamped natural frequency |λ| / 2π, Hz.
+    pub undamped_frequency_hz: f64,
+    /// ζ = −Re λ / |λ|; negative when the mode grows.
+    pub damping_ratio: f64,
+    /// Logarithmic decrement δ = −2π Re λ / Im λ.
+    pub log_dec: f64,
+    /// Forward or backward whirl.
+    pub whirl: Whirl,
+    /// The mode shape, x̂ and ŷ of each node, scaled so that the largest translation is 1 with
+    /// phase 0 (x(t) = Re(x̂ e^{λt})).
+    #[serde(skip)]
+    pub shape: Vec<[Complex64; 2]>,
+}
+
+/// The modes at one speed, as `motordyn modes` writes them.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModesReport {
+    /// The speed, rpm.
+    pub speed_rpm: f64,
+    /// The rotor model, "jeffcott" or "fe".
+    pub rotor_model: &'static str,
+    /// The modes, lowest frequency first; zero-frequency and overdamped ones are left out.
+    pub modes: Vec<Mode>,
+    /// Eigenvalues with a positive real part, non-oscillating (a divergence, such as the pull
+    /// outweighing the bearings), 1/s.
+    pub divergent_rates_per_s: Vec<f64>,
+    /// The node positions of the shapes, m.
+    #[serde(skip)]
+    pub node_positions_m: Vec<f64>,
+}
+
+impl LinearSystem {
+    /// The rotor of `model`, linearised about its static equilibrium (§10.5).
+    pub fn of_model(model: &Model) -> Result<Self, Error> {
+        let system = &model.system;
+        let linear_given = model.config.bearing.linear_stiffness_n_per_m.is_some();
+        match &model.flexible {
+            None => {
+                let q = model.equilibrium.position;
+                let ctx = crate::solve::DynamicSystem::context(system, 0.0);
+                let k_b = match &system.support {
+                    Support::Nbb(b) if !linear_given => {
+                        let reaction = system.bearing_force(q, &ctx).0;
+                        let load = reaction[0].hypot(reaction[1]);
+                        let springs = b.equivalent_springs(load)?;
+                        let n = if load > 0.0 {
+                            [reaction[0] / load, reaction[1] / load]
+                        } else {
+                            [0.0, 1.0]
+                        };
+                        radial_tangential(springs.stiffness_y, springs.stiffness_x, n)
+                    }
+                    _ => isotropic(model.linear_stiffness),
+                };
+                let j_u = system.mean_pull(q).1;
+                let stiffness = DMatrix::from_fn(2, 2, |a, b| k_b[a][b] - j_u[a][b]);
+                Ok(LinearSystem {
+                    mass: DMatrix::identity(2, 2) * system.mass,
+                    damping: DMatrix::identity(2, 2) * system.damping,
+                    gyroscopic: DMatrix::zeros(2, 2),
+                    stiffness,
+                    nodes: vec![NodeCoordinates {
+                        x: 0,
+                        y: 1,
+                        position_m: 0.0,
+                    }],
+                })
+            }
+            Some(rotor) => {
+                let per_bearing = model.linear_stiffness / rotor.bearing_nodes.len() as f64;
+                let law = |q: [f64; 2]| -> ForceAndStiffness {
+                    match &system.support {
+                        Support::Nbb(b) if !linear_given => {
+                            let mut single = b.clone();
+                            single.count = 1.0;
+                            averaged_bearing(&single, q)
+                        }
+                        _ => (
+                            [per_bearing * q[0], per_bearing * q[1]],
+                            isotropic(per_bearing),
+                        ),
+                    }
+                };
+                let q = rotor.static_equilibrium(
+                    system.gravity,
+                    model.springs.gravity_sag,
+                    law,
+                    |q| system.mean_pull(q),
+                )?;
+                Ok(Self::of_flexible(rotor, &q, law, |q| system.mean_pull(q)))
+            }
+        }
+    }
+
+    /// The flexible rotor linearised at `q`: the shaft, each bearing's Jacobian of `bearing`
+    /// at its node, minus the core weights times the Jacobian of `pull`.
+    pub fn of_flexible(
+        rotor: &FlexibleRotor,
+        q: &DVector<f64>,
+        bearing: impl Fn([f64; 2]) -> ForceAndStiffness,
+        pull: impl Fn([f64; 2]) -> ForceAndStiffness,
+    ) -> Self {
+        let shaft = &rotor.shaft;
+        let n = shaft.dof();
+        let mut stiffness = shaft.stiffness.clone();
+        let mut damping = DMatrix::zeros(n, n);
+        let index = |node| {
+            [
+                crate::model::shaft::ShaftModel::translation(node, 0),
+                crate::model::shaft::ShaftModel::translation(node, 1),
+            ]
+        };
+        for &b in &rotor.bearing_nodes {
+            let idx = index(b);
+            let k = bearing(rotor.displacement(q, b)).1;
+            for i in 0..2 {
+                damping[(idx[i], idx[i])] += rotor.bearing_damping;
+                for j in 0..2 {
+                    stiffness[(idx[i], idx[j])] += k[i][j];
+                }
+            }
+        }
+        for &(c, w) in &rotor.core_weights {
+            let idx = index(c);
+            let k = pull(rotor.displacement(q, c)).1;
+            for i in 0..2 {
+                for j in 0..2 {
+                    stiffness[(idx[i], idx[j])] -= w * k[i][j];
+                }
+            }
+        }
+        LinearSystem {
+            mass: shaft.mass.clone(),
+            damping,
+            gyroscopic: shaft.gyroscopic.clone(),
+            stiffness,
+            nodes: (0..shaft.nodes)
+                .map(|node| {
+                    let [x, y] = index(node);
+                    NodeCoordinates {
+                        x,
+                        y,
+                        position_m: shaft.positions[node],
+                    }
+                })
+                .collect(),
+        }
+    }
+
+    /// The damped modes at the spin `spin` (rad/s), lowest frequency first, with their shapes
+    /// when `shapes`, else the shapes only as far as the whirl needs them; and the rates of the
+    /// non-oscillating divergent eigenvalues.
+    pub fn modes(&self, spin: f64) -> Result<(Vec<Mode>, Vec<f64>), SolverError> {
+        let n = self.mass.nrows();
+        let fail = |detail: String| SolverError::Static {
+            what: "the eigenvalues of the linearised rotor (§10.5)".into(),
+            detail,
+        };
+        let chol = Cholesky::new(self.mass.clone())
+            .ok_or_else(|| fail("the mass matrix is not positive definite".into()))?;
+        let l = chol.l();
+        // Mass-normalised coordinates p = Lᵀ q: p̈ + D̃ ṗ + K̃ p = 0, D̃ = L⁻¹(C + ΩG)L⁻ᵀ,
+        // K̃ = L⁻¹ K L⁻ᵀ.
+        let whiten = |a: &DMatrix<f64>| -> Option<DMatrix<f64>> {
+            let y = l.solve_lower_triangular(&a.transpose())?;
+            l.solve_lower_triangular(&y.transpose())
+        };
+        let k = whiten(&self.stiffness).ok_or_else(|| fail("singular mass matrix".into()))?;
+        let d = whiten(&(&self.damping + &self.gyroscopic * spin))
+            .ok_or_else(|| fail("singular mass matrix".into()))?;
+        // State z = (p, ṗ/ω₀), scaled by a typical frequency so that both halves are alike.
+        let omega0 = (k.trace().abs() / n as f64).sqrt().max(1.0);
+        let mut a = DMatrix::zeros(2 * n, 2 * n);
+        for i in 0..n {
+            a[(i, n + i)] = omega0;
+            for j in 0..n {
+                a[(n + i, j)] = -k[(i, j)] / omega0;
+                a[(n + i, n + j)] = -d[(i, j)];
+            }
+        }
+        let lt = l.transpose().map(|v| Complex64::new(v, 0.0));
+        let schur = Schur::try_new(a, f64::EPSILON, 100 * 2 * n)
+            .ok_or_else(|| fail("the Schur iteration did not converge".into()))?;
+        let eigenvalues = schur.complex_eigenvalues();
+        let largest = eigenvalues.iter().map(|l| l.norm()).fold(0.0, f64::max);
+        // Rigid-body modes (a free shaft) are zero eigenvalues of K̃; the state matrix returns
+        // their defective pairs as tiny ±iε. Below 1e-4 of the lowest elastic frequency scale
+        // √μ_min an eigenvalue counts as zero.
+        let mu = SymmetricEigen::new((&k + k.transpose()) * 0.5).eigenvalues;
+        let mu_max = mu.iter().map(|m| m.abs()).fold(0.0, f64::max);
+        let elastic = mu.iter().map(|m| m.abs()).filter(|&m| m > 1e-9 * mu_max);
+        let tiny = if mu.iter().any(|m| m.abs() <= 1e-9 * mu_max) {
+            1e-4 * elastic.fold(f64::INFINITY, f64::min).sqrt()
+        } else {
+            1e-12 * largest
+        }
+        .max(1e-300);
+        let mut modes = Vec::new();
+        let mut divergent = Vec::new();
+        for &lambda in eigenvalues.iter() {
+            if lambda.im.abs() <= tiny {
+                if lambda.re > tiny {
+                    divergent.push(lambda.re);
+                }
+                continue;
+            }
+            if lambda.im < 0.0 {
+                continue; // the conjugate of one kept
+            }
+            let shape = self.shape(&k, &d, &lt, lambda);
+            let whirl: f64 = shape.iter().map(|[x, y]| (x.conj() * y).im).sum();
+            let tau = std::f64::consts::TAU;
+            modes.push(Mode {
+                frequency_hz: lambda.im / tau,
+                undamped_frequency_hz: lambda.norm() / tau,
+                damping_ratio: -lambda.re / lambda.norm(),
+                log_dec: -tau * lambda.re / lambda.im,
+                // x̂ = 1, ŷ = −i is x = cos ω t, y = sin ω t: from +x toward +y, with the spin.
+                whirl: if whirl < 0.0 {
+                    Whirl::Forward
+                } else {
+                    Whirl::Backward
+                },
+                shape,
+            });
+        }
+        modes.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
+        divergent.sort_by(f64::total_cmp);
+        Ok((modes, divergent))
+    }
+
+    /// The shape of the mode λ by inverse iteration on (λ² I + λ D̃ + K̃) p = 0, then q = L⁻ᵀ p
+    /// with `lt` = Lᵀ.
+    fn shape(
+        &self,
+        k: &DMatrix<f64>,
+        d: &DMatrix<f64>,
+        lt: &DMatrix<Complex64>,
+        lambda: Complex64,
+    ) -> Vec<[Complex64; 2]> {
+        let n = k.nrows();
+        // A shift a hair off λ keeps the factorisation regular; two iterations converge.
+        let shift = lambda * Complex64::new(1.0, 1e-12);
+        let q = DMatrix::from_fn(n, n, |i, j| {
+            let eye = if i == j { shift * shift } else { Complex64::new(0.0, 0.0) };
+            eye + shift * d[(i, j)] + k[(i, j)]
+        });
+        let lu = q.lu();
+        let mut p = DVector::from_element(n, Complex64::new(1.0, 0.0));
+        for _ in 0..2 {
+            let Some(next) = lu.solve(&p) else { break };
+            let norm = next.norm();
+            if !(norm.is_finite() && norm > 0.0) {
+                break;
+            }
+            p = next / Complex64::new(norm, 0.0);
+        }
+        let u = lt.solve_upper_triangular(&p).unwrap_or(p);
+        let mut shape: Vec<[Complex64; 2]> =
+            self.nodes.iter().map(|c| [u[c.x], u[c.y]]).collect();
+        let largest = shape
+            .iter()
+            .flatten()
+            .copied()
+            .max_by(|a, b| a.norm().total_cmp(&b.norm()))
+            .unwrap_or(Complex64::new(1.0, 0.0));
+        if largest.norm() > 0.0 {
+            // conj(a)/|a|² takes the largest to 1.
+            let scale = largest.conj() / largest.norm_sqr();
+            for v in shape.iter_mut().flatten() {
+                *v *= scale;
+            }
+        }
+        shape
+    }
+}
+
+/// k_r along the unit vector `n`, k_t across it.
+fn radial_tangential(k_r: f64, k_t: f64, n: [f64; 2]) -> [[f64; 2]; 2] {
+    std::array::from_fn(|a| std::array::from_fn(|b| {
+        let nn = n[a] * n[b];
+        let eye = if a == b { 1.0 } else { 0.0 };
+        k_r * nn + k_t * (eye - nn)
+    }))
+}
+
+fn isotropic(k: f64) -> [[f64; 2]; 2] {
+    [[k, 0.0], [0.0, k]]
+}
+
+/// The cage-averaged law of `bearing` at the displacement `q`: F̄(e) along q/e, with the radial
+/// stiffness dF̄/de and the tangential F̄/e (§5).
+fn averaged_bearing(bearing: &crate::model::bearing::NbbBearing, q: [f64; 2]) -> ForceAndStiffness {
+    let e = q[0].hypot(q[1]);
+    let (f, k_r) = bearing.averaged_radial_force(e);
+    if e <= 0.0 {
+        return ([0.0; 2], isotropic(k_r));
+    }
+    let n = [q[0] / e, q[1] / e];
+    ([f * n[0], f * n[1]], radial_tangential(k_r, f / e, n))
+}
+
+/// One critical speed: where an excitation's frequency crosses a mode's.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CriticalSpeed {
+    /// The excitation, "1x" (the unbalance) or "2fs" (the pull).
+    pub excitation: &'static str,
+    /// The mode's index at the crossing, from 0 (lowest frequency first).
+    pub mode: usize,
+    /// The mode's whirl there.
+    pub whirl: Whirl,
+    /// The speed, rpm (linear between the grid's speeds).
+    pub speed_rpm: f64,
+    /// The frequency there, Hz.
+    pub frequency_hz: f64,
+}
+
+/// One mode's branch of the Campbell diagram.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CampbellBranch {
+    /// The mode's index, from 0 (lowest frequency first at each speed).
+    pub mode: usize,
+    /// Damped natural frequency at each speed, Hz.
+    pub frequency_hz: Vec<f64>,
+    /// Damping ratio at each speed.
+    pub damping_ratio: Vec<f64>,
+    /// Whirl at each speed.
+    pub whirl: Vec<Whirl>,
+}
+
+/// The Campbell diagram (`motordyn campbell`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Campbell {
+    /// The rotor model, "jeffcott" or "fe".
+    pub rotor_model: &'static str,
+    /// The speeds, rpm.
+    pub speeds_rpm: Vec<f64>,
+    /// f_s / f_r at the configured slip: the pull's 2 f_s line is 2 f_s/f_r × the speed.
+    pub supply_per_rotor: f64,
+    /// The lowest modes, one branch each.
+    pub branches: Vec<CampbellBranch>,
+    /// Where 1× and 2 f_s cross the branches.
+    pub critical_speeds: Vec<CriticalSpeed>,
+    /// The lowest speed at which a mode's damping ratio is negative, or a divergent eigenvalue
+    /// appears (linear between the grid's speeds), rpm; `None` when stable on the whole grid.
+    pub instability_speed_rpm: Option<f64>,
+}
+
+impl LinearSystem {
+    /// The Campbell diagram over `speeds_rpm` (ascending) for the lowest `modes` modes, the
+    /// pull's line at `supply_per_rotor` × 2 the rotor frequency.
+    pub fn campbell(
+        &self,
+        speeds_rpm: &[f64],
+        modes: usize,
+        supply_per_rotor: f64,
+        rotor_model: &'static str,
+    ) -> Result<Campbell, SolverError> {
+        let mut branches: Vec<CampbellBranch> = (0..modes)
+            .map(|mode| CampbellBranch {
+                mode,
+                frequency_hz: Vec::new(),
+                damping_ratio: Vec::new(),
+                whirl: Vec::new(),
+            })
+            .collect();
+        // The least stable margin at each speed: min ζ, or −1 with a divergent eigenvalue.
+        let mut margin = Vec::new();
+        for &rpm in speeds_rpm {
+            let (found, divergent) = self.modes(rpm * std::f64::consts::TAU / 60.0)?;
+            let least = found.iter().map(|m| m.damping_ratio).fold(f64::INFINITY, f64::min);
+            margin.push(if divergent.is_empty() { least } else { -1.0 });
+            for (b, branch) in branches.iter_mut().enumerate() {
+                let m = found.get(b);
+                branch.frequency_hz.push(m.map_or(f64::NAN, |m| m.frequency_hz));
+                branch.damping_ratio.push(m.map_or(f64::NAN, |m| m.damping_ratio));
+                branch.whirl.push(m.map_or(Whirl::Forward, |m| m.whirl));
+            }
+        }
+        branches.retain(|b| b.frequency_hz.iter().any(|f| f.is_finite()));
+        let mut critical_speeds = Vec::new();
+        let lines: [(&'static str, f64); 2] = [("1x", 1.0), ("2fs", 2.0 * supply_per_rotor)];
+        for (excitation, order) in lines {
+            for branch in &branches {
+                for i in 1..speeds_rpm.len() {
+                    let gap = |j: usize| branch.frequency_hz[j] - order * speeds_rpm[j] / 60.0;
+                    let (g0, g1) = (gap(i - 1), gap(i));
+                    if !(g0.is_finite() && g1.is_finite()) || (g0 >= 0.0) == (g1 >= 0.0) {
+                        continue;
+                    }
+                    let s = g0 / (g0 - g1);
+                    let rpm = speeds_rpm[i - 1] + s * (speeds_rpm[i] - speeds_rpm[i - 1]);
+                    critical_speeds.push(CriticalSpeed {
+                        excitation,
+                        mode: branch.mode,
+                        whirl: branch.whirl[if s < 0.5 { i - 1 } else { i }],
+                        speed_rpm: rpm,
+                        frequency_hz: order * rpm / 60.0,
+                    });
+                }
+            }
+        }
+        critical_speeds.sort_by(|a, b| a.speed_rpm.total_cmp(&b.speed_rpm));
+        let instability_speed_rpm = margin.iter().position(|&z| z < 0.0).map(|i| {
+            if i == 0 {
+                speeds_rpm[0]
+            } else {
+                let (z0, z1) = (margin[i - 1], margin[i]);
+                let s = if z0.is_finite() && z1.is_finite() && z0 != z1 {
+                    z0 / (z0 - z1)
+                } else {
+                    1.0
+                };
+                speeds_rpm[i - 1] + s * (speeds_rpm[i] - speeds_rpm[i - 1])
+            }
+        });
+        Ok(Campbell {
+            rotor_model,
+            speeds_rpm: speeds_rpm.to_vec(),
+            supply_per_rotor,
+            branches,
+            critical_speeds,
+            instability_speed_rpm,
+        })
+    }
+}
+
+/// The modes of `model` at its configured speed.
+pub fn modes(model: &Model) -> Result<ModesReport, Error> {
+    let system = LinearSystem::of_model(model)?;
+    let (modes, divergent_rates_per_s) = system.modes(model.operating.rotor_angular_speed())?;
+    Ok(ModesReport {
+        speed_rpm: model.operating.speed_rpm,
+        rotor_model: model.config.rotor.model.name(),
+        modes,
+        divergent_rates_per_s,
+        node_positions_m: system.nodes.iter().map(|n| n.position_m).collect(),
+    })
+}
+
+/// The Campbell diagram of `model` over `speeds_rpm` for its lowest `modes` modes: the rotor
+/// linearised once at its configured operating point, only the spin varied.
+pub fn campbell(model: &Model, speeds_rpm: &[f64], modes: usize) -> Result<Campbell, Error> {
+    let system = LinearSystem::of_model(model)?;
+    let op = &model.operating;
+    let ratio = if op.rotor_hz > 0.0 {
+        op.supply_hz / op.rotor_hz
+    } else {
+        f64::from(op.pole_pairs)
+    };
+    Ok(system.campbell(speeds_rpm, modes, ratio, model.config.rotor.model.name())?)
+}

@@ -81,7 +81,7 @@ enum Command {
     /// Simulate one operating point and analyse the record (summary, components, spectrum, plots).
     Run(RunArgs),
     /// Print the full default configuration, commented, every key with its unit.
-    Init,
+    Init(InitArgs),
     /// The bearing calculator: Hertz constant, kinematic ratios, static deflection under a load.
     Bearing(BearingArgs),
     /// Run many operating points in parallel: speed or temperature sweeps, and merging shards.
@@ -101,6 +101,145 @@ enum Command {
     /// Check that every reported scalar is converged: rerun each point with half the Newmark step
     /// (or a tenfold tighter DOP853 tolerance), or with the other integrator, and print the changes.
     Convergence(ConvergenceArgs),
+    /// The damped modes of the rotor linearised about its static equilibrium: frequency, damping
+    /// ratio, log decrement, whirl, and mode shapes.
+    Modes(ModesArgs),
+    /// The Campbell diagram: the modes against speed, the critical speeds where 1× and 2 f_s
+    /// cross them, and the speed where a mode's damping turns negative.
+    Campbell(CampbellArgs),
+}
+
+#[derive(Args)]
+struct InitArgs {
+    /// The rotor of the printed file: jeffcott (rigid) or fe (the flexible default motor, with
+    /// its [fe] group).
+    #[arg(long, default_value = "jeffcott", value_parser = parse_rotor)]
+    rotor: motordyn::config::RotorModel,
+}
+
+fn parse_rotor(s: &str) -> Result<motordyn::config::RotorModel, String> {
+    use motordyn::config::RotorModel;
+    RotorModel::ALL
+        .into_iter()
+        .find(|m| m.name() == s)
+        .ok_or_else(|| format!("unknown rotor `{s}`; allowed: jeffcott | fe"))
+}
+
+/// One operating point and case over the configuration.
+#[derive(Args)]
+struct PointArgs {
+    /// Study case: coupled | ump-only | nbb-only | linear.
+    #[arg(long)]
+    case: Option<Case>,
+    /// Rotor speed in rpm; replaces the file's speed, supply frequency and slip.
+    #[arg(long, value_name = "RPM", allow_hyphen_values = true)]
+    speed_rpm: Option<f64>,
+    /// Supply frequency in Hz; replaces the file's speed, supply frequency and slip.
+    #[arg(long = "supply-hz", value_name = "HZ", allow_hyphen_values = true)]
+    supply_hz: Option<f64>,
+    /// Slip (with --speed-rpm or --supply-hz, or alone over the file's speed).
+    #[arg(long, allow_hyphen_values = true)]
+    slip: Option<f64>,
+    /// Prescribe this temperature (°C) for both the bearing balls and the rotor core.
+    #[arg(long = "temperature-c", value_name = "C", allow_hyphen_values = true)]
+    temperature_c: Option<f64>,
+}
+
+impl PointArgs {
+    /// `builder` with this point's speed, temperature and case.
+    fn apply(&self, builder: ConfigBuilder) -> ConfigBuilder {
+        let mut builder = builder.with_operating(&OperatingOverride {
+            speed_rpm: self.speed_rpm,
+            supply_frequency_hz: self.supply_hz,
+            slip: self.slip,
+        });
+        if let Some(t) = self.temperature_c {
+            builder = builder.with_temperature(t);
+        }
+        if let Some(c) = self.case {
+            builder = builder.with_case(c);
+        }
+        builder
+    }
+}
+
+#[derive(Args)]
+struct ModesArgs {
+    #[command(flatten)]
+    config: ConfigArgs,
+    #[command(flatten)]
+    point: PointArgs,
+    /// Write modes.json, mode_shapes.csv and the mode-shape figures (SVG and PNG) here.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Print the modes as JSON on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+struct CampbellArgs {
+    #[command(flatten)]
+    config: ConfigArgs,
+    #[command(flatten)]
+    point: PointArgs,
+    /// Speeds: FROM:TO:STEP in rpm, or a comma-separated list.
+    #[arg(long = "speeds-rpm", default_value = "0:6000:100", value_parser = parse_speed_grid)]
+    speeds_rpm: SpeedGrid,
+    /// How many of the lowest modes to follow.
+    #[arg(long, default_value_t = 8, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=200))]
+    modes: usize,
+    /// Write campbell.json, campbell.csv and campbell.svg/.png here.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Print the diagram as JSON on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+/// The speeds of a Campbell diagram, rpm, ascending.
+#[derive(Debug, Clone)]
+struct SpeedGrid(Vec<f64>);
+
+/// The most speeds a Campbell diagram takes.
+const MAX_CAMPBELL_SPEEDS: usize = 10_000;
+
+fn parse_speed_grid(s: &str) -> Result<SpeedGrid, String> {
+    let number = |t: &str| -> Result<f64, String> {
+        let v: f64 = t
+            .trim()
+            .parse()
+            .map_err(|_| format!("`{t}` is not a number of rpm"))?;
+        if !v.is_finite() || !(0.0..=1e6).contains(&v) {
+            return Err(format!("{v} rpm is outside [0, 1e6]"));
+        }
+        Ok(v)
+    };
+    let speeds = if s.contains(':') {
+        let parts: Vec<&str> = s.split(':').collect();
+        let [from, to, step] = parts[..] else {
+            return Err(format!("`{s}`: expected FROM:TO:STEP"));
+        };
+        let (from, to, step) = (number(from)?, number(to)?, number(step)?);
+        if to <= from || step <= 0.0 {
+            return Err(format!("`{s}`: TO must exceed FROM and STEP be positive"));
+        }
+        let count = ((to - from) / step + 1e-9).floor() as usize + 1;
+        if count > MAX_CAMPBELL_SPEEDS {
+            return Err(format!("`{s}` gives {count} speeds; at most {MAX_CAMPBELL_SPEEDS}"));
+        }
+        (0..count).map(|i| from + i as f64 * step).collect()
+    } else {
+        let v = s.split(',').map(number).collect::<Result<Vec<f64>, _>>()?;
+        if v.windows(2).any(|w| w[1] <= w[0]) {
+            return Err(format!("`{s}`: the speeds must rise"));
+        }
+        v
+    };
+    if speeds.len() < 2 {
+        return Err(format!("`{s}`: give at least two speeds"));
+    }
+    Ok(SpeedGrid(speeds))
 }
 
 #[derive(Args)]
@@ -652,21 +791,8 @@ impl ConfigArgs {
 struct RunArgs {
     #[command(flatten)]
     config: ConfigArgs,
-    /// Study case: coupled | ump-only | nbb-only | linear.
-    #[arg(long)]
-    case: Option<Case>,
-    /// Rotor speed in rpm; replaces the file's speed, supply frequency and slip.
-    #[arg(long, value_name = "RPM", allow_hyphen_values = true)]
-    speed_rpm: Option<f64>,
-    /// Supply frequency in Hz; replaces the file's speed, supply frequency and slip.
-    #[arg(long = "supply-hz", value_name = "HZ", allow_hyphen_values = true)]
-    supply_hz: Option<f64>,
-    /// Slip (with --speed-rpm or --supply-hz, or alone over the file's speed).
-    #[arg(long, allow_hyphen_values = true)]
-    slip: Option<f64>,
-    /// Prescribe this temperature (°C) for both the bearing balls and the rotor core.
-    #[arg(long = "temperature-c", value_name = "C", allow_hyphen_values = true)]
-    temperature_c: Option<f64>,
+    #[command(flatten)]
+    point: PointArgs,
     /// Spectrum window: rectangular | hann (coherent-gain corrected).
     #[arg(long, value_parser = parse_window)]
     window: Option<Window>,
@@ -703,8 +829,8 @@ fn main() -> ExitCode {
     let flags = settings_with_flags(&cli.command);
     let outcome = match cli.command {
         Command::Run(args) => run(args),
-        Command::Init => {
-            out_inline!("{}", motordyn::config::init_text());
+        Command::Init(args) => {
+            out_inline!("{}", motordyn::config::init_text_for(args.rotor));
             Ok(())
         }
         Command::Bearing(args) => bearing(args),
@@ -718,6 +844,8 @@ fn main() -> ExitCode {
         Command::Diagnose(args) => diagnose(args),
         Command::Calibrate(args) => calibrate(args),
         Command::Convergence(args) => convergence(args),
+        Command::Modes(args) => modes(args),
+        Command::Campbell(args) => campbell(args),
     };
     // Buffered output must reach its destination too.
     if let Err(e) = std::io::Write::flush(&mut std::io::stdout()) {
@@ -760,7 +888,9 @@ fn flag(setting: motordyn::error::Setting) -> &'static str {
 fn settings_with_flags(command: &Command) -> &'static [motordyn::error::Setting] {
     use motordyn::error::Setting::*;
     match command {
-        Command::Run(_) | Command::Convergence(_) => &[OutputFolder],
+        Command::Run(_) | Command::Convergence(_) | Command::Modes(_) | Command::Campbell(_) => {
+            &[OutputFolder]
+        }
         // A shard missing from a merge is rerun by its sweep, with --resume.
         Command::Sweep(SweepCommand::Merge(_)) => &[OutputFolder, Resume],
         Command::Sweep(_) => &[OutputFolder, Resume, Shard],
@@ -769,7 +899,7 @@ fn settings_with_flags(command: &Command) -> &'static [motordyn::error::Setting]
             &[OutputFolder, SampleRate, Unit, Speed, Resolution]
         }
         Command::Calibrate(_) => &[OutputFolder],
-        Command::Init | Command::Bearing(_) => &[],
+        Command::Init(_) | Command::Bearing(_) => &[],
     }
 }
 
@@ -995,17 +1125,7 @@ fn finish(failed: usize, points: usize) -> anyhow::Result<()> {
 fn run(args: RunArgs) -> anyhow::Result<()> {
     // An --out that cannot be a folder is refused before the work, not after it.
     args.out.as_deref().map(check_folder).transpose()?;
-    let mut builder = args.config.builder()?.with_operating(&OperatingOverride {
-        speed_rpm: args.speed_rpm,
-        supply_frequency_hz: args.supply_hz,
-        slip: args.slip,
-    });
-    if let Some(t) = args.temperature_c {
-        builder = builder.with_temperature(t);
-    }
-    if let Some(c) = args.case {
-        builder = builder.with_case(c);
-    }
+    let mut builder = args.point.apply(args.config.builder()?);
     if let Some(w) = args.window {
         builder = builder.with_value("analysis.window", w.name())?;
     }
@@ -1498,6 +1618,101 @@ fn calibrate(args: CalibrateArgs) -> anyhow::Result<()> {
             c.wall_s,
             args.out.join("calibrated.toml").display()
         );
+    }
+    Ok(())
+}
+
+fn modes(args: ModesArgs) -> anyhow::Result<()> {
+    args.out.as_deref().map(check_folder).transpose()?;
+    let config = args.point.apply(args.config.builder()?).build()?;
+    let model = motordyn::Model::prepare(&config)?;
+    let report = motordyn::modal::modes(&model)?;
+    if let Some(dir) = &args.out {
+        let files = motordyn::output::write_modes(dir, &report)
+            .with_context(|| format!("writing {}", dir.display()))?;
+        if !args.json {
+            for f in files {
+                eprintln!("wrote {}", f.display());
+            }
+        }
+    }
+    if args.json {
+        out!("{}", serde_json::to_string_pretty(&report)?);
+        return Ok(());
+    }
+    out!(
+        "modes of the {} rotor at {:.1} rpm, {} case, linearised at its static equilibrium",
+        report.rotor_model,
+        report.speed_rpm,
+        config.operating.case
+    );
+    out!(
+        "{:>4} {:>14} {:>14} {:>14} {:>12} {:>9}",
+        "mode",
+        "frequency_hz",
+        "undamped_hz",
+        "damping_ratio",
+        "log_dec",
+        "whirl"
+    );
+    for (i, m) in report.modes.iter().enumerate() {
+        out!(
+            "{:>4} {:>14.3} {:>14.3} {:>14.6} {:>12.5} {:>9}",
+            i + 1,
+            m.frequency_hz,
+            m.undamped_frequency_hz,
+            m.damping_ratio,
+            m.log_dec,
+            m.whirl.name()
+        );
+    }
+    for rate in &report.divergent_rates_per_s {
+        out!("divergent (non-oscillating) eigenvalue: +{rate:.4} 1/s: the linearised rotor is statically unstable");
+    }
+    Ok(())
+}
+
+fn campbell(args: CampbellArgs) -> anyhow::Result<()> {
+    args.out.as_deref().map(check_folder).transpose()?;
+    let config = args.point.apply(args.config.builder()?).build()?;
+    let model = motordyn::Model::prepare(&config)?;
+    let c = motordyn::modal::campbell(&model, &args.speeds_rpm.0, args.modes)?;
+    if let Some(dir) = &args.out {
+        let files = motordyn::output::write_campbell(dir, &c)
+            .with_context(|| format!("writing {}", dir.display()))?;
+        if !args.json {
+            for f in files {
+                eprintln!("wrote {}", f.display());
+            }
+        }
+    }
+    if args.json {
+        out!("{}", serde_json::to_string_pretty(&c)?);
+        return Ok(());
+    }
+    let (lo, hi) = (c.speeds_rpm[0], c.speeds_rpm[c.speeds_rpm.len() - 1]);
+    out!(
+        "Campbell diagram of the {} rotor, {lo:.0}-{hi:.0} rpm ({} speeds), the lowest {} modes",
+        c.rotor_model,
+        c.speeds_rpm.len(),
+        c.branches.len()
+    );
+    if c.critical_speeds.is_empty() {
+        out!("no critical speed: neither 1× nor 2 f_s crosses a mode in this range");
+    }
+    for k in &c.critical_speeds {
+        out!(
+            "critical speed {:>10.1} rpm: {:>3} crosses mode {} ({}) at {:.2} Hz",
+            k.speed_rpm,
+            k.excitation,
+            k.mode + 1,
+            k.whirl.name(),
+            k.frequency_hz
+        );
+    }
+    match c.instability_speed_rpm {
+        Some(rpm) => out!("a mode's damping turns negative at {rpm:.1} rpm"),
+        None => out!("every mode is damped over the whole range"),
     }
     Ok(())
 }

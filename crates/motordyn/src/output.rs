@@ -203,3 +203,81 @@ impl RunResult {
         write_run(dir, self)
     }
 }
+
+/// How many mode shapes `motordyn modes --out` draws, lowest first.
+pub const MODE_FIGURES: usize = 6;
+
+/// `modes --out DIR`: `modes.json`, `mode_shapes.csv` (every mode's x̂, ŷ at every node) and the
+/// figures `mode_1.svg/.png` … of the lowest [`MODE_FIGURES`] modes (docs/model.md §10.5).
+pub fn write_modes(dir: &Path, report: &crate::modal::ModesReport) -> Result<Vec<PathBuf>, Error> {
+    create_dir(dir)?;
+    let json = dir.join("modes.json");
+    write_json(&json, report)?;
+    let table = dir.join("mode_shapes.csv");
+    write_csv(
+        &table,
+        &[
+            "mode", "frequency_hz", "node", "z_mm", "x_re", "x_im", "y_re", "y_im",
+        ],
+        report.modes.iter().enumerate().flat_map(|(i, m)| {
+            m.shape.iter().enumerate().map(move |(n, [x, y])| {
+                [
+                    (i + 1).to_string(),
+                    format!("{:.6}", m.frequency_hz),
+                    n.to_string(),
+                    format!("{:.3}", report.node_positions_m[n] * 1e3),
+                    format!("{:.6e}", x.re),
+                    format!("{:.6e}", x.im),
+                    format!("{:.6e}", y.re),
+                    format!("{:.6e}", y.im),
+                ]
+            })
+        }),
+    )?;
+    let mut written = vec![json, table];
+    for i in 0..report.modes.len().min(MODE_FIGURES) {
+        let svg = plot::modal::mode_shape_svg(report, i).map_err(|e| Error::output(dir, e))?;
+        written.extend(write_figure(dir, &format!("mode_{}", i + 1), &svg)?);
+    }
+    Ok(written)
+}
+
+/// `campbell --out DIR`: `campbell.json`, `campbell.csv` (speed, mode, frequency, damping,
+/// whirl) and `campbell.svg/.png` (docs/model.md §10.5).
+pub fn write_campbell(dir: &Path, c: &crate::modal::Campbell) -> Result<Vec<PathBuf>, Error> {
+    create_dir(dir)?;
+    let json = dir.join("campbell.json");
+    write_json(&json, c)?;
+    let table = dir.join("campbell.csv");
+    write_csv(
+        &table,
+        &["speed_rpm", "mode", "frequency_hz", "damping_ratio", "whirl"],
+        c.branches.iter().flat_map(|b| {
+            c.speeds_rpm.iter().enumerate().map(move |(i, rpm)| {
+                [
+                    format!("{rpm}"),
+                    b.mode.to_string(),
+                    format!("{:.6}", b.frequency_hz[i]),
+                    format!("{:.6e}", b.damping_ratio[i]),
+                    b.whirl[i].name().to_string(),
+                ]
+            })
+        }),
+    )?;
+    let svg = plot::modal::campbell_svg(c).map_err(|e| Error::output(dir, e))?;
+    let mut written = vec![json, table];
+    written.extend(write_figure(dir, "campbell", &svg)?);
+    Ok(written)
+}
+
+/// `NAME.svg` and its `NAME.png`, each written whole.
+fn write_figure(dir: &Path, name: &str, svg: &str) -> Result<Vec<PathBuf>, Error> {
+    let png = plot::png(svg).map_err(|e| Error::output(dir, e))?;
+    let mut written = Vec::new();
+    for (ext, bytes) in [("svg", svg.as_bytes()), ("png", png.as_slice())] {
+        let path = dir.join(format!("{name}.{ext}"));
+        write_atomic(&path, bytes)?;
+        written.push(path);
+    }
+    Ok(written)
+}

@@ -244,3 +244,50 @@ fn closed_below(outer: f64) -> Range {
 fn round6(v: f64) -> f64 {
     (v * 1e6).round() / 1e6
 }
+
+/// The `[fe]` group of `init --rotor fe`: every key of `fe`, commented.
+pub(crate) fn init_section(fe: &FeConfig) -> String {
+    let f = super::keys::float_text;
+    let line = |assignment: String, comment: &str| format!("{assignment:<34} # {comment}\n");
+    let mut out = String::from(
+        "\n# The flexible default motor (docs/model.md §10.4): element i joins nodes i and i + 1.\n[fe]\n",
+    );
+    out += &line(format!("density_kg_m3 = {}", f(fe.density_kg_m3)), "kg/m³, shaft density, (0, 1e5]");
+    out += &line(format!("youngs_modulus_gpa = {}", f(fe.youngs_modulus_gpa)), "GPa, shaft E, (0, 1e4]");
+    out += &line(
+        format!("shear_modulus_gpa = {}", f(fe.shear_modulus_gpa)),
+        "GPa, shaft G; ν = E/(2G) - 1 in [0, 0.5)",
+    );
+    let list = |v: &[usize]| v.iter().map(usize::to_string).collect::<Vec<_>>().join(", ");
+    out += &line(
+        format!("bearing_nodes = [{}]", list(&fe.bearing_nodes)),
+        "one node per bearing (bearing.count of them)",
+    );
+    out += &line(
+        format!("core_nodes = [{}]", list(&fe.core_nodes)),
+        "the pull acts on the elements between these nodes",
+    );
+    out += &line(format!("output_node = {}", fe.output_node), "the node whose x, y are the record");
+    out += "elements = [                       # length_mm, outer_diameter_mm, inner_diameter_mm (mm)\n";
+    for e in &fe.elements {
+        out += &format!(
+            "  {{ length_mm = {}, outer_diameter_mm = {}, inner_diameter_mm = {} }},\n",
+            f(e.length_mm),
+            f(e.outer_diameter_mm),
+            f(e.inner_diameter_mm)
+        );
+    }
+    out += "]\n";
+    out += "disks = [                          # mass_kg, inertias in kg·m²; optional unbalance_eccentricity_um, unbalance_phase_deg\n";
+    for d in &fe.disks {
+        out += &format!(
+            "  {{ node = {}, mass_kg = {}, polar_inertia_kg_m2 = {}, diametral_inertia_kg_m2 = {} }},\n",
+            d.node,
+            f(d.mass_kg),
+            f(d.polar_inertia_kg_m2),
+            f(d.diametral_inertia_kg_m2)
+        );
+    }
+    out += "]\n";
+    out
+}

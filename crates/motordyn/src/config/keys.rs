@@ -426,8 +426,22 @@ pub fn init_text() -> String {
     out
 }
 
+/// [`init_text`] for the rotor `model`: with `fe`, `rotor.model = "fe"` and the flexible default
+/// motor's `[fe]` group (docs/model.md §10.4).
+pub fn init_text_for(model: RotorModel) -> String {
+    let text = init_text();
+    match model {
+        RotorModel::Jeffcott => text,
+        RotorModel::Fe => {
+            let rigid = format!("model = \"{}\"", RotorModel::Jeffcott.name());
+            let flexible = format!("{:<width$}", "model = \"fe\"", width = rigid.len());
+            text.replacen(&rigid, &flexible, 1) + &super::fe::init_section(&super::FeConfig::default_motor())
+        }
+    }
+}
+
 /// A float as TOML writes it back exactly: shortest digits, always with a point or exponent.
-fn float_text(v: f64) -> String {
+pub(crate) fn float_text(v: f64) -> String {
     let s = number(v);
     if s.contains(['.', 'e']) {
         s

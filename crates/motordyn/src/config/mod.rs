@@ -15,7 +15,7 @@ use crate::error::{number, ConfigError};
 mod fe;
 mod keys;
 pub use fe::{FeConfig, FeDiskConfig, FeElementConfig};
-pub use keys::init_text;
+pub use keys::{init_text, init_text_for};
 pub(crate) use keys::{KeySpec, OperatingKey, Range, KEYS};
 
 /// The whole input: one field per TOML group (docs/model.md §8, §9.1).

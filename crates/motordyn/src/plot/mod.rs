@@ -8,6 +8,7 @@ use crate::analysis::{Axis, FitStatus};
 use crate::run::RunResult;
 
 pub mod envelope;
+pub mod modal;
 pub(crate) mod panels;
 
 /// Why a figure could not be drawn or rendered.

@@ -14,7 +14,8 @@ use serde::Serialize;
 
 use crate::error::{Error, SolverError};
 use crate::model::bearing::ForceAndStiffness;
-use crate::model::flexible::FlexibleRotor;
+use crate::model::bearing::{isotropic, radial_tangential};
+use crate::model::flexible::{FlexibleRotor, NodeSupport};
 use crate::model::rotor::Support;
 use crate::run::Model;
 
@@ -137,21 +138,16 @@ impl LinearSystem {
                     }],
                 })
             }
-            Some(rotor) => {
-                let per_bearing = model.linear_stiffness / rotor.bearing_nodes.len() as f64;
-                let law = |q: [f64; 2]| -> ForceAndStiffness {
-                    match &system.support {
-                        Support::Nbb(b) if !linear_given => {
-                            let mut single = b.clone();
-                            single.count = 1.0;
-                            averaged_bearing(&single, q)
-                        }
-                        _ => (
-                            [per_bearing * q[0], per_bearing * q[1]],
-                            isotropic(per_bearing),
-                        ),
+            Some(flexible) => {
+                let rotor = &flexible.rotor;
+                let bearings = rotor.bearing_nodes.len();
+                let support = match &system.support {
+                    Support::Nbb(_) if !linear_given => {
+                        NodeSupport::per_bearing(&system.support, bearings)
                     }
+                    _ => NodeSupport::Linear(model.linear_stiffness / bearings as f64),
                 };
+                let law = |q: [f64; 2]| support.averaged(q);
                 let q = rotor.static_equilibrium(
                     system.gravity,
                     model.springs.gravity_sag,
@@ -344,31 +340,6 @@ impl LinearSystem {
         }
         shape
     }
-}
-
-/// k_r along the unit vector `n`, k_t across it.
-fn radial_tangential(k_r: f64, k_t: f64, n: [f64; 2]) -> [[f64; 2]; 2] {
-    std::array::from_fn(|a| std::array::from_fn(|b| {
-        let nn = n[a] * n[b];
-        let eye = if a == b { 1.0 } else { 0.0 };
-        k_r * nn + k_t * (eye - nn)
-    }))
-}
-
-fn isotropic(k: f64) -> [[f64; 2]; 2] {
-    [[k, 0.0], [0.0, k]]
-}
-
-/// The cage-averaged law of `bearing` at the displacement `q`: F̄(e) along q/e, with the radial
-/// stiffness dF̄/de and the tangential F̄/e (§5).
-fn averaged_bearing(bearing: &crate::model::bearing::NbbBearing, q: [f64; 2]) -> ForceAndStiffness {
-    let e = q[0].hypot(q[1]);
-    let (f, k_r) = bearing.averaged_radial_force(e);
-    if e <= 0.0 {
-        return ([0.0; 2], isotropic(k_r));
-    }
-    let n = [q[0] / e, q[1] / e];
-    ([f * n[0], f * n[1]], radial_tangential(k_r, f / e, n))
 }
 
 /// One critical speed: where an excitation's frequency crosses a mode's.

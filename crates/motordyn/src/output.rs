@@ -123,10 +123,19 @@ where
 /// `t_s,x_um,y_um,fbx_n,fby_n,fux_n,fuy_n` at the sample rate.
 pub(crate) fn response_csv(result: &RunResult) -> Result<Vec<u8>, csv::Error> {
     let r = &result.record;
+    let mut header: Vec<String> = ["t_s", "x_um", "y_um", "fbx_n", "fby_n", "fux_n", "fuy_n"]
+        .map(String::from)
+        .to_vec();
+    // The flexible rotor's bearing journals follow (docs/model.md §10.3).
+    for n in &r.nodes {
+        header.push(format!("x_{}_um", n.name));
+        header.push(format!("y_{}_um", n.name));
+    }
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
     csv_bytes(
-        &["t_s", "x_um", "y_um", "fbx_n", "fby_n", "fux_n", "fuy_n"],
+        &header,
         (0..r.t.len()).map(|i| {
-            vec![
+            let mut row = vec![
                 r.t[i],
                 r.x[i] * 1e6,
                 r.y[i] * 1e6,
@@ -134,7 +143,12 @@ pub(crate) fn response_csv(result: &RunResult) -> Result<Vec<u8>, csv::Error> {
                 r.bearing_y[i],
                 r.ump_x[i],
                 r.ump_y[i],
-            ]
+            ];
+            for n in &r.nodes {
+                row.push(n.x[i] * 1e6);
+                row.push(n.y[i] * 1e6);
+            }
+            row
         }),
     )
 }

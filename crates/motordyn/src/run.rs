@@ -17,14 +17,16 @@ use crate::analysis::{amplitude_spectrum, NamedFrequency, SignalStats, Spectrum}
 use crate::config::{Config, SolverMethod, UmpModelKind, Window};
 use crate::error::{ConfigError, Error, SolverError};
 use crate::model::bearing::{BearingGeometry, Defect, EquivalentSprings, NbbBearing};
-use crate::model::flexible::FlexibleRotor;
+use crate::model::flexible::{FlexibleRotor, FlexibleSystem, NodeSupport, ReducedRotor};
+use crate::config::MAX_REDUCED_DOF;
+use nalgebra::DVector;
 use crate::model::magnetic::MagneticPull;
 use crate::model::operating::OperatingPoint;
 use crate::model::rotor::{RotorSystem, StaticEquilibrium, StepContext, Support};
 use crate::model::thermal::ThermalState;
 use crate::solve::{
-    initial_state, integrate, integrate_sampled, Dop853Settings, DynamicSystem, NewmarkSettings,
-    SampleTimes, SolverStats,
+    initial_state, integrate, integrate_first_order, integrate_sampled, Dop853Settings,
+    DynamicSystem, NewmarkSettings, SampleTimes, SolverStats,
 };
 
 /// Everything prepared for the integration of one operating point.
@@ -51,7 +53,19 @@ pub struct Model {
     /// The integrator and its settings, checked against the step budget (§6.5).
     pub integrator: Integrator,
     /// The finite-element rotor of `rotor.model = "fe"` (§10); `None` for the rigid rotor.
-    pub flexible: Option<FlexibleRotor>,
+    pub flexible: Option<FlexibleModel>,
+}
+
+/// The flexible rotor of a run (docs/model.md §10.3): its finite elements, their Craig-Bampton
+/// reduction, and the static equilibrium its record starts from.
+#[derive(Debug, Clone)]
+pub struct FlexibleModel {
+    /// The shaft, disks, bearing and core nodes.
+    pub rotor: FlexibleRotor,
+    /// The reduction the integration runs on.
+    pub reduced: ReducedRotor,
+    /// The reduced coordinates at the static equilibrium, m.
+    pub start: Vec<f64>,
 }
 
 /// The integrator of a run and its settings (docs/model.md §6).
@@ -88,6 +102,20 @@ pub struct Record {
     pub ump_x: Vec<f64>,
     /// F_uy, N.
     pub ump_y: Vec<f64>,
+    /// The flexible rotor's other recorded nodes (each bearing's journal); empty for the rigid
+    /// rotor (§10.3).
+    pub nodes: Vec<NodeTrace>,
+}
+
+/// x, y of one node of the flexible rotor over the record, m.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct NodeTrace {
+    /// Its name in `response.csv`: `bearing0`, `bearing1`, …
+    pub name: String,
+    /// x, m.
+    pub x: Vec<f64>,
+    /// y, m.
+    pub y: Vec<f64>,
 }
 
 impl Record {
@@ -105,7 +133,10 @@ impl Record {
             ("bearing_y", &self.bearing_y),
             ("ump_x", &self.ump_x),
             ("ump_y", &self.ump_y),
-        ] {
+        ]
+        .into_iter()
+        .chain(self.nodes.iter().flat_map(|n| [(n.name.as_str(), &n.x), (n.name.as_str(), &n.y)]))
+        {
             if column.len() != self.t.len() {
                 return Err(format!(
                     "the record's {name} has {} samples and t has {}",
@@ -134,6 +165,7 @@ impl Record {
             bearing_y: v(),
             ump_x: v(),
             ump_y: v(),
+            nodes: Vec::new(),
         }
     }
 }
@@ -375,7 +407,30 @@ impl Model {
             None
         };
         let system = system(support, ump, expansion.air_gap);
-        let equilibrium = system.static_equilibrium()?;
+        let basis = LineBasis {
+            rotor_hz: op.rotor_hz,
+            supply_hz: op.supply_hz,
+            ball_pass_hz: op.rotor_hz * geometry.ball_pass_ratio(),
+            cage_hz: op.rotor_hz * geometry.cage_ratio(),
+            pole_pairs: op.pole_pairs,
+        };
+        let (equilibrium, flexible) = match flexible {
+            None => (system.static_equilibrium()?, None),
+            Some(rotor) => {
+                let highest = basis.named().iter().map(|n| n.hz).fold(0.0, f64::max);
+                let chosen = config.fe.as_ref().and_then(|fe| fe.modes);
+                let fm = FlexibleModel::new(rotor, &system, springs.gravity_sag, highest, chosen)?;
+                let q = fm.reduced.rows(fm.rotor.output_node);
+                let position = [q[0].dot(&fm.start_vector()), q[1].dot(&fm.start_vector())];
+                let equilibrium = StaticEquilibrium {
+                    position,
+                    residual_n: 0.0,
+                    stable: true,
+                    iterations: 0,
+                };
+                (equilibrium, Some(fm))
+            }
+        };
 
         let s = &config.solver;
         // The fastest excitation: the pull's 2 f_s or the ball passage f_vc.
@@ -433,6 +488,78 @@ impl Model {
             integrator,
             flexible,
         })
+    }
+
+    /// The flexible rotor's integration (§10.3): DOP853 on the reduced coordinates, sampled at
+    /// the output node, the bearings and their forces.
+    fn integrate_flexible(
+        &self,
+        fm: &FlexibleModel,
+        settings: &Dop853Settings,
+        record: &mut Record,
+        stats: &mut SolverStats,
+    ) -> Result<(), Error> {
+        let system = FlexibleSystem::new(&fm.rotor, &fm.reduced, &self.system)?;
+        let solver = &self.config.solver;
+        let samples = SampleTimes {
+            start: solver.transient_s,
+            rate: solver.sample_rate_hz,
+            count: solver.samples,
+        };
+        let n = system.dof();
+        record.nodes = (0..system.bearings())
+            .map(|b| NodeTrace {
+                name: format!("bearing{b}"),
+                x: Vec::with_capacity(solver.samples as usize),
+                y: Vec::with_capacity(solver.samples as usize),
+            })
+            .collect();
+        fn run<const N: usize>(
+            system: &FlexibleSystem,
+            start: &[f64],
+            samples: &SampleTimes,
+            settings: &Dop853Settings,
+            stats: &mut SolverStats,
+            record: &mut Record,
+        ) -> Result<(), SolverError> {
+            let n = system.dof();
+            let mut y0 = [0.0; N];
+            y0[..n].copy_from_slice(start);
+            let atol: [f64; N] = std::array::from_fn(|i| {
+                if i < n {
+                    settings.atol_displacement
+                } else if i < 2 * n {
+                    settings.atol_velocity
+                } else {
+                    1.0
+                }
+            });
+            integrate_first_order(system, y0, 0.0, samples, &atol, settings, stats, |_, t, y: &[f64; N], ctx| {
+                let q = &y[..n];
+                let [x, yy] = system.output(q);
+                let (fb, fu) = system.forces(q, ctx);
+                record.t.push(t);
+                record.x.push(x);
+                record.y.push(yy);
+                record.bearing_x.push(fb[0]);
+                record.bearing_y.push(fb[1]);
+                record.ump_x.push(fu[0]);
+                record.ump_y.push(fu[1]);
+                for (b, trace) in record.nodes.iter_mut().enumerate() {
+                    let [bx, by] = system.bearing_displacement(q, b);
+                    trace.x.push(bx);
+                    trace.y.push(by);
+                }
+            })?;
+            Ok(())
+        }
+        let start = &fm.start;
+        match 2 * n {
+            0..=16 => run::<16>(&system, start, &samples, settings, stats, record)?,
+            17..=32 => run::<32>(&system, start, &samples, settings, stats, record)?,
+            _ => run::<{ 2 * MAX_REDUCED_DOF }>(&system, start, &samples, settings, stats, record)?,
+        }
+        Ok(())
     }
 
     /// Steps of the whole run for Newmark (the transient, then one sample every `substeps`
@@ -515,6 +642,10 @@ impl Model {
                         }
                     },
                 )?;
+            }
+            Integrator::Dop853(settings) if self.flexible.is_some() => {
+                let fm = self.flexible.as_ref().expect("checked");
+                self.integrate_flexible(fm, settings, &mut record, &mut stats)?;
             }
             Integrator::Dop853(settings) => {
                 let samples = SampleTimes {
@@ -695,3 +826,71 @@ impl Model {
         }
     }
 }
+
+impl FlexibleModel {
+    /// Reduce `rotor` (keeping `chosen` fixed-interface modes, or every one below 5 × `highest_hz`,
+    /// the highest named line) and find its static equilibrium under the cage-averaged bearings
+    /// and the mean pull of `system`, from the rigid sag `sag` (§10.3).
+    fn new(
+        rotor: FlexibleRotor,
+        system: &RotorSystem,
+        sag: f64,
+        highest_hz: f64,
+        chosen: Option<usize>,
+    ) -> Result<Self, Error> {
+        let all = rotor.reduce(0)?;
+        let modes = chosen.unwrap_or_else(|| {
+            all.interface_frequencies_hz
+                .iter()
+                .filter(|&&f| f < MODE_CUTOFF * highest_hz)
+                .count()
+        });
+        let physical = all.dof();
+        if physical + modes > MAX_REDUCED_DOF {
+            return Err(ConfigError::Inconsistent {
+                keys: "fe.modes, fe.elements".into(),
+                message: format!(
+                    "{modes} fixed-interface modes lie below {MODE_CUTOFF} × the highest named line \
+                     ({:.1} Hz) and with {physical} physical coordinates exceed the reduced \
+                     rotor's {MAX_REDUCED_DOF}: set fe.modes",
+                    highest_hz
+                ),
+            }
+            .into());
+        }
+        let reduced = if modes == 0 { all } else { rotor.reduce(modes)? };
+        let support = NodeSupport::per_bearing(&system.support, rotor.bearing_nodes.len());
+        let full = rotor.static_equilibrium(
+            system.gravity,
+            sag,
+            |q| support.averaged(q),
+            |q| system.mean_pull(q),
+        )?;
+        // The boundary coordinates are the full model's; the modal ones start at zero.
+        let mut start = DVector::zeros(reduced.dof());
+        for (i, &node) in reduced.boundary_nodes.iter().enumerate() {
+            let [x, y] = rotor.displacement(&full, node);
+            start[2 * i] = x;
+            start[2 * i + 1] = y;
+        }
+        let start = reduced.static_equilibrium(
+            &rotor,
+            system.gravity,
+            start,
+            |q| support.averaged(q),
+            |q| system.mean_pull(q),
+        )?;
+        Ok(FlexibleModel {
+            rotor,
+            reduced,
+            start: start.as_slice().to_vec(),
+        })
+    }
+
+    fn start_vector(&self) -> DVector<f64> {
+        DVector::from_column_slice(&self.start)
+    }
+}
+
+/// Fixed-interface modes below this many times the highest named line are kept (§10.3).
+pub const MODE_CUTOFF: f64 = 5.0;

@@ -28,6 +28,10 @@ pub struct FeConfig {
     pub core_nodes: [usize; 2],
     /// The node whose x, y are the record (the rig's laser looks at the core).
     pub output_node: usize,
+    /// Fixed-interface modes the integration keeps; `None`: every one below 5 × the highest
+    /// named line (docs/model.md §10.3).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modes: Option<usize>,
 }
 
 /// One element of `fe.elements`.
@@ -64,12 +68,16 @@ pub struct FeDiskConfig {
     pub unbalance_phase_deg: Option<f64>,
 }
 
+/// The most reduced coordinates of the flexible rotor's integration (docs/model.md §10.3).
+pub const MAX_REDUCED_DOF: usize = 32;
+
 /// The scalar keys that `--set fe.KEY=VALUE` takes, with their ranges.
-pub(crate) const SCALAR_KEYS: [(&str, Range); 4] = [
+pub(crate) const SCALAR_KEYS: [(&str, Range); 5] = [
     ("density_kg_m3", open_closed(0.0, 1e5)),
-    ("youngs_modulus_gpa", open_closed(0.0, 1e4)),
-    ("shear_modulus_gpa", open_closed(0.0, 1e4)),
+    ("youngs_modulus_gpa", open_closed(0.0, 1e6)),
+    ("shear_modulus_gpa", open_closed(0.0, 1e6)),
     ("output_node", closed(0.0, 1000.0)),
+    ("modes", closed(0.0, 24.0)),
 ];
 
 const ELEMENTS: Range = closed(1.0, 1000.0);
@@ -131,6 +139,7 @@ impl FeConfig {
             bearing_nodes: vec![0, 8],
             core_nodes: [3, 5],
             output_node: 4,
+            modes: None,
         }
     }
 
@@ -222,6 +231,20 @@ impl FeConfig {
             });
         }
         node("fe.output_node".into(), self.output_node)?;
+        if let Some(m) = self.modes {
+            SCALAR_KEYS[4].1.check("fe.modes", m as f64)?;
+        }
+        // The reduced coordinates: each bearing's and the output node's x, y, then the modes.
+        let physical = 2 * (self.bearing_nodes.len() + usize::from(!self.bearing_nodes.contains(&self.output_node)));
+        if physical + self.modes.unwrap_or(0) > MAX_REDUCED_DOF {
+            return Err(ConfigError::Inconsistent {
+                keys: "fe.bearing_nodes, fe.modes".into(),
+                message: format!(
+                    "{physical} physical coordinates and {} modes: the reduced rotor takes at most {MAX_REDUCED_DOF}",
+                    self.modes.unwrap_or(0)
+                ),
+            });
+        }
         Ok(())
     }
 
@@ -231,6 +254,7 @@ impl FeConfig {
             "density_kg_m3" => self.density_kg_m3,
             "youngs_modulus_gpa" => self.youngs_modulus_gpa,
             "shear_modulus_gpa" => self.shear_modulus_gpa,
+            "modes" => self.modes.map_or(0.0, |m| m as f64),
             _ => self.output_node as f64,
         }
     }
@@ -253,7 +277,7 @@ pub(crate) fn init_section(fe: &FeConfig) -> String {
         "\n# The flexible default motor (docs/model.md §10.4): element i joins nodes i and i + 1.\n[fe]\n",
     );
     out += &line(format!("density_kg_m3 = {}", f(fe.density_kg_m3)), "kg/m³, shaft density, (0, 1e5]");
-    out += &line(format!("youngs_modulus_gpa = {}", f(fe.youngs_modulus_gpa)), "GPa, shaft E, (0, 1e4]");
+    out += &line(format!("youngs_modulus_gpa = {}", f(fe.youngs_modulus_gpa)), "GPa, shaft E, (0, 1e6]");
     out += &line(
         format!("shear_modulus_gpa = {}", f(fe.shear_modulus_gpa)),
         "GPa, shaft G; ν = E/(2G) - 1 in [0, 0.5)",

@@ -14,7 +14,7 @@ use crate::error::{number, ConfigError};
 
 mod fe;
 mod keys;
-pub use fe::{FeConfig, FeDiskConfig, FeElementConfig};
+pub use fe::{FeConfig, FeDiskConfig, FeElementConfig, MAX_REDUCED_DOF};
 pub use keys::{init_text, init_text_for};
 pub(crate) use keys::{KeySpec, OperatingKey, Range, KEYS};
 
@@ -1177,6 +1177,12 @@ impl Config {
                         "bearing defects are modelled on the rigid rotor only".into(),
                     );
                 }
+                if self.solver.method == SolverMethod::Newmark {
+                    return inconsistent(
+                        "solver.method, rotor.model",
+                        "the flexible rotor is integrated by dop853 only: set solver.method = \"dop853\"".into(),
+                    );
+                }
             }
             (RotorModel::Jeffcott, None) => {}
         }
@@ -1347,7 +1353,7 @@ impl ConfigBuilder {
             expected: "a number".into(),
         })?;
         range.check(&key, value)?;
-        let value = if name == "output_node" {
+        let value = if name == "output_node" || name == "modes" {
             if value.fract() != 0.0 {
                 return Err(ConfigError::WrongType {
                     key,

@@ -594,6 +594,18 @@ impl NbbBearing {
         (scale * force, scale * stiffness)
     }
 
+    /// The cage-averaged law at the displacement `q`: F̄(e) along q/e, with the radial
+    /// stiffness dF̄/de and the tangential F̄/e (§5).
+    pub(crate) fn averaged_force_and_stiffness(&self, q: [f64; 2]) -> ForceAndStiffness {
+        let e = q[0].hypot(q[1]);
+        let (f, k_r) = self.averaged_radial_force(e);
+        if e <= 0.0 {
+            return ([0.0; 2], isotropic(k_r));
+        }
+        let n = [q[0] / e, q[1] / e];
+        ([f * n[0], f * n[1]], radial_tangential(k_r, f / e, n))
+    }
+
     /// Solve F̄(e_s) = `load` (gravity alone) and take k_y = dF̄/de, k_x = F̄/e_s there (§5).
     pub fn equivalent_springs(&self, load: f64) -> Result<EquivalentSprings, SolverError> {
         let lo = self.clearance.max(0.0);
@@ -899,4 +911,20 @@ impl BearingReport {
             stiffness_n_per_m: d.stiffness_n_per_m,
         })
     }
+}
+
+/// The stiffness k_r along the unit vector `n` and k_t across it, N/m.
+pub(crate) fn radial_tangential(k_r: f64, k_t: f64, n: [f64; 2]) -> [[f64; 2]; 2] {
+    std::array::from_fn(|a| {
+        std::array::from_fn(|b| {
+            let nn = n[a] * n[b];
+            let eye = if a == b { 1.0 } else { 0.0 };
+            k_r * nn + k_t * (eye - nn)
+        })
+    })
+}
+
+/// k times the identity, N/m.
+pub(crate) fn isotropic(k: f64) -> [[f64; 2]; 2] {
+    [[k, 0.0], [0.0, k]]
 }

@@ -146,7 +146,7 @@ impl RotorSystem {
     }
 
     /// e_d e^{i(θ_r + θ_d)}, m, at the shaft angle `shaft_angle`; zero without a dynamic offset.
-    fn dynamic_offset_at(&self, shaft_angle: f64) -> Complex64 {
+    pub(crate) fn dynamic_offset_at(&self, shaft_angle: f64) -> Complex64 {
         if self.dynamic_eccentricity == 0.0 {
             return Complex64::new(0.0, 0.0);
         }
@@ -565,7 +565,7 @@ impl DynamicSystem for RotorSystem {
 
 impl RotorSystem {
     /// A rub error when the gap's eccentricity `e` (m) reaches ε_max δ0.
-    fn check_gap(&self, t: f64, e: [f64; 2], state: &State) -> Result<(), SolverError> {
+    pub(crate) fn check_gap(&self, t: f64, e: [f64; 2], state: &State) -> Result<(), SolverError> {
         let limit = self.max_eccentricity_ratio * self.air_gap;
         let e_sq = e[0] * e[0] + e[1] * e[1];
         if e_sq >= limit * limit {

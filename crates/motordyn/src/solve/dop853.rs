@@ -13,7 +13,7 @@
 
 use serde::Serialize;
 
-use super::{DynamicSystem, SolverStats, State};
+use super::{DynamicSystem, FirstOrderSystem, Kink, SolverStats, State};
 use crate::error::{SolverError, StateSnapshot};
 
 /// Tolerances and caps of the adaptive method.
@@ -467,6 +467,59 @@ const _: () = assert!(KINK_OVERSHOOT * KINK_WINDOW.1 < 1.0);
 
 type Vector = [f64; 4];
 
+/// The rigid rotor's (q, v) as the first-order system y = (q, v), y' = (v, -(c v + F_int)/m).
+struct Rigid<'a, S: DynamicSystem> {
+    system: &'a S,
+    damping: f64,
+    inv_mass: f64,
+}
+
+impl<S: DynamicSystem> FirstOrderSystem<4> for Rigid<'_, S> {
+    type Context = S::Context;
+
+    fn context(&self, t: f64) -> S::Context {
+        self.system.context(t)
+    }
+
+    #[inline(always)]
+    fn advance_context(&self, base: &S::Context, t0: f64, dt: f64) -> S::Context {
+        self.system.advance_context(base, t0, dt)
+    }
+
+    #[inline(always)]
+    fn rhs(&self, ctx: &S::Context, y: &Vector) -> Vector {
+        let f = self.system.internal_force_only([y[0], y[1]], ctx);
+        let c = self.damping;
+        [
+            y[2],
+            y[3],
+            -(c * y[2] + f[0]) * self.inv_mass,
+            -(c * y[3] + f[1]) * self.inv_mass,
+        ]
+    }
+
+    fn next_kink(&self, y: &Vector, f: &Vector, ctx: &S::Context, h: f64) -> Option<Kink> {
+        self.system
+            .next_kink([y[0], y[1]], [y[2], y[3]], [f[2], f[3]], ctx, h)
+    }
+
+    fn displacement_scale(&self, y: &Vector) -> f64 {
+        y[0].abs().max(y[1].abs())
+    }
+
+    fn step_limit(&self, t: f64) -> f64 {
+        self.system.step_limit(t)
+    }
+
+    fn check_accepted(&self, t: f64, y: &Vector, f: &Vector) -> Result<(), SolverError> {
+        self.system.check_accepted(t, &state_of(y, f))
+    }
+
+    fn snapshot(&self, y: &Vector) -> StateSnapshot {
+        StateSnapshot::new([y[0], y[1]], [y[2], y[3]])
+    }
+}
+
 fn state_of(y: &Vector, f: &Vector) -> State {
     State {
         q: [y[0], y[1]],
@@ -475,25 +528,21 @@ fn state_of(y: &Vector, f: &Vector) -> State {
     }
 }
 
-fn snapshot(y: &Vector) -> StateSnapshot {
-    StateSnapshot::new([y[0], y[1]], [y[2], y[3]])
-}
-
 /// y + h Σ_j a_j k_j over the first `n` stages.
 #[inline(always)]
-fn combine(y: &Vector, h: f64, a: &[f64; 16], k: &[Vector; 16], n: usize) -> Vector {
+fn combine<const N: usize>(y: &[f64; N], h: f64, a: &[f64; 16], k: &[[f64; N]; 16], n: usize) -> [f64; N] {
     // Two partial sums per component halve the chain of dependent multiply-adds.
-    let (mut even, mut odd) = ([0.0; 4], [0.0; 4]);
+    let (mut even, mut odd) = ([0.0; N], [0.0; N]);
     let mut j = 0;
     while j + 1 < n {
-        for i in 0..4 {
+        for i in 0..N {
             even[i] += a[j] * k[j][i];
             odd[i] += a[j + 1] * k[j + 1][i];
         }
         j += 2;
     }
     if j < n {
-        for i in 0..4 {
+        for i in 0..N {
             even[i] += a[j] * k[j][i];
         }
     }
@@ -518,16 +567,10 @@ where
     S: DynamicSystem,
     F: FnMut(u64, f64, [f64; 2], [f64; 2], &S::Context),
 {
-    let (m, c) = (system.mass(), system.damping());
-    let inv_m = 1.0 / m;
-    let rhs = |ctx: &S::Context, y: &Vector| -> Vector {
-        let f = system.internal_force_only([y[0], y[1]], ctx);
-        [
-            y[2],
-            y[3],
-            -(c * y[2] + f[0]) * inv_m,
-            -(c * y[3] + f[1]) * inv_m,
-        ]
+    let rigid = Rigid {
+        system,
+        damping: system.damping(),
+        inv_mass: 1.0 / system.mass(),
     };
     let atol = [
         settings.atol_displacement,
@@ -535,11 +578,44 @@ where
         settings.atol_velocity,
         settings.atol_velocity,
     ];
+    let (y, f) = integrate_first_order(
+        &rigid,
+        [q0[0], q0[1], v0[0], v0[1]],
+        t0,
+        samples,
+        &atol,
+        settings,
+        stats,
+        |n, t, y: &Vector, ctx: &S::Context| sample(n, t, [y[0], y[1]], [y[2], y[3]], ctx),
+    )?;
+    Ok(state_of(&y, &f))
+}
+
+/// Integrate the first-order `system` from `y0` at `t0` to the last sample time with the
+/// per-component absolute tolerances `atol` and `settings`' rtol, largest step and step cap,
+/// handing each sample `sample(n, t_n, y, context at t_n)` from the dense output. Returns the
+/// state and its rates at the last sample.
+#[allow(clippy::too_many_arguments)] // each one distinct: the system, its start, the record, the settings
+pub fn integrate_first_order<const N: usize, S, F>(
+    system: &S,
+    y0: [f64; N],
+    t0: f64,
+    samples: &SampleTimes,
+    atol: &[f64; N],
+    settings: &Dop853Settings,
+    stats: &mut SolverStats,
+    mut sample: F,
+) -> Result<([f64; N], [f64; N]), SolverError>
+where
+    S: FirstOrderSystem<N>,
+    F: FnMut(u64, f64, &[f64; N], &S::Context),
+{
+    let rhs = |ctx: &S::Context, y: &[f64; N]| system.rhs(ctx, y);
     let rtol = settings.rtol;
 
     let mut t = t0;
-    let mut y: Vector = [q0[0], q0[1], v0[0], v0[1]];
-    let mut k = [[0.0; 4]; 16];
+    let mut y = y0;
+    let mut k = [[0.0; N]; 16];
     // The context at the step's start: carried from step to step by `advance_context` (a few
     // rotations instead of fresh `sin_cos` of large arguments), and recomputed from t every
     // REANCHOR steps so that round-off cannot accumulate.
@@ -549,15 +625,15 @@ where
     stats.force_evaluations += 1;
     let mut next = 0u64;
     while next < samples.count && samples.time(next) <= t {
-        sample(next, samples.time(next), [y[0], y[1]], [y[2], y[3]], &base);
+        sample(next, samples.time(next), &y, &base);
         next += 1;
     }
     if next == samples.count {
-        return Ok(state_of(&y, &k[0]));
+        return Ok((y, k[0]));
     }
     let t_end = samples.time(samples.count - 1);
 
-    let mut h = initial_step(system, &rhs, t, &y, &k[0], &atol, rtol, settings.max_step);
+    let mut h = initial_step(system, &rhs, t, &y, &k[0], atol, rtol, settings.max_step);
     stats.force_evaluations += 1;
     let mut previous_rejected = false;
     loop {
@@ -565,7 +641,7 @@ where
             return Err(SolverError::TooManySteps {
                 time_s: t,
                 max_steps: settings.max_steps,
-                state: snapshot(&y),
+                state: system.snapshot(&y),
             });
         }
         h = h.min(system.step_limit(t));
@@ -582,14 +658,12 @@ where
         let mut cap = f64::INFINITY;
         let mut cut = false;
         if !last {
-            if let Some(kink) =
-                system.next_kink([y[0], y[1]], [y[2], y[3]], [k[0][2], k[0][3]], &base, h)
-            {
+            if let Some(kink) = system.next_kink(&y, &k[0], &base, h) {
                 let tau = kink.after_s;
                 if tau > KINK_WINDOW.0 * h
                     && tau < KINK_WINDOW.1 * h
                     && kink.displacement_m
-                        > KINK_SIZE * (atol[0] + rtol * y[0].abs().max(y[1].abs()))
+                        > KINK_SIZE * (atol[0] + rtol * system.displacement_scale(&y))
                 {
                     cap = KINK_NEXT_STEP * h;
                     h = KINK_OVERSHOOT * tau;
@@ -601,7 +675,7 @@ where
             return Err(SolverError::StepSizeUnderflow {
                 time_s: t,
                 step_s: h,
-                state: snapshot(&y),
+                state: system.snapshot(&y),
             });
         }
         for s in 1..12 {
@@ -613,7 +687,7 @@ where
 
         // Error estimate of dop853.f: the 5th-order estimate, corrected by the 3rd-order one.
         let (mut err5, mut err3) = (0.0, 0.0);
-        for i in 0..4 {
+        for i in 0..N {
             let scale = atol[i] + rtol * y[i].abs().max(y_new[i].abs());
             let (mut e5, mut e3) = (0.0, 0.0);
             for j in 0..12 {
@@ -632,7 +706,7 @@ where
         if !err.is_finite() || y_new.iter().any(|v| !v.is_finite()) {
             return Err(SolverError::Diverged {
                 time_s: t,
-                state: snapshot(&y),
+                state: system.snapshot(&y),
             });
         }
         let growth = err.sqrt().sqrt().sqrt(); // err^(1/8), cheaper than powf
@@ -642,9 +716,7 @@ where
             k[12] = rhs(&end, &y_new);
             stats.force_evaluations += 1;
             let holds_sample = next < samples.count && samples.time(next) <= t_new;
-            let failure = system
-                .check_accepted(t_new, &state_of(&y_new, &k[12]))
-                .err();
+            let failure = system.check_accepted(t_new, &y_new, &k[12]).err();
             let coefficients = if holds_sample || failure.is_some() {
                 // Dense output: three more stages, then the coefficients of the 7th-degree
                 // interpolant in θ = (t_n - t)/h.
@@ -655,31 +727,29 @@ where
                 stats.force_evaluations += 3;
                 dense_coefficients(&k, &y, &y_new, h)
             } else {
-                [[0.0; 4]; 7]
+                [[0.0; N]; 7]
             };
             if let Some(at_end) = failure {
                 // The check failed somewhere in the step: bisect the dense output for the first
                 // time it fails, so that the error gives the crossing, not the step's end.
                 let state_at = |theta: f64| {
                     let yt = interpolate(&coefficients, &y, theta);
-                    let a = |i| k[0][i] + theta * (k[12][i] - k[0][i]);
-                    State {
-                        q: [yt[0], yt[1]],
-                        v: [yt[2], yt[3]],
-                        a: [a(2), a(3)],
-                    }
+                    let ft: [f64; N] = std::array::from_fn(|i| k[0][i] + theta * (k[12][i] - k[0][i]));
+                    (yt, ft)
                 };
                 let (mut lo, mut hi) = (0.0, 1.0);
                 for _ in 0..60 {
                     let mid = 0.5 * (lo + hi);
-                    if system.check_accepted(t + mid * h, &state_at(mid)).is_ok() {
+                    let (yt, ft) = state_at(mid);
+                    if system.check_accepted(t + mid * h, &yt, &ft).is_ok() {
                         lo = mid;
                     } else {
                         hi = mid;
                     }
                 }
+                let (yt, ft) = state_at(hi);
                 return Err(system
-                    .check_accepted(t + hi * h, &state_at(hi))
+                    .check_accepted(t + hi * h, &yt, &ft)
                     .err()
                     .unwrap_or(at_end));
             }
@@ -689,7 +759,7 @@ where
                 let ts = samples.time(next);
                 let out = interpolate(&coefficients, &y, (ts - t) / h);
                 let at = system.advance_context(&base, t, ts - t);
-                sample(next, ts, [out[0], out[1]], [out[2], out[3]], &at);
+                sample(next, ts, &out, &at);
                 next += 1;
             }
             k[0] = k[12];
@@ -701,7 +771,7 @@ where
                 end
             };
             if next == samples.count {
-                return Ok(state_of(&y, &k[0]));
+                return Ok((y, k[0]));
             }
             let mut h_new = h / (growth / SAFETY).clamp(1.0 / MAX_GROWTH, MAX_SHRINK);
             if previous_rejected {
@@ -720,9 +790,14 @@ where
 
 /// The coefficients of the 7th-degree dense output of one step from its 16 stages (dop853.f's
 /// CONTD8 data): y(θ) = y + θ(c0 + (1-θ)(c1 + θ(c2 + (1-θ)(c3 + θ(c4 + (1-θ)(c5 + θ c6)))))).
-fn dense_coefficients(k: &[Vector; 16], y: &Vector, y_new: &Vector, h: f64) -> [Vector; 7] {
-    let mut coefficients = [[0.0; 4]; 7];
-    for i in 0..4 {
+fn dense_coefficients<const N: usize>(
+    k: &[[f64; N]; 16],
+    y: &[f64; N],
+    y_new: &[f64; N],
+    h: f64,
+) -> [[f64; N]; 7] {
+    let mut coefficients = [[0.0; N]; 7];
+    for i in 0..N {
         let dy = y_new[i] - y[i];
         let slope_old = h * k[0][i] - dy;
         coefficients[0][i] = dy;
@@ -740,7 +815,7 @@ fn dense_coefficients(k: &[Vector; 16], y: &Vector, y_new: &Vector, h: f64) -> [
 }
 
 /// The dense output at θ ∈ [0, 1] of the step from `y`.
-fn interpolate(c: &[Vector; 7], y: &Vector, theta: f64) -> Vector {
+fn interpolate<const N: usize>(c: &[[f64; N]; 7], y: &[f64; N], theta: f64) -> [f64; N] {
     let theta1 = 1.0 - theta;
     std::array::from_fn(|i| {
         y[i] + theta
@@ -759,18 +834,18 @@ fn interpolate(c: &[Vector; 7], y: &Vector, theta: f64) -> Vector {
 /// The starting step of dop853.f (HINIT): a first guess from ‖y‖/‖f‖, then one explicit Euler
 /// step to estimate the second derivative, so that h⁸ ‖y''‖ ≈ 0.01.
 #[allow(clippy::too_many_arguments)]
-fn initial_step<S: DynamicSystem>(
+fn initial_step<const N: usize, S: FirstOrderSystem<N>>(
     system: &S,
-    rhs: &impl Fn(&S::Context, &Vector) -> Vector,
+    rhs: &impl Fn(&S::Context, &[f64; N]) -> [f64; N],
     t: f64,
-    y: &Vector,
-    f0: &Vector,
-    atol: &Vector,
+    y: &[f64; N],
+    f0: &[f64; N],
+    atol: &[f64; N],
     rtol: f64,
     max_step: f64,
 ) -> f64 {
     let (mut dnf, mut dny) = (0.0, 0.0);
-    for i in 0..4 {
+    for i in 0..N {
         let sk = atol[i] + rtol * y[i].abs();
         dnf += (f0[i] / sk) * (f0[i] / sk);
         dny += (y[i] / sk) * (y[i] / sk);
@@ -781,10 +856,10 @@ fn initial_step<S: DynamicSystem>(
         (dny / dnf).sqrt() * 0.01
     };
     h = h.min(max_step);
-    let y1: Vector = std::array::from_fn(|i| y[i] + h * f0[i]);
+    let y1: [f64; N] = std::array::from_fn(|i| y[i] + h * f0[i]);
     let f1 = rhs(&system.context(t + h), &y1);
     let mut der2: f64 = 0.0;
-    for i in 0..4 {
+    for i in 0..N {
         let sk = atol[i] + rtol * y[i].abs();
         der2 += ((f1[i] - f0[i]) / sk).powi(2);
     }

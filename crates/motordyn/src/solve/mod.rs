@@ -11,7 +11,7 @@ use crate::error::SolverError;
 pub(crate) mod dop853;
 pub(crate) mod newmark;
 
-pub use dop853::{integrate_sampled, Dop853Settings, SampleTimes};
+pub use dop853::{integrate_first_order, integrate_sampled, Dop853Settings, SampleTimes};
 pub use newmark::{initial_state, integrate, NewmarkSettings};
 
 /// An internal force F(q) and its tangent stiffness ∂F/∂q, as the force models return them.
@@ -60,6 +60,34 @@ pub trait DynamicSystem {
     fn check_accepted(&self, _t: f64, _state: &State) -> Result<(), SolverError> {
         Ok(())
     }
+}
+
+/// A first-order system y' = f(t, y) of at most `N` components, the form the explicit method
+/// integrates: the rigid rotor's (q, v) through [`DynamicSystem`], or the reduced coordinates of
+/// the flexible rotor and their rates (docs/model.md §10.3).
+pub trait FirstOrderSystem<const N: usize> {
+    /// Everything that depends on time only.
+    type Context;
+    /// The context at time `t` (s).
+    fn context(&self, t: f64) -> Self::Context;
+    /// The context at `t0 + dt` from the one at `t0`.
+    fn advance_context(&self, base: &Self::Context, t0: f64, dt: f64) -> Self::Context;
+    /// f(t, y); components beyond the system's own are zero.
+    fn rhs(&self, ctx: &Self::Context, y: &[f64; N]) -> [f64; N];
+    /// The next predicted kink of the force law within (0, h) from the state `y` with rates `f`.
+    fn next_kink(&self, _y: &[f64; N], _f: &[f64; N], _ctx: &Self::Context, _h: f64) -> Option<Kink> {
+        None
+    }
+    /// The largest displacement in `y`, m, that a kink's size is judged against.
+    fn displacement_scale(&self, y: &[f64; N]) -> f64;
+    /// The longest step from `t`, s.
+    fn step_limit(&self, _t: f64) -> f64 {
+        f64::INFINITY
+    }
+    /// The check of every accepted step (the rub check), with the state `y` and its rates `f`.
+    fn check_accepted(&self, t: f64, y: &[f64; N], f: &[f64; N]) -> Result<(), SolverError>;
+    /// The state as an error reports it.
+    fn snapshot(&self, y: &[f64; N]) -> crate::error::StateSnapshot;
 }
 
 /// A predicted kink of the force law: a term that grows as (t - t_e)^(3/2) from `after_s`.
@@ -130,7 +158,7 @@ impl SolverStats {
     }
 
     /// Count one accepted step of size `h`.
-    fn accept(&mut self, h: f64) {
+    pub(crate) fn accept(&mut self, h: f64) {
         if self.steps == 0 {
             self.min_step_s = h;
             self.max_step_s = h;

@@ -465,7 +465,15 @@ impl Model {
                 // Velocity tolerance: the displacement tolerance times the larger of the bearing
                 // mode ω_n = √(k_b/m) and the fastest excitation, the rate at which the
                 // displacement can oscillate.
-                let omega = bearing_mode.max(2.0 * std::f64::consts::PI * fastest_hz);
+                // The flexible rotor's fastest is its reduced model's highest mode (§10.3).
+                let highest = flexible.as_ref().map_or(0.0, |f| {
+                    let per_bearing = linear_stiffness.max(springs.stiffness_y)
+                        / f.rotor.bearing_nodes.len() as f64;
+                    f.reduced.highest_angular_frequency(per_bearing)
+                });
+                let omega = bearing_mode
+                    .max(2.0 * std::f64::consts::PI * fastest_hz)
+                    .max(highest);
                 Integrator::Dop853(Dop853Settings {
                     rtol: s.rtol,
                     atol_displacement: s.atol_um * 1e-6,
@@ -873,13 +881,25 @@ impl FlexibleModel {
             start[2 * i] = x;
             start[2 * i + 1] = y;
         }
-        let start = reduced.static_equilibrium(
+        let averaged = reduced.static_equilibrium(
             &rotor,
             system.gravity,
             start,
             |q| support.averaged(q),
             |q| system.mean_pull(q),
         )?;
+        // Then the balls at their t = 0 angles, as the rigid rotor's (§6.1), where Newton from
+        // the averaged balance converges; else the averaged balance (the transient settles it).
+        let cage = system.context(0.0).cage;
+        let start = reduced
+            .static_equilibrium(
+                &rotor,
+                system.gravity,
+                averaged.clone(),
+                |q| support.force_and_stiffness(q, cage),
+                |q| system.mean_pull(q),
+            )
+            .unwrap_or(averaged);
         Ok(FlexibleModel {
             rotor,
             reduced,

@@ -256,6 +256,8 @@ pub struct ReducedRotor {
     /// The nodes whose x, y are the first reduced coordinates, in order: the bearings', then
     /// the output node's.
     pub boundary_nodes: Vec<usize>,
+    /// How many of the boundary nodes are bearings'.
+    pub bearing_count: usize,
     /// The fixed-interface modes kept.
     pub modes: usize,
     /// q_full = T q_r.
@@ -353,6 +355,7 @@ impl FlexibleRotor {
             mass: project(&shaft.mass),
             stiffness: project(&shaft.stiffness),
             gyroscopic: project(&shaft.gyroscopic),
+            bearing_count: self.bearing_nodes.len(),
             boundary_nodes,
             modes,
             transform,
@@ -369,6 +372,32 @@ impl ReducedRotor {
             self.transform.row(x).transpose(),
             self.transform.row(y).transpose(),
         ]
+    }
+
+    /// The highest natural frequency, rad/s, of the reduced rotor at rest on isotropic bearings
+    /// of `bearing_stiffness` (N/m) each: the fastest rate its coordinates can oscillate at.
+    pub fn highest_angular_frequency(&self, bearing_stiffness: f64) -> f64 {
+        let mut k = self.stiffness.clone();
+        for b in 0..self.bearing_count {
+            for axis in 0..2 {
+                k[(2 * b + axis, 2 * b + axis)] += bearing_stiffness;
+            }
+        }
+        let Some(chol) = nalgebra::Cholesky::new(self.mass.clone()) else {
+            return 0.0;
+        };
+        let l = chol.l();
+        let Some(whitened) = l
+            .solve_lower_triangular(&k)
+            .and_then(|y| l.solve_lower_triangular(&y.transpose()))
+        else {
+            return 0.0;
+        };
+        nalgebra::SymmetricEigen::new((&whitened + whitened.transpose()) * 0.5)
+            .eigenvalues
+            .iter()
+            .fold(0.0_f64, |m, &v| m.max(v))
+            .sqrt()
     }
 
     /// Number of reduced coordinates.
@@ -426,6 +455,15 @@ impl NodeSupport {
     pub fn averaged(&self, q: [f64; 2]) -> ForceAndStiffness {
         match self {
             NodeSupport::Nbb(b) => b.averaged_force_and_stiffness(q),
+            NodeSupport::Linear(k) => ([k * q[0], k * q[1]], crate::model::bearing::isotropic(*k)),
+        }
+    }
+
+    /// The force and stiffness of the bearing at the journal displacement `q` with the cage at
+    /// `cage` (§3).
+    pub fn force_and_stiffness(&self, q: [f64; 2], cage: [f64; 2]) -> ForceAndStiffness {
+        match self {
+            NodeSupport::Nbb(b) => b.force_and_stiffness_with(q, cage, None),
             NodeSupport::Linear(k) => ([k * q[0], k * q[1]], crate::model::bearing::isotropic(*k)),
         }
     }

@@ -226,7 +226,9 @@ fn parse_speed_grid(s: &str) -> Result<SpeedGrid, String> {
         }
         let count = ((to - from) / step + 1e-9).floor() as usize + 1;
         if count > MAX_CAMPBELL_SPEEDS {
-            return Err(format!("`{s}` gives {count} speeds; at most {MAX_CAMPBELL_SPEEDS}"));
+            return Err(format!(
+                "`{s}` gives {count} speeds; at most {MAX_CAMPBELL_SPEEDS}"
+            ));
         }
         (0..count).map(|i| from + i as f64 * step).collect()
     } else {

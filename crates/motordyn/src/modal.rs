@@ -309,7 +309,11 @@ impl LinearSystem {
         // A shift a hair off λ keeps the factorisation regular; two iterations converge.
         let shift = lambda * Complex64::new(1.0, 1e-12);
         let q = DMatrix::from_fn(n, n, |i, j| {
-            let eye = if i == j { shift * shift } else { Complex64::new(0.0, 0.0) };
+            let eye = if i == j {
+                shift * shift
+            } else {
+                Complex64::new(0.0, 0.0)
+            };
             eye + shift * d[(i, j)] + k[(i, j)]
         });
         let lu = q.lu();
@@ -323,8 +327,7 @@ impl LinearSystem {
             p = next / Complex64::new(norm, 0.0);
         }
         let u = lt.solve_upper_triangular(&p).unwrap_or(p);
-        let mut shape: Vec<[Complex64; 2]> =
-            self.nodes.iter().map(|c| [u[c.x], u[c.y]]).collect();
+        let mut shape: Vec<[Complex64; 2]> = self.nodes.iter().map(|c| [u[c.x], u[c.y]]).collect();
         let largest = shape
             .iter()
             .flatten()
@@ -410,12 +413,19 @@ impl LinearSystem {
         let mut margin = Vec::new();
         for &rpm in speeds_rpm {
             let (found, divergent) = self.modes(rpm * std::f64::consts::TAU / 60.0)?;
-            let least = found.iter().map(|m| m.damping_ratio).fold(f64::INFINITY, f64::min);
+            let least = found
+                .iter()
+                .map(|m| m.damping_ratio)
+                .fold(f64::INFINITY, f64::min);
             margin.push(if divergent.is_empty() { least } else { -1.0 });
             for (b, branch) in branches.iter_mut().enumerate() {
                 let m = found.get(b);
-                branch.frequency_hz.push(m.map_or(f64::NAN, |m| m.frequency_hz));
-                branch.damping_ratio.push(m.map_or(f64::NAN, |m| m.damping_ratio));
+                branch
+                    .frequency_hz
+                    .push(m.map_or(f64::NAN, |m| m.frequency_hz));
+                branch
+                    .damping_ratio
+                    .push(m.map_or(f64::NAN, |m| m.damping_ratio));
                 branch.whirl.push(m.map_or(Whirl::Forward, |m| m.whirl));
             }
         }

@@ -231,7 +231,14 @@ pub fn write_modes(dir: &Path, report: &crate::modal::ModesReport) -> Result<Vec
     write_csv(
         &table,
         &[
-            "mode", "frequency_hz", "node", "z_mm", "x_re", "x_im", "y_re", "y_im",
+            "mode",
+            "frequency_hz",
+            "node",
+            "z_mm",
+            "x_re",
+            "x_im",
+            "y_re",
+            "y_im",
         ],
         report.modes.iter().enumerate().flat_map(|(i, m)| {
             m.shape.iter().enumerate().map(move |(n, [x, y])| {
@@ -265,7 +272,13 @@ pub fn write_campbell(dir: &Path, c: &crate::modal::Campbell) -> Result<Vec<Path
     let table = dir.join("campbell.csv");
     write_csv(
         &table,
-        &["speed_rpm", "mode", "frequency_hz", "damping_ratio", "whirl"],
+        &[
+            "speed_rpm",
+            "mode",
+            "frequency_hz",
+            "damping_ratio",
+            "whirl",
+        ],
         c.branches.iter().flat_map(|b| {
             c.speeds_rpm.iter().enumerate().map(move |(i, rpm)| {
                 [

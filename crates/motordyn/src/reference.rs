@@ -451,7 +451,8 @@ pub struct UniformBeam {
 
 /// β_n L of the free-free Euler-Bernoulli beam, the roots of cos βL cosh βL = 1 (Blevins,
 /// Formulas for Natural Frequency and Mode Shape, 1979, Table 8-1).
-pub const FREE_FREE_BETA_L: [f64; 4] = [4.730_040_745, 7.853_204_624, 10.995_607_838, 14.137_165_491];
+pub const FREE_FREE_BETA_L: [f64; 4] =
+    [4.730_040_745, 7.853_204_624, 10.995_607_838, 14.137_165_491];
 
 impl UniformBeam {
     /// √(EI/ρA), m²/s.

@@ -14,12 +14,11 @@ use crate::analysis::summary::{
     SolverSummary, StaticSummary, Summary, ThermalSummary, UmpSummary,
 };
 use crate::analysis::{amplitude_spectrum, NamedFrequency, SignalStats, Spectrum};
+use crate::config::MAX_REDUCED_DOF;
 use crate::config::{Config, SolverMethod, UmpModelKind, Window};
 use crate::error::{ConfigError, Error, SolverError};
 use crate::model::bearing::{BearingGeometry, Defect, EquivalentSprings, NbbBearing};
 use crate::model::flexible::{FlexibleRotor, FlexibleSystem, NodeSupport, ReducedRotor};
-use crate::config::MAX_REDUCED_DOF;
-use nalgebra::DVector;
 use crate::model::magnetic::MagneticPull;
 use crate::model::operating::OperatingPoint;
 use crate::model::rotor::{RotorSystem, StaticEquilibrium, StepContext, Support};
@@ -28,6 +27,7 @@ use crate::solve::{
     initial_state, integrate, integrate_first_order, integrate_sampled, Dop853Settings,
     DynamicSystem, NewmarkSettings, SampleTimes, SolverStats,
 };
+use nalgebra::DVector;
 
 /// Everything prepared for the integration of one operating point.
 #[derive(Debug, Clone)]
@@ -135,8 +135,11 @@ impl Record {
             ("ump_y", &self.ump_y),
         ]
         .into_iter()
-        .chain(self.nodes.iter().flat_map(|n| [(n.name.as_str(), &n.x), (n.name.as_str(), &n.y)]))
-        {
+        .chain(
+            self.nodes
+                .iter()
+                .flat_map(|n| [(n.name.as_str(), &n.x), (n.name.as_str(), &n.y)]),
+        ) {
             if column.len() != self.t.len() {
                 return Err(format!(
                     "the record's {name} has {} samples and t has {}",
@@ -542,23 +545,32 @@ impl Model {
                     1.0
                 }
             });
-            integrate_first_order(system, y0, 0.0, samples, &atol, settings, stats, |_, t, y: &[f64; N], ctx| {
-                let q = &y[..n];
-                let [x, yy] = system.output(q);
-                let (fb, fu) = system.forces(q, ctx);
-                record.t.push(t);
-                record.x.push(x);
-                record.y.push(yy);
-                record.bearing_x.push(fb[0]);
-                record.bearing_y.push(fb[1]);
-                record.ump_x.push(fu[0]);
-                record.ump_y.push(fu[1]);
-                for (b, trace) in record.nodes.iter_mut().enumerate() {
-                    let [bx, by] = system.bearing_displacement(q, b);
-                    trace.x.push(bx);
-                    trace.y.push(by);
-                }
-            })?;
+            integrate_first_order(
+                system,
+                y0,
+                0.0,
+                samples,
+                &atol,
+                settings,
+                stats,
+                |_, t, y: &[f64; N], ctx| {
+                    let q = &y[..n];
+                    let [x, yy] = system.output(q);
+                    let (fb, fu) = system.forces(q, ctx);
+                    record.t.push(t);
+                    record.x.push(x);
+                    record.y.push(yy);
+                    record.bearing_x.push(fb[0]);
+                    record.bearing_y.push(fb[1]);
+                    record.ump_x.push(fu[0]);
+                    record.ump_y.push(fu[1]);
+                    for (b, trace) in record.nodes.iter_mut().enumerate() {
+                        let [bx, by] = system.bearing_displacement(q, b);
+                        trace.x.push(bx);
+                        trace.y.push(by);
+                    }
+                },
+            )?;
             Ok(())
         }
         let start = &fm.start;
@@ -866,7 +878,11 @@ impl FlexibleModel {
             }
             .into());
         }
-        let reduced = if modes == 0 { all } else { rotor.reduce(modes)? };
+        let reduced = if modes == 0 {
+            all
+        } else {
+            rotor.reduce(modes)?
+        };
         let support = NodeSupport::per_bearing(&system.support, rotor.bearing_nodes.len());
         let full = rotor.static_equilibrium(
             system.gravity,

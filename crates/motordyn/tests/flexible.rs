@@ -102,7 +102,10 @@ fn slender_pinned_beam_matches_euler_bernoulli_and_converges_at_fourth_order() {
     for n in 1..=4 {
         let exact = reference.timoshenko_pinned_frequency(n);
         let got = fine[n as usize - 1];
-        assert!((got / exact - 1.0).abs() < 1e-4, "mode {n}: {got} against {exact}");
+        assert!(
+            (got / exact - 1.0).abs() < 1e-4,
+            "mode {n}: {got} against {exact}"
+        );
         if n <= 2 {
             // Where shear and rotary inertia move it by < 0.05 %: Euler-Bernoulli within 0.1 %.
             let eb = reference.pinned_frequency(n);
@@ -160,7 +163,10 @@ fn thick_pinned_beam_matches_the_timoshenko_frequency_equation() {
         );
     }
     let drop = 1.0 - found[0] / reference.pinned_frequency(1);
-    assert!(drop > 0.03, "shear and rotary inertia lower mode 1 by {drop}");
+    assert!(
+        drop > 0.03,
+        "shear and rotary inertia lower mode 1 by {drop}"
+    );
 }
 
 #[test]
@@ -187,7 +193,11 @@ fn massless_shaft_with_a_central_disk_is_the_jeffcott_rotor() {
     let supports = [(0, 0, stiff), (0, 1, stiff), (8, 0, stiff), (8, 1, stiff)];
     let found = distinct_frequencies(&system(&shaft, &supports), 0.0);
     let exact = (k / mass).sqrt();
-    assert!((found[0] / exact - 1.0).abs() < 1e-4, "{} against {exact}", found[0]);
+    assert!(
+        (found[0] / exact - 1.0).abs() < 1e-4,
+        "{} against {exact}",
+        found[0]
+    );
     // A linear pull k_m at the disk: √((k − k_m)/m).
     let k_m = 0.3 * k;
     let mut pulled = system(&shaft, &supports);
@@ -196,7 +206,11 @@ fn massless_shaft_with_a_central_disk_is_the_jeffcott_rotor() {
     }
     let found = distinct_frequencies(&pulled, 0.0);
     let exact = ((k - k_m) / mass).sqrt();
-    assert!((found[0] / exact - 1.0).abs() < 1e-4, "{} against {exact}", found[0]);
+    assert!(
+        (found[0] / exact - 1.0).abs() < 1e-4,
+        "{} against {exact}",
+        found[0]
+    );
 }
 
 #[test]
@@ -244,7 +258,11 @@ fn overhung_disk_whirls_forward_and_backward_as_the_closed_form() {
         let (modes, _) = s.modes(spin).unwrap();
         for forward in [true, false] {
             let exact = overhung_disk_whirl(tip, mass, diametral, polar, spin, forward);
-            let whirl = if forward { Whirl::Forward } else { Whirl::Backward };
+            let whirl = if forward {
+                Whirl::Forward
+            } else {
+                Whirl::Backward
+            };
             let found: Vec<f64> = modes
                 .iter()
                 .filter(|m| spin == 0.0 || m.whirl == whirl)
@@ -312,14 +330,17 @@ fn rigid_rotor_modes_are_the_two_dof_closed_form() {
         );
     }
     // Campbell: a speed-independent mode is crossed by 1× at 60 f rpm.
-    let campbell = motordyn::modal::campbell(&linear, &[0.0, 10_000.0, 20_000.0, 30_000.0], 2)
-        .unwrap();
+    let campbell =
+        motordyn::modal::campbell(&linear, &[0.0, 10_000.0, 20_000.0, 30_000.0], 2).unwrap();
     let crossing = campbell
         .critical_speeds
         .iter()
         .find(|c| c.excitation == "1x")
         .unwrap();
-    assert!((crossing.speed_rpm / (60.0 * damped) - 1.0).abs() < 1e-9, "{crossing:?}");
+    assert!(
+        (crossing.speed_rpm / (60.0 * damped) - 1.0).abs() < 1e-9,
+        "{crossing:?}"
+    );
     assert_eq!(campbell.instability_speed_rpm, None);
 }
 
@@ -328,9 +349,16 @@ fn the_flexible_default_motor_has_five_kilograms_and_lower_modes_than_the_rigid_
     let rigid = model(&[]);
     let flexible = model(&["rotor.model=\"fe\""]);
     assert_eq!(flexible.config.rotor.model, RotorModel::Fe);
-    let fe = flexible.flexible.as_ref().unwrap();
-    assert!((fe.shaft.total_mass - 5.0).abs() < 1e-5, "{}", fe.shaft.total_mass);
+    let fe = &flexible.flexible.as_ref().unwrap().rotor;
+    assert!(
+        (fe.shaft.total_mass - 5.0).abs() < 1e-5,
+        "{}",
+        fe.shaft.total_mass
+    );
     let lowest = |m: &Model| motordyn::modal::modes(m).unwrap().modes[0].frequency_hz;
     let (r, f) = (lowest(&rigid), lowest(&flexible));
-    assert!(f < r, "the bending shaft lowers the first mode: {f} Hz against {r} Hz");
+    assert!(
+        f < r,
+        "the bending shaft lowers the first mode: {f} Hz against {r} Hz"
+    );
 }

@@ -50,7 +50,10 @@ fn two_more_fixed_interface_modes_change_no_reported_scalar() {
     assert_eq!(refined.flexible.as_ref().unwrap().reduced.modes, kept + 2);
     let (a, b) = (chosen.simulate().unwrap(), refined.simulate().unwrap());
     let (name, ratio) = worst(&b.summary, &a.summary, 0.002);
-    assert!(ratio < 1.0, "{name}: {ratio} × max(0.2 %, floor) with {kept} + 2 modes");
+    assert!(
+        ratio < 1.0,
+        "{name}: {ratio} × max(0.2 %, floor) with {kept} + 2 modes"
+    );
 }
 
 #[test]
@@ -107,7 +110,8 @@ fn static_sag_between_journals_and_core_is_the_beams_closed_form() {
     let w = beam.density * beam.area * g; // N/m
     let p = 3.8 * g;
     // Central load P and uniform load w on a simply supported beam, bending and shear.
-    let exact = p / beam.central_stiffness() + 5.0 * w * l.powi(4) / (384.0 * ei) + w * l * l / (8.0 * kga);
+    let exact =
+        p / beam.central_stiffness() + 5.0 * w * l.powi(4) / (384.0 * ei) + w * l * l / (8.0 * kga);
     assert!(
         (sag / exact - 1.0).abs() < 0.01,
         "sag {} µm against {} µm",
@@ -118,20 +122,36 @@ fn static_sag_between_journals_and_core_is_the_beams_closed_form() {
 
 #[test]
 fn the_flexible_record_has_the_bearing_journals_and_refuses_newmark() {
-    let c = config(&["rotor.model=\"fe\"", "solver.samples=2048", "solver.transient_s=0.2"]);
+    let c = config(&[
+        "rotor.model=\"fe\"",
+        "solver.samples=2048",
+        "solver.transient_s=0.2",
+    ]);
     let result = motordyn::run(&c).unwrap();
     let r = &result.record;
     assert_eq!(r.nodes.len(), 2);
     for n in &r.nodes {
         assert_eq!(n.x.len(), r.t.len());
         // The journals move less than the core between them.
-        let pp = |v: &[f64]| v.iter().cloned().fold(f64::MIN, f64::max) - v.iter().cloned().fold(f64::MAX, f64::min);
-        assert!(pp(&n.y) < pp(&r.y), "{} moves {} against the core's {}", n.name, pp(&n.y), pp(&r.y));
+        let pp = |v: &[f64]| {
+            v.iter().cloned().fold(f64::MIN, f64::max) - v.iter().cloned().fold(f64::MAX, f64::min)
+        };
+        assert!(
+            pp(&n.y) < pp(&r.y),
+            "{} moves {} against the core's {}",
+            n.name,
+            pp(&n.y),
+            pp(&r.y)
+        );
     }
     let dir = tempfile::tempdir().unwrap();
     motordyn::output::write_run(dir.path(), &result).unwrap();
     let csv = std::fs::read_to_string(dir.path().join("response.csv")).unwrap();
-    assert!(csv.lines().next().unwrap().ends_with("x_bearing0_um,y_bearing0_um,x_bearing1_um,y_bearing1_um"));
+    assert!(csv
+        .lines()
+        .next()
+        .unwrap()
+        .ends_with("x_bearing0_um,y_bearing0_um,x_bearing1_um,y_bearing1_um"));
     let err = ConfigBuilder::new()
         .with_set("rotor.model=\"fe\"")
         .unwrap()

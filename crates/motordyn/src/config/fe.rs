@@ -112,7 +112,8 @@ impl FeConfig {
         let shaft_mass: f64 = elements
             .iter()
             .map(|e| {
-                density * std::f64::consts::PI / 4.0 * (e.outer_diameter_mm * 1e-3).powi(2)
+                density * std::f64::consts::PI / 4.0
+                    * (e.outer_diameter_mm * 1e-3).powi(2)
                     * e.length_mm
                     * 1e-3
             })
@@ -173,7 +174,8 @@ impl FeConfig {
             let key = |k: &str| format!("fe.elements[{i}].{k}");
             LENGTH_MM.check(&key("length_mm"), e.length_mm)?;
             DIAMETER_MM.check(&key("outer_diameter_mm"), e.outer_diameter_mm)?;
-            closed_below(e.outer_diameter_mm).check(&key("inner_diameter_mm"), e.inner_diameter_mm)?;
+            closed_below(e.outer_diameter_mm)
+                .check(&key("inner_diameter_mm"), e.inner_diameter_mm)?;
         }
         let nodes = self.nodes();
         let node = |key: String, n: usize| -> Result<(), ConfigError> {
@@ -235,7 +237,9 @@ impl FeConfig {
             SCALAR_KEYS[4].1.check("fe.modes", m as f64)?;
         }
         // The reduced coordinates: each bearing's and the output node's x, y, then the modes.
-        let physical = 2 * (self.bearing_nodes.len() + usize::from(!self.bearing_nodes.contains(&self.output_node)));
+        let physical = 2
+            * (self.bearing_nodes.len()
+                + usize::from(!self.bearing_nodes.contains(&self.output_node)));
         if physical + self.modes.unwrap_or(0) > MAX_REDUCED_DOF {
             return Err(ConfigError::Inconsistent {
                 keys: "fe.bearing_nodes, fe.modes".into(),
@@ -276,13 +280,24 @@ pub(crate) fn init_section(fe: &FeConfig) -> String {
     let mut out = String::from(
         "\n# The flexible default motor (docs/model.md §10.4): element i joins nodes i and i + 1.\n[fe]\n",
     );
-    out += &line(format!("density_kg_m3 = {}", f(fe.density_kg_m3)), "kg/m³, shaft density, (0, 1e5]");
-    out += &line(format!("youngs_modulus_gpa = {}", f(fe.youngs_modulus_gpa)), "GPa, shaft E, (0, 1e6]");
+    out += &line(
+        format!("density_kg_m3 = {}", f(fe.density_kg_m3)),
+        "kg/m³, shaft density, (0, 1e5]",
+    );
+    out += &line(
+        format!("youngs_modulus_gpa = {}", f(fe.youngs_modulus_gpa)),
+        "GPa, shaft E, (0, 1e6]",
+    );
     out += &line(
         format!("shear_modulus_gpa = {}", f(fe.shear_modulus_gpa)),
         "GPa, shaft G; ν = E/(2G) - 1 in [0, 0.5)",
     );
-    let list = |v: &[usize]| v.iter().map(usize::to_string).collect::<Vec<_>>().join(", ");
+    let list = |v: &[usize]| {
+        v.iter()
+            .map(usize::to_string)
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
     out += &line(
         format!("bearing_nodes = [{}]", list(&fe.bearing_nodes)),
         "one node per bearing (bearing.count of them)",
@@ -291,7 +306,10 @@ pub(crate) fn init_section(fe: &FeConfig) -> String {
         format!("core_nodes = [{}]", list(&fe.core_nodes)),
         "the pull acts on the elements between these nodes",
     );
-    out += &line(format!("output_node = {}", fe.output_node), "the node whose x, y are the record");
+    out += &line(
+        format!("output_node = {}", fe.output_node),
+        "the node whose x, y are the record",
+    );
     out += "elements = [                       # length_mm, outer_diameter_mm, inner_diameter_mm (mm)\n";
     for e in &fe.elements {
         out += &format!(

@@ -426,20 +426,6 @@ pub fn init_text() -> String {
     out
 }
 
-/// [`init_text`] for the rotor `model`: with `fe`, `rotor.model = "fe"` and the flexible default
-/// motor's `[fe]` group (docs/model.md §10.4).
-pub fn init_text_for(model: RotorModel) -> String {
-    let text = init_text();
-    match model {
-        RotorModel::Jeffcott => text,
-        RotorModel::Fe => {
-            let rigid = format!("model = \"{}\"", RotorModel::Jeffcott.name());
-            let flexible = format!("{:<width$}", "model = \"fe\"", width = rigid.len());
-            text.replacen(&rigid, &flexible, 1) + &super::fe::init_section(&super::FeConfig::default_motor())
-        }
-    }
-}
-
 /// A float as TOML writes it back exactly: shortest digits, always with a point or exponent.
 pub(crate) fn float_text(v: f64) -> String {
     let s = number(v);
@@ -497,7 +483,17 @@ pub fn key(path: &str, origin: &str) -> Result<&'static KeySpec, ConfigError> {
     Err(ConfigError::UnknownKey {
         key: format!("{group}.{name}"),
         origin: origin.into(),
-        suggestion: closest(path, KEYS.iter().map(|k| k.path)),
+        // A name like one of its own group's, else a whole path like another group's key.
+        suggestion: closest(name, in_group().map(KeySpec::name))
+            .map(|n| format!("{group}.{n}"))
+            .or_else(|| {
+                closest(
+                    path,
+                    KEYS.iter()
+                        .map(|k| k.path)
+                        .filter(|p| !p.starts_with(group)),
+                )
+            }),
         known: names.join(", "),
     })
 }

@@ -15,7 +15,7 @@ use crate::error::{number, ConfigError};
 mod fe;
 mod keys;
 pub use fe::{FeConfig, FeDiskConfig, FeElementConfig, MAX_REDUCED_DOF};
-pub use keys::{init_text, init_text_for};
+pub use keys::init_text;
 pub(crate) use keys::{KeySpec, OperatingKey, Range, KEYS};
 
 /// The whole input: one field per TOML group (docs/model.md §8, §9.1).
@@ -1160,14 +1160,12 @@ impl Config {
             }
         }
         match (self.rotor.model, &self.fe) {
-            (RotorModel::Jeffcott, Some(_)) => {
-                return inconsistent(
-                    "fe, rotor.model",
-                    "an [fe] shaft is given but rotor.model is \"jeffcott\": set rotor.model = \"fe\" \
+            (RotorModel::Jeffcott, Some(_)) => return inconsistent(
+                "fe, rotor.model",
+                "an [fe] shaft is given but rotor.model is \"jeffcott\": set rotor.model = \"fe\" \
                      to use it, or leave [fe] out"
-                        .into(),
-                )
-            }
+                    .into(),
+            ),
             (RotorModel::Fe, fe) => {
                 let shaft = fe.clone().unwrap_or_else(FeConfig::default_motor);
                 shaft.validate(b.count)?;
@@ -1187,6 +1185,20 @@ impl Config {
             (RotorModel::Jeffcott, None) => {}
         }
         Ok(())
+    }
+}
+
+/// [`init_text`] for the rotor `model`: with `fe`, `rotor.model = "fe"` and the flexible default
+/// motor's `[fe]` group (docs/model.md §10.4).
+pub fn init_text_for(model: RotorModel) -> String {
+    let text = init_text();
+    match model {
+        RotorModel::Jeffcott => text,
+        RotorModel::Fe => {
+            let rigid = format!("model = \"{}\"", RotorModel::Jeffcott.name());
+            let flexible = format!("{:<width$}", "model = \"fe\"", width = rigid.len());
+            text.replacen(&rigid, &flexible, 1) + &fe::init_section(&FeConfig::default_motor())
+        }
     }
 }
 
@@ -1336,7 +1348,12 @@ impl ConfigBuilder {
 
     /// `--set fe.NAME=RAW`: one scalar key of `[fe]`, over the file's `[fe]` or the flexible
     /// default motor's.
-    fn with_fe_scalar(mut self, name: &str, raw: &str, assignment: &str) -> Result<Self, ConfigError> {
+    fn with_fe_scalar(
+        mut self,
+        name: &str,
+        raw: &str,
+        assignment: &str,
+    ) -> Result<Self, ConfigError> {
         let Some((_, range)) = fe::SCALAR_KEYS.iter().find(|(k, _)| *k == name) else {
             return Err(ConfigError::UnknownKey {
                 key: format!("fe.{name}"),
@@ -1365,12 +1382,13 @@ impl ConfigBuilder {
         } else {
             Value::Float(value)
         };
-        let mut table = self.fe.take().unwrap_or_else(|| {
-            match Value::try_from(FeConfig::default_motor()) {
-                Ok(Value::Table(t)) => t,
-                _ => Table::new(),
-            }
-        });
+        let mut table =
+            self.fe
+                .take()
+                .unwrap_or_else(|| match Value::try_from(FeConfig::default_motor()) {
+                    Ok(Value::Table(t)) => t,
+                    _ => Table::new(),
+                });
         table.insert(name.into(), value);
         self.fe = Some(table);
         Ok(self)
@@ -1559,12 +1577,12 @@ impl ConfigBuilder {
             KEYS[i].apply(&mut config, value)?;
         }
         if let Some(table) = self.fe {
-            config.fe = Some(
-                FeConfig::deserialize(Value::Table(table)).map_err(|e| ConfigError::Parse {
+            config.fe = Some(FeConfig::deserialize(Value::Table(table)).map_err(|e| {
+                ConfigError::Parse {
                     origin: "[fe]".into(),
                     message: e.to_string(),
-                })?,
-            );
+                }
+            })?);
         }
         config.validate()?;
         Ok(config)

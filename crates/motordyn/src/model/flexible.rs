@@ -73,7 +73,11 @@ impl FlexibleRotor {
         let core_length: f64 = elements[first..last].iter().map(|e| e.length).sum();
         let core_weights: Vec<(usize, f64)> = (first..=last)
             .map(|n| {
-                let before = if n > first { elements[n - 1].length } else { 0.0 };
+                let before = if n > first {
+                    elements[n - 1].length
+                } else {
+                    0.0
+                };
                 let after = if n < last { elements[n].length } else { 0.0 };
                 (n, 0.5 * (before + after) / core_length)
             })
@@ -143,7 +147,11 @@ impl FlexibleRotor {
             stiffness: &shaft.stiffness,
             weight: &shaft.mass * shaft.rigid_translation(1) * g,
             bearings: self.bearing_nodes.iter().map(|&b| rows(b)).collect(),
-            core: self.core_weights.iter().map(|&(c, w)| (rows(c), w)).collect(),
+            core: self
+                .core_weights
+                .iter()
+                .map(|&(c, w)| (rows(c), w))
+                .collect(),
         };
         problem
             .solve(-start_sag * shaft.rigid_translation(1), bearing, pull)
@@ -189,15 +197,16 @@ impl StaticProblem<'_> {
     ) -> (DVector<f64>, DMatrix<f64>) {
         let mut r = self.stiffness * q + &self.weight;
         let mut j = self.stiffness.clone();
-        let mut add = |rows: &[DVector<f64>; 2], scale: f64, law: &dyn Fn([f64; 2]) -> ForceAndStiffness| {
-            let (f, k) = law([rows[0].dot(q), rows[1].dot(q)]);
-            for a in 0..2 {
-                r.axpy(scale * f[a], &rows[a], 1.0);
-                for b in 0..2 {
-                    j.ger(scale * k[a][b], &rows[a], &rows[b], 1.0);
+        let mut add =
+            |rows: &[DVector<f64>; 2], scale: f64, law: &dyn Fn([f64; 2]) -> ForceAndStiffness| {
+                let (f, k) = law([rows[0].dot(q), rows[1].dot(q)]);
+                for a in 0..2 {
+                    r.axpy(scale * f[a], &rows[a], 1.0);
+                    for b in 0..2 {
+                        j.ger(scale * k[a][b], &rows[a], &rows[b], 1.0);
+                    }
                 }
-            }
-        };
+            };
         for rows in &self.bearings {
             add(rows, 1.0, bearing);
         }
@@ -235,7 +244,11 @@ impl StaticProblem<'_> {
                 step *= 0.5;
                 if step < 1e-6 {
                     let norm = r.norm();
-                    return if norm < 1e-6 * scale { Ok(q) } else { Err((q, norm)) };
+                    return if norm < 1e-6 * scale {
+                        Ok(q)
+                    } else {
+                        Err((q, norm))
+                    };
                 }
             }
         }
@@ -304,17 +317,20 @@ impl FlexibleRotor {
         let k_ib = pick(&shaft.stiffness, &interior, &boundary);
         let m_ii = pick(&shaft.mass, &interior, &interior);
         // Constraint modes Ψ = −K_II⁻¹ K_IB: the shaft's static shape under unit boundary moves.
-        let psi = -k_ii
-            .clone()
-            .lu()
-            .solve(&k_ib)
-            .ok_or_else(|| fail("the shaft is not held by its bearing and output nodes".into()))?;
+        let psi =
+            -k_ii.clone().lu().solve(&k_ib).ok_or_else(|| {
+                fail("the shaft is not held by its bearing and output nodes".into())
+            })?;
         // Fixed-interface modes: K_II φ = ω² M_II φ, through M_II = L Lᵀ.
         let chol = nalgebra::Cholesky::new(m_ii)
             .ok_or_else(|| fail("the interior mass matrix is not positive definite".into()))?;
         let l = chol.l();
         let whitened = l
-            .solve_lower_triangular(&l.solve_lower_triangular(&k_ii).ok_or_else(|| fail("singular mass".into()))?.transpose())
+            .solve_lower_triangular(
+                &l.solve_lower_triangular(&k_ii)
+                    .ok_or_else(|| fail("singular mass".into()))?
+                    .transpose(),
+            )
             .ok_or_else(|| fail("singular mass".into()))?;
         let eigen = nalgebra::SymmetricEigen::new((&whitened + whitened.transpose()) * 0.5);
         let mut order: Vec<usize> = (0..eigen.eigenvalues.len()).collect();
@@ -415,16 +431,21 @@ impl ReducedRotor {
         bearing: impl Fn([f64; 2]) -> ForceAndStiffness,
         pull: impl Fn([f64; 2]) -> ForceAndStiffness,
     ) -> Result<DVector<f64>, SolverError> {
-        let weight = self.transform.transpose() * (&rotor.shaft.mass * rotor.shaft.rigid_translation(1) * g);
+        let weight =
+            self.transform.transpose() * (&rotor.shaft.mass * rotor.shaft.rigid_translation(1) * g);
         let problem = StaticProblem {
             stiffness: &self.stiffness,
             weight,
             bearings: rotor.bearing_nodes.iter().map(|&b| self.rows(b)).collect(),
-            core: rotor.core_weights.iter().map(|&(c, w)| (self.rows(c), w)).collect(),
+            core: rotor
+                .core_weights
+                .iter()
+                .map(|&(c, w)| (self.rows(c), w))
+                .collect(),
         };
-        problem.solve(start, bearing, pull).map_err(|(q, r)| {
-            rotor.static_failure(&(&self.transform * q), r)
-        })
+        problem
+            .solve(start, bearing, pull)
+            .map_err(|(q, r)| rotor.static_failure(&(&self.transform * q), r))
     }
 }
 
@@ -507,10 +528,13 @@ pub struct FlexibleSystem<'a> {
     mass_per_bearing: f64,
 }
 
-
 impl<'a> FlexibleSystem<'a> {
     /// The reduced rotor `reduced` of `rotor` at the rigid system's operating point.
-    pub fn new(rotor: &FlexibleRotor, reduced: &ReducedRotor, rigid: &'a RotorSystem) -> Result<Self, SolverError> {
+    pub fn new(
+        rotor: &FlexibleRotor,
+        reduced: &ReducedRotor,
+        rigid: &'a RotorSystem,
+    ) -> Result<Self, SolverError> {
         let n = reduced.dof();
         let mut damping = DMatrix::zeros(n, n);
         for b in 0..rotor.bearing_nodes.len() {
@@ -525,12 +549,12 @@ impl<'a> FlexibleSystem<'a> {
         };
         let minv = lu.try_inverse().ok_or_else(fail)?;
         let flat = |m: &DMatrix<f64>| -> Vec<f64> {
-            (0..n).flat_map(|i| (0..n).map(move |j| m[(i, j)])).collect()
+            (0..n)
+                .flat_map(|i| (0..n).map(move |j| m[(i, j)]))
+                .collect()
         };
         let minv_k = flat(&(&minv * &reduced.stiffness));
-        let minv_d = flat(
-            &(&minv * (&damping + &reduced.gyroscopic * rigid.rotor_angular_speed)),
-        );
+        let minv_d = flat(&(&minv * (&damping + &reduced.gyroscopic * rigid.rotor_angular_speed)));
         let tt = reduced.transform.transpose();
         let weight = &tt * (&rotor.shaft.mass * rotor.shaft.rigid_translation(1));
         let gravity = (-(&minv * weight) * rigid.gravity).as_slice().to_vec();
@@ -608,7 +632,9 @@ impl<'a> FlexibleSystem<'a> {
     pub fn forces(&self, q: &[f64], ctx: &StepContext) -> ([f64; 2], [f64; 2]) {
         let mut fb = [0.0; 2];
         for b in 0..self.bearings.len() {
-            let f = self.support.force(self.bearing_displacement(q, b), ctx.cage);
+            let f = self
+                .support
+                .force(self.bearing_displacement(q, b), ctx.cage);
             fb = [fb[0] + f[0], fb[1] + f[1]];
         }
         let mut fu = [0.0; 2];
@@ -665,7 +691,10 @@ impl<const N: usize> FirstOrderSystem<N> for FlexibleSystem<'_> {
         let acc = &mut f[n..2 * n];
         let z = ctx.unbalance;
         for (i, a) in acc.iter_mut().enumerate() {
-            let (k, d) = (&self.minv_k[i * n..(i + 1) * n], &self.minv_d[i * n..(i + 1) * n]);
+            let (k, d) = (
+                &self.minv_k[i * n..(i + 1) * n],
+                &self.minv_d[i * n..(i + 1) * n],
+            );
             *a = self.gravity[i] + self.unbalance[0][i] * z.re + self.unbalance[1][i] * z.im
                 - dot(k, q)
                 - dot(d, v);

@@ -8,5 +8,5 @@ pub mod hertz;
 pub mod magnetic;
 pub mod operating;
 pub mod rotor;
-pub mod thermal;
 pub mod shaft;
+pub mod thermal;

@@ -174,8 +174,11 @@ impl ShaftModel {
     pub fn assemble(elements: &[ShaftElement], material: &ShaftMaterial, disks: &[Disk]) -> Self {
         let nodes = elements.len() + 1;
         let n = NODE_DOF * nodes;
-        let (mut mass, mut stiffness, mut gyroscopic) =
-            (DMatrix::zeros(n, n), DMatrix::zeros(n, n), DMatrix::zeros(n, n));
+        let (mut mass, mut stiffness, mut gyroscopic) = (
+            DMatrix::zeros(n, n),
+            DMatrix::zeros(n, n),
+            DMatrix::zeros(n, n),
+        );
         let mut positions = vec![0.0];
         let mut total_mass = 0.0;
         for (e, element) in elements.iter().enumerate() {
@@ -232,12 +235,15 @@ impl ShaftModel {
     /// The rigid translation of every node by one metre along `axis` (0 = x, 1 = y): M times it
     /// is the load of a unit acceleration, so gravity is −g M of the y translation.
     pub fn rigid_translation(&self, axis: usize) -> DVector<f64> {
-        DVector::from_fn(self.dof(), |i, _| {
-            if i % NODE_DOF == axis {
-                1.0
-            } else {
-                0.0
-            }
-        })
+        DVector::from_fn(
+            self.dof(),
+            |i, _| {
+                if i % NODE_DOF == axis {
+                    1.0
+                } else {
+                    0.0
+                }
+            },
+        )
     }
 }

@@ -32,7 +32,12 @@ pub fn mode_shape_svg(report: &ModesReport, index: usize) -> PlotResult {
         report.rotor_model,
         report.speed_rpm
     );
-    if mode.shape.iter().flatten().any(|v| !v.re.is_finite() || !v.im.is_finite()) {
+    if mode
+        .shape
+        .iter()
+        .flatten()
+        .any(|v| !v.re.is_finite() || !v.im.is_finite())
+    {
         return Err(PlotError::Data("the mode shape is not finite".into()));
     }
     if mode.shape.len() == 1 {
@@ -56,17 +61,36 @@ pub fn mode_shape_svg(report: &ModesReport, index: usize) -> PlotResult {
                 .x_desc("x (normalised)")
                 .y_desc("y (normalised)")
                 .draw()?;
-            chart.draw_series(LineSeries::new(orbit, whirl_colour(mode.whirl).stroke_width(2)))?;
+            chart.draw_series(LineSeries::new(
+                orbit,
+                whirl_colour(mode.whirl).stroke_width(2),
+            ))?;
             Ok(())
         });
     }
     let z: Vec<f64> = report.node_positions_m.iter().map(|p| p * 1e3).collect();
     let (z0, z1) = (z[0], *z.last().unwrap_or(&1.0));
     let curves: [(&str, RGBColor, Vec<f64>); 4] = [
-        ("Re x̂", FORWARD, mode.shape.iter().map(|s| s[0].re).collect()),
-        ("Re ŷ", BACKWARD, mode.shape.iter().map(|s| s[1].re).collect()),
-        ("|x̂|", RGBColor(120, 160, 240), mode.shape.iter().map(|s| s[0].norm()).collect()),
-        ("|ŷ|", RGBColor(240, 150, 150), mode.shape.iter().map(|s| s[1].norm()).collect()),
+        (
+            "Re x̂",
+            FORWARD,
+            mode.shape.iter().map(|s| s[0].re).collect(),
+        ),
+        (
+            "Re ŷ",
+            BACKWARD,
+            mode.shape.iter().map(|s| s[1].re).collect(),
+        ),
+        (
+            "|x̂|",
+            RGBColor(120, 160, 240),
+            mode.shape.iter().map(|s| s[0].norm()).collect(),
+        ),
+        (
+            "|ŷ|",
+            RGBColor(240, 150, 150),
+            mode.shape.iter().map(|s| s[1].norm()).collect(),
+        ),
     ];
     render(|root| {
         let mut chart = ChartBuilder::on(root)
@@ -103,7 +127,11 @@ pub fn mode_shape_svg(report: &ModesReport, index: usize) -> PlotResult {
 pub fn campbell_svg(c: &Campbell) -> PlotResult {
     let (&lo, &hi) = match (c.speeds_rpm.first(), c.speeds_rpm.last()) {
         (Some(lo), Some(hi)) if hi > lo => (lo, hi),
-        _ => return Err(PlotError::Data("the Campbell diagram needs two speeds".into())),
+        _ => {
+            return Err(PlotError::Data(
+                "the Campbell diagram needs two speeds".into(),
+            ))
+        }
     };
     let top = c
         .branches
@@ -152,11 +180,15 @@ pub fn campbell_svg(c: &Campbell) -> PlotResult {
             chart
                 .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
                 .label(label)
-                .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], colour.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 18, y)], colour.stroke_width(2))
+                });
         }
-        chart.draw_series(c.critical_speeds.iter().map(|k| {
-            Circle::new((k.speed_rpm, k.frequency_hz), 5, BLACK.stroke_width(2))
-        }))?;
+        chart.draw_series(
+            c.critical_speeds
+                .iter()
+                .map(|k| Circle::new((k.speed_rpm, k.frequency_hz), 5, BLACK.stroke_width(2))),
+        )?;
         chart
             .configure_series_labels()
             .position(SeriesLabelPosition::UpperLeft)

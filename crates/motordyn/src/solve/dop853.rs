@@ -530,7 +530,13 @@ fn state_of(y: &Vector, f: &Vector) -> State {
 
 /// y + h Σ_j a_j k_j over the first `n` stages.
 #[inline(always)]
-fn combine<const N: usize>(y: &[f64; N], h: f64, a: &[f64; 16], k: &[[f64; N]; 16], n: usize) -> [f64; N] {
+fn combine<const N: usize>(
+    y: &[f64; N],
+    h: f64,
+    a: &[f64; 16],
+    k: &[[f64; N]; 16],
+    n: usize,
+) -> [f64; N] {
     // Two partial sums per component halve the chain of dependent multiply-adds.
     let (mut even, mut odd) = ([0.0; N], [0.0; N]);
     let mut j = 0;
@@ -734,7 +740,8 @@ where
                 // time it fails, so that the error gives the crossing, not the step's end.
                 let state_at = |theta: f64| {
                     let yt = interpolate(&coefficients, &y, theta);
-                    let ft: [f64; N] = std::array::from_fn(|i| k[0][i] + theta * (k[12][i] - k[0][i]));
+                    let ft: [f64; N] =
+                        std::array::from_fn(|i| k[0][i] + theta * (k[12][i] - k[0][i]));
                     (yt, ft)
                 };
                 let (mut lo, mut hi) = (0.0, 1.0);

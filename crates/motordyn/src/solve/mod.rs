@@ -75,7 +75,13 @@ pub trait FirstOrderSystem<const N: usize> {
     /// f(t, y); components beyond the system's own are zero.
     fn rhs(&self, ctx: &Self::Context, y: &[f64; N]) -> [f64; N];
     /// The next predicted kink of the force law within (0, h) from the state `y` with rates `f`.
-    fn next_kink(&self, _y: &[f64; N], _f: &[f64; N], _ctx: &Self::Context, _h: f64) -> Option<Kink> {
+    fn next_kink(
+        &self,
+        _y: &[f64; N],
+        _f: &[f64; N],
+        _ctx: &Self::Context,
+        _h: f64,
+    ) -> Option<Kink> {
         None
     }
     /// The largest displacement in `y`, m, that a kink's size is judged against.

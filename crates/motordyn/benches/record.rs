@@ -34,6 +34,15 @@ fn main() {
             );
         }
     }
+    let (_, stats) = flexible_model().integrate_record().expect("record");
+    println!(
+        "flexible rotor (fe) at 1196 rpm: {} accepted and {} rejected steps, {} force \
+         evaluations, mean step {:.3e} s",
+        stats.steps,
+        stats.rejected_steps,
+        stats.force_evaluations,
+        stats.mean_step_s()
+    );
     divan::main();
 }
 
@@ -47,6 +56,37 @@ fn record_integration(bencher: Bencher, method: SolverMethod) {
 fn record_with_analysis(bencher: Bencher, method: SolverMethod) {
     let model = model(method, 1196.0);
     bencher.bench(|| model.simulate().expect("record"));
+}
+
+/// The flexible default motor (`rotor.model = "fe"`, docs/model.md §10): one record, its
+/// integration alone and with the analysis.
+#[divan::bench(sample_count = 10, sample_size = 1)]
+fn flexible_record_integration(bencher: Bencher) {
+    let model = flexible_model();
+    bencher.bench(|| model.integrate_record().expect("record"));
+}
+
+#[divan::bench(sample_count = 10, sample_size = 1)]
+fn flexible_record_with_analysis(bencher: Bencher) {
+    let model = flexible_model();
+    bencher.bench(|| model.simulate().expect("record"));
+}
+
+/// The Campbell diagram of the flexible default motor over 61 speeds (0-6000 rpm), 8 modes.
+#[divan::bench(sample_count = 10, sample_size = 1)]
+fn flexible_campbell_61_speeds(bencher: Bencher) {
+    let model = flexible_model();
+    let speeds: Vec<f64> = (0..61).map(|i| 100.0 * f64::from(i)).collect();
+    bencher.bench(|| motordyn::modal::campbell(&model, &speeds, 8).expect("campbell"));
+}
+
+fn flexible_model() -> Model {
+    let config = ConfigBuilder::new()
+        .with_set("rotor.model=\"fe\"")
+        .expect("the flexible rotor")
+        .build()
+        .expect("the flexible default motor");
+    Model::prepare(&config).expect("it prepares")
 }
 
 /// One record (DOP853, 1196 rpm, the default motor) with a 0.356 mm defect of each kind (the

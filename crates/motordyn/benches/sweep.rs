@@ -1,4 +1,4 @@
-//! Sweep and study wall times: the whole study at 2 threads, the speed-up from 1 to 2
+//! Sweep and study wall times: the whole study at 2 threads (rigid, and with the flexible rotor), the speed-up from 1 to 2
 //! threads, and the growth from 24 to 96 points. `cargo bench --bench sweep`.
 
 use motordyn::study::{run_study, CASES};
@@ -62,6 +62,17 @@ fn main() {
         2,
         || {
             run_study(&base, &dir.path().join("study"), &options).expect("study");
+        },
+    );
+    let flexible = ConfigBuilder::new()
+        .with_set("rotor.model=\"fe\"")
+        .expect("the flexible rotor");
+    timed(
+        "motordyn study of the flexible default motor (rotor.model = \"fe\"), 2 threads",
+        motordyn::study::study_points().len(),
+        1,
+        || {
+            run_study(&flexible, &dir.path().join("fe-study"), &options).expect("study");
         },
     );
 }

@@ -56,6 +56,13 @@ impl FitParameter {
                     .into(),
             ));
         }
+        if key == "rotor.mass_kg" && config.fe_shaft().is_some() {
+            return Err(refuse(
+                "the flexible rotor's mass is its shaft's and disks' ([fe]); rotor.mass_kg is not \
+                 used with rotor.model = \"fe\""
+                    .into(),
+            ));
+        }
         let initial =
             match config.get(key).ok().flatten() {
                 Some(toml::Value::Float(v)) => v,

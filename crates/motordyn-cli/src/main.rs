@@ -1166,6 +1166,19 @@ fn print_summary(result: &RunResult, wall_s: f64) {
     let op = &s.operating_point;
     let th = &s.thermal;
     out!("motordyn run — {} case", s.case);
+    if let Some(f) = &s.flexible {
+        out!(
+            "  flexible rotor   {} nodes, {:.3} kg, bearings at nodes {:?}, record at node {}; reduced to {} coordinates ({} fixed-interface modes below {:.0} Hz; the lowest is {:.0} Hz)",
+            f.nodes,
+            f.mass_kg,
+            f.bearing_nodes,
+            f.output_node,
+            f.reduced_dof,
+            f.modes_kept,
+            f.mode_cutoff_hz,
+            f.lowest_interface_mode_hz
+        );
+    }
     out!(
         "  operating point  {:.1} rpm (f_r = {:.4} Hz), supply {:.4} Hz, slip {:.4} %, f_c = {:.3} Hz, f_vc = {:.3} Hz",
         op.speed_rpm,

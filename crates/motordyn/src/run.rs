@@ -10,6 +10,7 @@ use crate::analysis::record::{
     analyze_record, Analysis, AnalysisSettings, Displacements, EnvelopeRequest,
 };
 use crate::analysis::summary::{
+    FlexibleSummary,
     BearingSummary, DefectSummary, FaultFrequencies, ForceSummary, OperatingSummary, RunParts,
     SolverSummary, StaticSummary, Summary, ThermalSummary, UmpSummary,
 };
@@ -843,6 +844,16 @@ impl Model {
                 first_sample_s: record.t.first().copied().unwrap_or(0.0),
                 wall_s,
             },
+            flexible: self.flexible.as_ref().map(|f| FlexibleSummary {
+                nodes: f.rotor.shaft.nodes,
+                mass_kg: f.rotor.shaft.total_mass,
+                output_node: f.rotor.output_node,
+                bearing_nodes: f.rotor.bearing_nodes.clone(),
+                reduced_dof: f.reduced.dof(),
+                modes_kept: f.reduced.modes,
+                mode_cutoff_hz: MODE_CUTOFF * self.named_frequencies().iter().map(|n| n.hz).fold(0.0, f64::max),
+                lowest_interface_mode_hz: f.reduced.interface_frequencies_hz.first().copied().unwrap_or(f64::NAN),
+            }),
         }
     }
 }

@@ -46,6 +46,31 @@ pub struct Summary {
     pub envelope: Option<EnvelopeAnalysis>,
     /// Integrator statistics (§6.5).
     pub solver: SolverSummary,
+    /// The flexible rotor's model and reduction (§10.3); absent for the rigid rotor.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub flexible: Option<FlexibleSummary>,
+}
+
+/// The flexible rotor of a run (docs/model.md §10.3).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FlexibleSummary {
+    /// Finite-element nodes.
+    pub nodes: usize,
+    /// The rotor's mass, shaft and disks, kg.
+    pub mass_kg: f64,
+    /// The node of the record (x, y).
+    pub output_node: usize,
+    /// The node of each bearing.
+    pub bearing_nodes: Vec<usize>,
+    /// Reduced coordinates: the physical ones, then the modes.
+    pub reduced_dof: usize,
+    /// Fixed-interface modes kept.
+    pub modes_kept: usize,
+    /// The cut-off below which fixed-interface modes are kept, Hz (5 × the highest named line;
+    /// `fe.modes` overrides the count).
+    pub mode_cutoff_hz: f64,
+    /// The lowest fixed-interface mode, Hz.
+    pub lowest_interface_mode_hz: f64,
 }
 
 /// Quality of the joint fit (§7).
@@ -325,6 +350,8 @@ pub(crate) struct RunParts {
     pub forces: ForceSummary,
     /// Integrator statistics.
     pub solver: SolverSummary,
+    /// The flexible rotor, if any.
+    pub flexible: Option<FlexibleSummary>,
 }
 
 impl Summary {
@@ -368,6 +395,7 @@ impl Summary {
             },
             envelope: analysis.envelope.clone(),
             solver: parts.solver,
+            flexible: parts.flexible,
         }
     }
 

@@ -4,7 +4,7 @@
 Optional, not part of CI: it needs ROSS (`pip install ross-rotordynamics`, best in a throwaway
 virtualenv) and a built `motordyn` (MOTORDYN, default target/release/motordyn). The rotor is the
 flexible default motor of `motordyn init --rotor fe` on linear isotropic bearings (the linear
-case, so that both tools see the same springs) at one speed. ROSS 1.x imports only with
+case, so that both tools see the same springs) at one speed. ROSS 2.3 imports only with
 plotly < 6 (`pip install "plotly<6"`).
 
     python3 scripts/compare-ross.py [--speed-rpm 3000] [--stiffness 5e7]

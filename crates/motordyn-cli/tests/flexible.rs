@@ -20,9 +20,13 @@ fn init_rotor_fe_writes_a_file_that_modes_reads_as_the_default_flexible_motor() 
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("fe.toml");
     std::fs::write(&file, stdout(&["init", "--rotor", "fe"])).unwrap();
-    let from_file: serde_json::Value =
-        serde_json::from_str(&stdout(&["modes", "--config", file.to_str().unwrap(), "--json"]))
-            .unwrap();
+    let from_file: serde_json::Value = serde_json::from_str(&stdout(&[
+        "modes",
+        "--config",
+        file.to_str().unwrap(),
+        "--json",
+    ]))
+    .unwrap();
     let from_key: serde_json::Value =
         serde_json::from_str(&stdout(&["modes", "--set", "rotor.model=fe", "--json"])).unwrap();
     assert_eq!(from_file, from_key);
@@ -33,7 +37,10 @@ fn init_rotor_fe_writes_a_file_that_modes_reads_as_the_default_flexible_motor() 
         .iter()
         .map(|m| m["frequency_hz"].as_f64().unwrap())
         .collect();
-    assert!(f.windows(2).all(|w| w[0] <= w[1]), "sorted by frequency: {f:?}");
+    assert!(
+        f.windows(2).all(|w| w[0] <= w[1]),
+        "sorted by frequency: {f:?}"
+    );
     for m in modes {
         assert!(["forward", "backward"].contains(&m["whirl"].as_str().unwrap()));
         assert!(m["log_dec"].as_f64().unwrap() > 0.0);
@@ -47,12 +54,27 @@ fn init_rotor_fe_writes_a_file_that_modes_reads_as_the_default_flexible_motor() 
 fn modes_and_campbell_write_their_files() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("modes");
-    stdout(&["modes", "--set", "rotor.model=fe", "--out", out.to_str().unwrap()]);
-    for f in ["modes.json", "mode_shapes.csv", "mode_1.svg", "mode_1.png", "mode_6.svg"] {
+    stdout(&[
+        "modes",
+        "--set",
+        "rotor.model=fe",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    for f in [
+        "modes.json",
+        "mode_shapes.csv",
+        "mode_1.svg",
+        "mode_1.png",
+        "mode_6.svg",
+    ] {
         assert!(out.join(f).is_file(), "{f}");
     }
     let shapes = std::fs::read_to_string(out.join("mode_shapes.csv")).unwrap();
-    assert_eq!(shapes.lines().next().unwrap(), "mode,frequency_hz,node,z_mm,x_re,x_im,y_re,y_im");
+    assert_eq!(
+        shapes.lines().next().unwrap(),
+        "mode,frequency_hz,node,z_mm,x_re,x_im,y_re,y_im"
+    );
     let out = dir.path().join("campbell");
     let text = stdout(&[
         "campbell",
@@ -64,7 +86,12 @@ fn modes_and_campbell_write_their_files() {
         out.to_str().unwrap(),
     ]);
     assert!(text.contains("crosses mode"), "{text}");
-    for f in ["campbell.json", "campbell.csv", "campbell.svg", "campbell.png"] {
+    for f in [
+        "campbell.json",
+        "campbell.csv",
+        "campbell.svg",
+        "campbell.png",
+    ] {
         assert!(out.join(f).is_file(), "{f}");
     }
     let c: serde_json::Value =
@@ -91,9 +118,18 @@ fn bad_flexible_input_is_refused_by_name() {
         &["modes", "--set", "fe.density_kg_m3=-1"],
         &["fe.density_kg_m3", "-1"],
     );
-    assert_clean_error(&["modes", "--set", "fe.elements=3"], &["fe.elements", "file"]);
     assert_clean_error(
-        &["modes", "--set", "fe.output_node=99", "--set", "rotor.model=fe"],
+        &["modes", "--set", "fe.elements=3"],
+        &["fe.elements", "file"],
+    );
+    assert_clean_error(
+        &[
+            "modes",
+            "--set",
+            "fe.output_node=99",
+            "--set",
+            "rotor.model=fe",
+        ],
         &["fe.output_node", "99", "[0, 8]"],
     );
     assert_clean_error(
@@ -120,5 +156,8 @@ fn bad_flexible_input_is_refused_by_name() {
     let file = dir.path().join("forgot.toml");
     let text = stdout(&["init", "--rotor", "fe"]).replace("model = \"fe\"", "model = \"jeffcott\"");
     std::fs::write(&file, text).unwrap();
-    assert_clean_error(&["run", "--config", file.to_str().unwrap()], &["rotor.model", "[fe]"]);
+    assert_clean_error(
+        &["run", "--config", file.to_str().unwrap()],
+        &["rotor.model", "[fe]"],
+    );
 }

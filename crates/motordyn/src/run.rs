@@ -10,9 +10,8 @@ use crate::analysis::record::{
     analyze_record, Analysis, AnalysisSettings, Displacements, EnvelopeRequest,
 };
 use crate::analysis::summary::{
-    FlexibleSummary,
-    BearingSummary, DefectSummary, FaultFrequencies, ForceSummary, OperatingSummary, RunParts,
-    SolverSummary, StaticSummary, Summary, ThermalSummary, UmpSummary,
+    BearingSummary, DefectSummary, FaultFrequencies, FlexibleSummary, ForceSummary,
+    OperatingSummary, RunParts, SolverSummary, StaticSummary, Summary, ThermalSummary, UmpSummary,
 };
 use crate::analysis::{amplitude_spectrum, NamedFrequency, SignalStats, Spectrum};
 use crate::config::MAX_REDUCED_DOF;
@@ -851,8 +850,18 @@ impl Model {
                 bearing_nodes: f.rotor.bearing_nodes.clone(),
                 reduced_dof: f.reduced.dof(),
                 modes_kept: f.reduced.modes,
-                mode_cutoff_hz: MODE_CUTOFF * self.named_frequencies().iter().map(|n| n.hz).fold(0.0, f64::max),
-                lowest_interface_mode_hz: f.reduced.interface_frequencies_hz.first().copied().unwrap_or(f64::NAN),
+                mode_cutoff_hz: MODE_CUTOFF
+                    * self
+                        .named_frequencies()
+                        .iter()
+                        .map(|n| n.hz)
+                        .fold(0.0, f64::max),
+                lowest_interface_mode_hz: f
+                    .reduced
+                    .interface_frequencies_hz
+                    .first()
+                    .copied()
+                    .unwrap_or(f64::NAN),
             }),
         }
     }

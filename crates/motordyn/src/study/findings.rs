@@ -1475,7 +1475,7 @@ pub(crate) fn markdown(findings: &[Finding], sweep: &SweepOutcome, config: &Conf
          {MECHANISM_SPEED_RPM} rpm, runs a computed-thermal speed sweep, and checks each of the \
          source study's statements. This page is generated from that output (`findings.json`) \
          by `scripts/study-doc.sh`; every number on it comes from the run.\n\n\
-         - Motor: {}, e_u = {} µm, rotor mass {} kg, G_r = {} µm, integrator {}.\n\
+         - Motor: {}, {} rotor, e_u = {} µm, rotor mass {} kg, G_r = {} µm, integrator {}.\n\
          - Run: {}.\n\
          - Amplitudes are of y (vertical), µm, from the joint fit of docs/model.md §7. B is \
          the ≈ 2 f_r band, 2fr and 2fs in quadrature.\n\
@@ -1486,8 +1486,19 @@ pub(crate) fn markdown(findings: &[Finding], sweep: &SweepOutcome, config: &Conf
         } else {
             "the embedded default of docs/model.md §8 with the run's changes (see index.html)"
         },
+        match config.fe_shaft() {
+            None => "the rigid (Jeffcott)".to_string(),
+            Some(fe) => format!("the flexible (finite-element, {} nodes)", fe.nodes()),
+        },
         g(config.rotor.unbalance_eccentricity_um),
-        g(config.rotor.mass_kg),
+        // The flexible rotor's mass is its shaft's and disks' (docs/model.md §10.2).
+        g(config
+            .fe_shaft()
+            .map_or(config.rotor.mass_kg, |fe| {
+                crate::model::flexible::FlexibleRotor::from_config(&fe, &config.rotor)
+                    .shaft
+                    .total_mass
+            })),
         g(config.bearing.radial_clearance_um),
         config.solver.method,
         super::solver_totals(sweep, false),

@@ -66,6 +66,9 @@ pub struct FlexibleModel {
     pub reduced: ReducedRotor,
     /// The reduced coordinates at the static equilibrium, m.
     pub start: Vec<f64>,
+    /// Why the reduction falls short of its criterion (more modes than it takes), refusing the
+    /// integration; `None` when it meets it.
+    pub truncation: Option<ConfigError>,
 }
 
 /// The integrator of a run and its settings (docs/model.md §6).
@@ -510,6 +513,9 @@ impl Model {
         record: &mut Record,
         stats: &mut SolverStats,
     ) -> Result<(), Error> {
+        if let Some(e) = &fm.truncation {
+            return Err(e.clone().into());
+        }
         let system = FlexibleSystem::new(&fm.rotor, &fm.reduced, &self.system)?;
         let solver = &self.config.solver;
         let samples = SampleTimes {
@@ -886,18 +892,19 @@ impl FlexibleModel {
                 .count()
         });
         let physical = all.dof();
-        if physical + modes > MAX_REDUCED_DOF {
-            return Err(ConfigError::Inconsistent {
-                keys: "fe.modes, fe.elements".into(),
-                message: format!(
-                    "{modes} fixed-interface modes lie below {MODE_CUTOFF} × the highest named line \
-                     ({:.1} Hz) and with {physical} physical coordinates exceed the reduced \
-                     rotor's {MAX_REDUCED_DOF}: set fe.modes",
-                    highest_hz
-                ),
-            }
-            .into());
-        }
+        // More modes than the reduced rotor takes: its linear analysis needs no reduction, its
+        // integration is refused (`truncation`).
+        let room = MAX_REDUCED_DOF.saturating_sub(physical);
+        let truncation = (modes > room).then(|| ConfigError::Inconsistent {
+            keys: "fe.modes, fe.elements".into(),
+            message: format!(
+                "{modes} fixed-interface modes lie below {MODE_CUTOFF} × the highest named line \
+                 ({highest_hz:.1} Hz); with {physical} physical coordinates the reduced rotor \
+                 takes at most {room}: the shaft is too soft to integrate so reduced (set \
+                 fe.modes to at most {room} to integrate it anyway, below the criterion)"
+            ),
+        });
+        let modes = modes.min(room);
         let reduced = if modes == 0 {
             all
         } else {
@@ -940,6 +947,7 @@ impl FlexibleModel {
             rotor,
             reduced,
             start: start.as_slice().to_vec(),
+            truncation,
         })
     }
 

@@ -169,6 +169,9 @@ struct ModesArgs {
     config: ConfigArgs,
     #[command(flatten)]
     point: PointArgs,
+    /// How many of the lowest modes to report.
+    #[arg(long, default_value_t = 20, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=200))]
+    modes: usize,
     /// Write modes.json, mode_shapes.csv and the mode-shape figures (SVG and PNG) here.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
@@ -211,7 +214,7 @@ fn parse_speed_grid(s: &str) -> Result<SpeedGrid, String> {
             .parse()
             .map_err(|_| format!("`{t}` is not a number of rpm"))?;
         if !v.is_finite() || !(0.0..=1e6).contains(&v) {
-            return Err(format!("{v} rpm is outside [0, 1e6]"));
+            return Err(format!("`{}` rpm is outside [0, 1e6]", t.trim()));
         }
         Ok(v)
     };
@@ -224,17 +227,21 @@ fn parse_speed_grid(s: &str) -> Result<SpeedGrid, String> {
         if to <= from || step <= 0.0 {
             return Err(format!("`{s}`: TO must exceed FROM and STEP be positive"));
         }
-        let count = ((to - from) / step + 1e-9).floor() as usize + 1;
-        if count > MAX_CAMPBELL_SPEEDS {
+        let count = ((to - from) / step + 1e-9).floor() + 1.0;
+        if count > MAX_CAMPBELL_SPEEDS as f64 {
             return Err(format!(
-                "`{s}` gives {count} speeds; at most {MAX_CAMPBELL_SPEEDS}"
+                "`{s}` gives {count:.4e} speeds; at most {MAX_CAMPBELL_SPEEDS}"
             ));
         }
+        let count = count as usize;
         (0..count).map(|i| from + i as f64 * step).collect()
     } else {
         let v = s.split(',').map(number).collect::<Result<Vec<f64>, _>>()?;
         if v.windows(2).any(|w| w[1] <= w[0]) {
             return Err(format!("`{s}`: the speeds must rise"));
+        }
+        if v.len() > MAX_CAMPBELL_SPEEDS {
+            return Err(format!("{} speeds; at most {MAX_CAMPBELL_SPEEDS}", v.len()));
         }
         v
     };
@@ -1168,14 +1175,22 @@ fn print_summary(result: &RunResult, wall_s: f64) {
     out!("motordyn run — {} case", s.case);
     if let Some(f) = &s.flexible {
         out!(
-            "  flexible rotor   {} nodes, {:.3} kg, bearings at nodes {:?}, record at node {}; reduced to {} coordinates ({} fixed-interface modes below {:.0} Hz; the lowest is {:.0} Hz)",
+            "  flexible rotor   {} nodes, {} kg, bearings at nodes {:?}, record at node {}; reduced to {} coordinates ({} fixed-interface modes {}; the lowest is {:.0} Hz)",
             f.nodes,
-            f.mass_kg,
+            if f.mass_kg >= 0.01 {
+                format!("{:.3}", f.mass_kg)
+            } else {
+                format!("{:.3e}", f.mass_kg)
+            },
             f.bearing_nodes,
             f.output_node,
             f.reduced_dof,
             f.modes_kept,
-            f.mode_cutoff_hz,
+            if f.modes_given {
+                "by fe.modes".to_string()
+            } else {
+                format!("below {:.0} Hz", f.mode_cutoff_hz)
+            },
             f.lowest_interface_mode_hz
         );
     }
@@ -1641,7 +1656,7 @@ fn modes(args: ModesArgs) -> anyhow::Result<()> {
     args.out.as_deref().map(check_folder).transpose()?;
     let config = args.point.apply(args.config.builder()?).build()?;
     let model = motordyn::Model::prepare(&config)?;
-    let report = motordyn::modal::modes(&model)?;
+    let report = motordyn::modal::modes(&model, args.modes)?;
     if let Some(dir) = &args.out {
         let files = motordyn::output::write_modes(dir, &report)
             .with_context(|| format!("writing {}", dir.display()))?;
@@ -1676,9 +1691,28 @@ fn modes(args: ModesArgs) -> anyhow::Result<()> {
             i + 1,
             m.frequency_hz,
             m.undamped_frequency_hz,
-            m.damping_ratio,
-            m.log_dec,
+            m.damping_ratio + 0.0,
+            m.log_dec + 0.0,
             m.whirl.name()
+        );
+    }
+    if report.modes.is_empty() {
+        out!("no oscillating mode");
+    }
+    for (i, m) in report.modes.iter().enumerate() {
+        if m.damping_ratio < 0.0 {
+            out!(
+                "mode {} grows (damping ratio {:.6}): the linearised rotor is unstable at this speed",
+                i + 1,
+                m.damping_ratio
+            );
+        }
+    }
+    if !report.overdamped_rates_per_s.is_empty() {
+        out!(
+            "{} overdamped (real, decaying) eigenvalues, the slowest {:.4} 1/s",
+            report.overdamped_rates_per_s.len(),
+            report.overdamped_rates_per_s[0]
         );
     }
     for rate in &report.divergent_rates_per_s {
@@ -1707,11 +1741,15 @@ fn campbell(args: CampbellArgs) -> anyhow::Result<()> {
     }
     let (lo, hi) = (c.speeds_rpm[0], c.speeds_rpm[c.speeds_rpm.len() - 1]);
     out!(
-        "Campbell diagram of the {} rotor, {lo:.0}-{hi:.0} rpm ({} speeds), the lowest {} modes",
+        "Campbell diagram of the {} rotor, {lo:.0}-{hi:.0} rpm ({} speeds), the lowest {} mode{}",
         c.rotor_model,
         c.speeds_rpm.len(),
-        c.branches.len()
+        c.branches.len(),
+        if c.branches.len() == 1 { "" } else { "s" }
     );
+    if c.branches.is_empty() {
+        out!("no oscillating mode at any speed (overdamped)");
+    }
     if c.critical_speeds.is_empty() {
         out!("no critical speed: neither 1× nor 2 f_s crosses a mode in this range");
     }
@@ -1720,7 +1758,7 @@ fn campbell(args: CampbellArgs) -> anyhow::Result<()> {
             "critical speed {:>10.1} rpm: {:>3} crosses mode {} ({}) at {:.2} Hz",
             k.speed_rpm,
             k.excitation,
-            k.mode + 1,
+            k.mode,
             k.whirl.name(),
             k.frequency_hz
         );

@@ -45,6 +45,25 @@ fn init_rotor_fe_writes_a_file_that_modes_reads_as_the_default_flexible_motor() 
         assert!(["forward", "backward"].contains(&m["whirl"].as_str().unwrap()));
         assert!(m["log_dec"].as_f64().unwrap() > 0.0);
     }
+    // A partial [fe] group takes the rest from the flexible default motor.
+    let partial = dir.path().join("partial.toml");
+    std::fs::write(
+        &partial,
+        "[rotor]\nmodel = \"fe\"\n[fe]\ndensity_kg_m3 = 7000.0\n",
+    )
+    .unwrap();
+    let lighter: serde_json::Value = serde_json::from_str(&stdout(&[
+        "modes",
+        "--config",
+        partial.to_str().unwrap(),
+        "--json",
+    ]))
+    .unwrap();
+    let first = |v: &serde_json::Value| v["modes"][0]["frequency_hz"].as_f64().unwrap();
+    assert!(
+        first(&lighter) > first(&from_key),
+        "a lighter shaft, a higher first mode"
+    );
     // The rigid rotor's two modes.
     let rigid: serde_json::Value = serde_json::from_str(&stdout(&["modes", "--json"])).unwrap();
     assert_eq!(rigid["modes"].as_array().unwrap().len(), 2);

@@ -53,6 +53,9 @@ pub enum Whirl {
     Forward,
     /// Against the spin.
     Backward,
+    /// Neither: the orbits are straight lines (|whirl index| < 1e-6), as on anisotropic bearings
+    /// at rest.
+    Planar,
 }
 
 impl Whirl {
@@ -61,6 +64,7 @@ impl Whirl {
         match self {
             Whirl::Forward => "forward",
             Whirl::Backward => "backward",
+            Whirl::Planar => "planar",
         }
     }
 }
@@ -76,12 +80,26 @@ pub struct Mode {
     pub damping_ratio: f64,
     /// Logarithmic decrement δ = −2π Re λ / Im λ.
     pub log_dec: f64,
-    /// Forward or backward whirl.
+    /// Forward, backward or planar whirl.
     pub whirl: Whirl,
+    /// (|F|² − |B|²)/(|F|² + |B|²) of the shape's forward and backward circular parts: +1 a
+    /// circular forward whirl, −1 backward, 0 a straight line.
+    pub whirl_index: f64,
     /// The mode shape, x̂ and ŷ of each node, scaled so that the largest translation is 1 with
     /// phase 0 (x(t) = Re(x̂ e^{λt})).
     #[serde(skip)]
     pub shape: Vec<[Complex64; 2]>,
+}
+
+/// The modes at one spin and the real eigenvalues.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ModeSet {
+    /// The oscillating modes, lowest frequency first.
+    pub modes: Vec<Mode>,
+    /// Growth rates of real positive eigenvalues (divergence), 1/s, largest first.
+    pub divergent_rates_per_s: Vec<f64>,
+    /// Decay rates of real negative eigenvalues (overdamped), 1/s, ascending.
+    pub overdamped_rates_per_s: Vec<f64>,
 }
 
 /// The modes at one speed, as `motordyn modes` writes them.
@@ -96,6 +114,8 @@ pub struct ModesReport {
     /// Eigenvalues with a positive real part, non-oscillating (a divergence, such as the pull
     /// outweighing the bearings), 1/s.
     pub divergent_rates_per_s: Vec<f64>,
+    /// Real negative eigenvalues (overdamped motions), their decay rates, 1/s.
+    pub overdamped_rates_per_s: Vec<f64>,
     /// The node positions of the shapes, m.
     #[serde(skip)]
     pub node_positions_m: Vec<f64>,
@@ -214,10 +234,9 @@ impl LinearSystem {
         }
     }
 
-    /// The damped modes at the spin `spin` (rad/s), lowest frequency first, with their shapes
-    /// when `shapes`, else the shapes only as far as the whirl needs them; and the rates of the
-    /// non-oscillating divergent eigenvalues.
-    pub fn modes(&self, spin: f64) -> Result<(Vec<Mode>, Vec<f64>), SolverError> {
+    /// The lowest `limit` damped modes at the spin `spin` (rad/s), lowest frequency first, with
+    /// their shapes, and the real (non-oscillating) eigenvalues.
+    pub fn modes(&self, spin: f64, limit: usize) -> Result<ModeSet, SolverError> {
         let n = self.mass.nrows();
         let fail = |detail: String| SolverError::Static {
             what: "the eigenvalues of the linearised rotor (§10.5)".into(),
@@ -235,65 +254,115 @@ impl LinearSystem {
         let k = whiten(&self.stiffness).ok_or_else(|| fail("singular mass matrix".into()))?;
         let d = whiten(&(&self.damping + &self.gyroscopic * spin))
             .ok_or_else(|| fail("singular mass matrix".into()))?;
-        // State z = (p, ṗ/ω₀), scaled by a typical frequency so that both halves are alike.
-        let omega0 = (k.trace().abs() / n as f64).sqrt().max(1.0);
+        let eigen = SymmetricEigen::new((&k + k.transpose()) * 0.5);
+        let mu = &eigen.eigenvalues;
+        let mu_max = mu.iter().map(|m| m.abs()).fold(0.0, f64::max);
+        // A rigid-body mode's μ is round-off, about ε μ_max; a real mode's is far above that even
+        // when the shaft's own modes lie 10⁶ times higher than the rotor's.
+        let zero = 1e-13 * mu_max;
+        let singular = mu.iter().any(|m| m.abs() <= zero);
+        let mu_min = mu
+            .iter()
+            .map(|m| m.abs())
+            .filter(|&m| m > zero)
+            .fold(f64::INFINITY, f64::min);
+        // A free shaft (K̃ singular): the state matrix [[0, ω₀I], [−K̃/ω₀, −D̃]], whose rigid-body
+        // zeros come out as tiny ±iε pairs, below 1e-4 of the lowest elastic frequency scale.
+        // Otherwise its inverse [[−K̃⁻¹D̃, −ω₀K̃⁻¹], [I/ω₀, 0]], whose largest eigenvalues 1/λ are
+        // the lowest modes: accurate however far above them the shaft's own modes lie.
         let mut a = DMatrix::zeros(2 * n, 2 * n);
-        for i in 0..n {
-            a[(i, n + i)] = omega0;
-            for j in 0..n {
-                a[(n + i, j)] = -k[(i, j)] / omega0;
-                a[(n + i, n + j)] = -d[(i, j)];
+        if singular {
+            let omega0 = (k.trace().abs() / n as f64).sqrt().max(1.0);
+            for i in 0..n {
+                a[(i, n + i)] = omega0;
+                for j in 0..n {
+                    a[(n + i, j)] = -k[(i, j)] / omega0;
+                    a[(n + i, n + j)] = -d[(i, j)];
+                }
+            }
+        } else {
+            let v = &eigen.eigenvectors;
+            let k_inv = v * DMatrix::from_diagonal(&mu.map(|m| 1.0 / m)) * v.transpose();
+            let omega0 = mu_min.sqrt().max(1e-300);
+            let kd = &k_inv * &d;
+            for i in 0..n {
+                a[(n + i, i)] = 1.0 / omega0;
+                for j in 0..n {
+                    a[(i, j)] = -kd[(i, j)];
+                    a[(i, n + j)] = -omega0 * k_inv[(i, j)];
+                }
             }
         }
         let lt = l.transpose().map(|v| Complex64::new(v, 0.0));
         let schur = Schur::try_new(a, f64::EPSILON, 100 * 2 * n)
             .ok_or_else(|| fail("the Schur iteration did not converge".into()))?;
-        let eigenvalues = schur.complex_eigenvalues();
-        let largest = eigenvalues.iter().map(|l| l.norm()).fold(0.0, f64::max);
-        // Rigid-body modes (a free shaft) are zero eigenvalues of K̃; the state matrix returns
-        // their defective pairs as tiny ±iε. Below 1e-4 of the lowest elastic frequency scale
-        // √μ_min an eigenvalue counts as zero.
-        let mu = SymmetricEigen::new((&k + k.transpose()) * 0.5).eigenvalues;
-        let mu_max = mu.iter().map(|m| m.abs()).fold(0.0, f64::max);
-        let elastic = mu.iter().map(|m| m.abs()).filter(|&m| m > 1e-9 * mu_max);
-        let tiny = if mu.iter().any(|m| m.abs() <= 1e-9 * mu_max) {
-            1e-4 * elastic.fold(f64::INFINITY, f64::min).sqrt()
-        } else {
-            1e-12 * largest
-        }
-        .max(1e-300);
-        let mut modes = Vec::new();
-        let mut divergent = Vec::new();
-        for &lambda in eigenvalues.iter() {
-            if lambda.im.abs() <= tiny {
-                if lambda.re > tiny {
-                    divergent.push(lambda.re);
+        let eigenvalues: Vec<Complex64> = schur
+            .complex_eigenvalues()
+            .iter()
+            .filter_map(|&e| {
+                let lambda = if singular { e } else { e.inv() };
+                (lambda.re.is_finite() && lambda.im.is_finite()).then_some(lambda)
+            })
+            .collect();
+        let tiny_zero = 1e-4 * mu_min.sqrt();
+        let mut set = ModeSet::default();
+        let mut oscillating = Vec::new();
+        for &lambda in &eigenvalues {
+            let size = lambda.norm();
+            if singular && size <= tiny_zero {
+                continue; // a rigid-body mode
+            }
+            if lambda.im.abs() <= 1e-9 * size {
+                if lambda.re > 0.0 {
+                    set.divergent_rates_per_s.push(lambda.re);
+                } else {
+                    set.overdamped_rates_per_s.push(-lambda.re);
                 }
                 continue;
             }
-            if lambda.im < 0.0 {
-                continue; // the conjugate of one kept
+            if lambda.im > 0.0 {
+                oscillating.push(lambda); // its conjugate is the same mode
             }
-            let shape = self.shape(&k, &d, &lt, lambda);
-            let whirl: f64 = shape.iter().map(|[x, y]| (x.conj() * y).im).sum();
-            let tau = std::f64::consts::TAU;
-            modes.push(Mode {
+        }
+        oscillating.sort_by(|a, b| a.im.total_cmp(&b.im));
+        oscillating.truncate(limit);
+        let mut shapes: Vec<Vec<[Complex64; 2]>> = Vec::with_capacity(oscillating.len());
+        let mut previous: Option<DVector<Complex64>> = None;
+        for (m, &lambda) in oscillating.iter().enumerate() {
+            let paired = m > 0 && degenerate(oscillating[m - 1], lambda);
+            let (shape, p) = self.shape(&k, &d, &lt, lambda, previous.as_ref().filter(|_| paired));
+            shapes.push(shape);
+            previous = Some(p);
+        }
+        let shapes = split_degenerate(&oscillating, shapes);
+        let tau = std::f64::consts::TAU;
+        for (lambda, shape) in oscillating.into_iter().zip(shapes) {
+            let index = whirl_index(&shape);
+            // Round-off leaves an undamped mode with |ζ| of order 1e-17.
+            let re = if lambda.re.abs() <= 1e-12 * lambda.norm() {
+                0.0
+            } else {
+                lambda.re
+            };
+            set.modes.push(Mode {
                 frequency_hz: lambda.im / tau,
                 undamped_frequency_hz: lambda.norm() / tau,
-                damping_ratio: -lambda.re / lambda.norm(),
-                log_dec: -tau * lambda.re / lambda.im,
-                // x̂ = 1, ŷ = −i is x = cos ω t, y = sin ω t: from +x toward +y, with the spin.
-                whirl: if whirl < 0.0 {
+                damping_ratio: -re / lambda.norm(),
+                log_dec: -tau * re / lambda.im,
+                whirl: if index.abs() < PLANAR {
+                    Whirl::Planar
+                } else if index > 0.0 {
                     Whirl::Forward
                 } else {
                     Whirl::Backward
                 },
+                whirl_index: index,
                 shape,
             });
         }
-        modes.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
-        divergent.sort_by(f64::total_cmp);
-        Ok((modes, divergent))
+        set.divergent_rates_per_s.sort_by(|a, b| b.total_cmp(a));
+        set.overdamped_rates_per_s.sort_by(f64::total_cmp);
+        Ok(set)
     }
 
     /// The shape of the mode λ by inverse iteration on (λ² I + λ D̃ + K̃) p = 0, then q = L⁻ᵀ p
@@ -304,7 +373,8 @@ impl LinearSystem {
         d: &DMatrix<f64>,
         lt: &DMatrix<Complex64>,
         lambda: Complex64,
-    ) -> Vec<[Complex64; 2]> {
+        other: Option<&DVector<Complex64>>,
+    ) -> (Vec<[Complex64; 2]>, DVector<Complex64>) {
         let n = k.nrows();
         // A shift a hair off λ keeps the factorisation regular; two iterations converge.
         let shift = lambda * Complex64::new(1.0, 1e-12);
@@ -317,32 +387,126 @@ impl LinearSystem {
             eye + shift * d[(i, j)] + k[(i, j)]
         });
         let lu = q.lu();
-        let mut p = DVector::from_element(n, Complex64::new(1.0, 0.0));
+        // The second of a pair at one frequency starts elsewhere and is kept orthogonal to the
+        // first, so that the two span their eigenspace.
+        let mut p = DVector::from_fn(n, |i, _| match other {
+            None => Complex64::new(1.0, 0.0),
+            Some(_) => Complex64::from_polar(1.0, 1.0 + i as f64),
+        });
         for _ in 0..2 {
-            let Some(next) = lu.solve(&p) else { break };
+            let Some(mut next) = lu.solve(&p) else { break };
+            if let Some(first) = other {
+                let overlap = first.dotc(&next) / first.dotc(first);
+                next -= first * overlap;
+            }
             let norm = next.norm();
             if !(norm.is_finite() && norm > 0.0) {
                 break;
             }
             p = next / Complex64::new(norm, 0.0);
         }
+        let whitened = p.clone();
         let u = lt.solve_upper_triangular(&p).unwrap_or(p);
-        let mut shape: Vec<[Complex64; 2]> = self.nodes.iter().map(|c| [u[c.x], u[c.y]]).collect();
-        let largest = shape
-            .iter()
-            .flatten()
-            .copied()
-            .max_by(|a, b| a.norm().total_cmp(&b.norm()))
-            .unwrap_or(Complex64::new(1.0, 0.0));
-        if largest.norm() > 0.0 {
-            // conj(a)/|a|² takes the largest to 1.
-            let scale = largest.conj() / largest.norm_sqr();
-            for v in shape.iter_mut().flatten() {
-                *v *= scale;
-            }
-        }
-        shape
+        (
+            normalised(self.nodes.iter().map(|c| [u[c.x], u[c.y]]).collect()),
+            whitened,
+        )
     }
+}
+
+/// Below this |whirl index| a mode's orbits are straight lines: it whirls neither way.
+const PLANAR: f64 = 1e-6;
+
+/// The whirl index of a shape, in [−1, 1]: (|F|² − |B|²)/(|F|² + |B|²) over the nodes, with
+/// F = (x̂ + iŷ)/2 and B = (x̂ − iŷ)/2 its forward and backward circular parts (x̂ = 1, ŷ = −i is
+/// x = cos ωt, y = sin ωt, with the spin: +1).
+fn whirl_index(shape: &[[Complex64; 2]]) -> f64 {
+    let i = Complex64::new(0.0, 1.0);
+    let (mut f, mut b) = (0.0, 0.0);
+    for &[x, y] in shape {
+        f += ((x + i * y) * 0.5).norm_sqr();
+        b += ((x - i * y) * 0.5).norm_sqr();
+    }
+    if f + b > 0.0 {
+        (f - b) / (f + b)
+    } else {
+        0.0
+    }
+}
+
+/// A pair of modes at one frequency (an axisymmetric rotor at rest, or the rigid rotor on
+/// isotropic bearings) has any combination of its two shapes for shape: take the most forward
+/// combination and the one orthogonal to it, the most backward.
+fn split_degenerate(
+    lambdas: &[Complex64],
+    mut shapes: Vec<Vec<[Complex64; 2]>>,
+) -> Vec<Vec<[Complex64; 2]>> {
+    let i = Complex64::new(0.0, 1.0);
+    let mut m = 0;
+    while m + 1 < lambdas.len() {
+        if !degenerate(lambdas[m], lambdas[m + 1]) {
+            m += 1;
+            continue;
+        }
+        // The backward parts B₁, B₂; the combination α s₁ + β s₂ with the least ‖αB₁ + βB₂‖ is
+        // the Gram matrix's eigenvector of its smaller eigenvalue.
+        let backward = |s: &[[Complex64; 2]]| -> Vec<Complex64> {
+            s.iter().map(|&[x, y]| (x - i * y) * 0.5).collect()
+        };
+        let (b1, b2) = (backward(&shapes[m]), backward(&shapes[m + 1]));
+        let dot = |u: &[Complex64], v: &[Complex64]| -> Complex64 {
+            u.iter().zip(v).map(|(a, b)| a.conj() * b).sum()
+        };
+        let (g11, g22, g12) = (dot(&b1, &b1).re, dot(&b2, &b2).re, dot(&b1, &b2));
+        let small = 0.5 * (g11 + g22) - ((0.5 * (g11 - g22)).powi(2) + g12.norm_sqr()).sqrt();
+        // (G − small I)(α, β) = 0: (α, β) ∝ (g12, small − g11), or a unit vector when G is
+        // diagonal.
+        let (alpha, beta) = if g12.norm() > 1e-300 {
+            (g12, Complex64::new(small - g11, 0.0))
+        } else if g11 <= g22 {
+            (Complex64::new(1.0, 0.0), Complex64::new(0.0, 0.0))
+        } else {
+            (Complex64::new(0.0, 0.0), Complex64::new(1.0, 0.0))
+        };
+        let norm = (alpha.norm_sqr() + beta.norm_sqr()).sqrt();
+        let (alpha, beta) = (alpha / norm, beta / norm);
+        let combine = |a: Complex64, b: Complex64| -> Vec<[Complex64; 2]> {
+            shapes[m]
+                .iter()
+                .zip(&shapes[m + 1])
+                .map(|(p, q)| [a * p[0] + b * q[0], a * p[1] + b * q[1]])
+                .collect()
+        };
+        let forward = normalised(combine(alpha, beta));
+        let back = normalised(combine(-beta.conj(), alpha.conj()));
+        shapes[m] = forward;
+        shapes[m + 1] = back;
+        m += 2;
+    }
+    shapes
+}
+
+/// Two eigenvalues equal to round-off: one frequency with a two-dimensional eigenspace.
+fn degenerate(a: Complex64, b: Complex64) -> bool {
+    (a - b).norm() <= 1e-8 * a.norm()
+}
+
+/// The shape scaled so that its largest translation is 1 with phase 0.
+fn normalised(mut shape: Vec<[Complex64; 2]>) -> Vec<[Complex64; 2]> {
+    let largest = shape
+        .iter()
+        .flatten()
+        .copied()
+        .max_by(|a, b| a.norm().total_cmp(&b.norm()))
+        .unwrap_or(Complex64::new(1.0, 0.0));
+    if largest.norm() > 0.0 {
+        // conj(a)/|a|² takes the largest to 1.
+        let scale = largest.conj() / largest.norm_sqr();
+        for v in shape.iter_mut().flatten() {
+            *v *= scale;
+        }
+    }
+    shape
 }
 
 /// One critical speed: where an excitation's frequency crosses a mode's.
@@ -350,7 +514,7 @@ impl LinearSystem {
 pub struct CriticalSpeed {
     /// The excitation, "1x" (the unbalance) or "2fs" (the pull).
     pub excitation: &'static str,
-    /// The mode's index at the crossing, from 0 (lowest frequency first).
+    /// The mode's number at the crossing, from 1 (lowest frequency first).
     pub mode: usize,
     /// The mode's whirl there.
     pub whirl: Whirl,
@@ -363,7 +527,7 @@ pub struct CriticalSpeed {
 /// One mode's branch of the Campbell diagram.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CampbellBranch {
-    /// The mode's index, from 0 (lowest frequency first at each speed).
+    /// The mode's number, from 1 (lowest frequency first at each speed).
     pub mode: usize,
     /// Damped natural frequency at each speed, Hz.
     pub frequency_hz: Vec<f64>,
@@ -401,7 +565,7 @@ impl LinearSystem {
         supply_per_rotor: f64,
         rotor_model: &'static str,
     ) -> Result<Campbell, SolverError> {
-        let mut branches: Vec<CampbellBranch> = (0..modes)
+        let mut branches: Vec<CampbellBranch> = (1..=modes)
             .map(|mode| CampbellBranch {
                 mode,
                 frequency_hz: Vec::new(),
@@ -412,12 +576,17 @@ impl LinearSystem {
         // The least stable margin at each speed: min ζ, or −1 with a divergent eigenvalue.
         let mut margin = Vec::new();
         for &rpm in speeds_rpm {
-            let (found, divergent) = self.modes(rpm * std::f64::consts::TAU / 60.0)?;
+            let set = self.modes(rpm * std::f64::consts::TAU / 60.0, modes)?;
+            let found = &set.modes;
             let least = found
                 .iter()
                 .map(|m| m.damping_ratio)
                 .fold(f64::INFINITY, f64::min);
-            margin.push(if divergent.is_empty() { least } else { -1.0 });
+            margin.push(if set.divergent_rates_per_s.is_empty() {
+                least
+            } else {
+                -1.0
+            });
             for (b, branch) in branches.iter_mut().enumerate() {
                 let m = found.get(b);
                 branch
@@ -477,15 +646,16 @@ impl LinearSystem {
     }
 }
 
-/// The modes of `model` at its configured speed.
-pub fn modes(model: &Model) -> Result<ModesReport, Error> {
+/// The lowest `limit` modes of `model` at its configured speed.
+pub fn modes(model: &Model, limit: usize) -> Result<ModesReport, Error> {
     let system = LinearSystem::of_model(model)?;
-    let (modes, divergent_rates_per_s) = system.modes(model.operating.rotor_angular_speed())?;
+    let set = system.modes(model.operating.rotor_angular_speed(), limit)?;
     Ok(ModesReport {
         speed_rpm: model.operating.speed_rpm,
         rotor_model: model.config.rotor.model.name(),
-        modes,
-        divergent_rates_per_s,
+        modes: set.modes,
+        divergent_rates_per_s: set.divergent_rates_per_s,
+        overdamped_rates_per_s: set.overdamped_rates_per_s,
         node_positions_m: system.nodes.iter().map(|n| n.position_m).collect(),
     })
 }

@@ -256,6 +256,15 @@ pub fn write_modes(dir: &Path, report: &crate::modal::ModesReport) -> Result<Vec
         }),
     )?;
     let mut written = vec![json, table];
+    // An earlier run's figures of modes this one does not draw would be mistaken for its own.
+    for i in report.modes.len().min(MODE_FIGURES)..MODE_FIGURES {
+        for ext in ["svg", "png"] {
+            let stale = dir.join(format!("mode_{}.{ext}", i + 1));
+            if stale.is_file() {
+                std::fs::remove_file(&stale).map_err(|e| Error::output(&stale, e))?;
+            }
+        }
+    }
     for i in 0..report.modes.len().min(MODE_FIGURES) {
         let svg = plot::modal::mode_shape_svg(report, i).map_err(|e| Error::output(dir, e))?;
         written.extend(write_figure(dir, &format!("mode_{}", i + 1), &svg)?);

@@ -868,6 +868,7 @@ impl Model {
                     .first()
                     .copied()
                     .unwrap_or(f64::NAN),
+                modes_given: self.config.fe.as_ref().is_some_and(|fe| fe.modes.is_some()),
             }),
         }
     }

@@ -71,7 +71,7 @@ fn system(shaft: &ShaftModel, supports: &[(usize, usize, f64)]) -> LinearSystem 
 /// The distinct natural frequencies, rad/s, ascending: each bending frequency of an
 /// axisymmetric shaft at rest appears twice, once per plane.
 fn distinct_frequencies(s: &LinearSystem, spin: f64) -> Vec<f64> {
-    let (modes, _) = s.modes(spin).unwrap();
+    let modes = s.modes(spin, 1000).unwrap().modes;
     let mut out: Vec<f64> = Vec::new();
     for m in modes {
         let w = m.frequency_hz * TAU;
@@ -255,7 +255,7 @@ fn overhung_disk_whirls_forward_and_backward_as_the_closed_form() {
     };
     for spin_rpm in [0.0, 3000.0, 12000.0] {
         let spin = spin_rpm * TAU / 60.0;
-        let (modes, _) = s.modes(spin).unwrap();
+        let modes = s.modes(spin, 1000).unwrap().modes;
         for forward in [true, false] {
             let exact = overhung_disk_whirl(tip, mass, diametral, polar, spin, forward);
             let whirl = if forward {
@@ -304,8 +304,17 @@ fn rigid_rotor_modes_are_the_two_dof_closed_form() {
         "operating.case=\"linear\"",
         &format!("bearing.linear_stiffness_n_per_m={k}"),
     ]);
-    let report = motordyn::modal::modes(&linear).unwrap();
+    let report = motordyn::modal::modes(&linear, 20).unwrap();
     assert_eq!(report.modes.len(), 2, "{report:?}");
+    // Isotropic bearings: one frequency, one forward and one backward circular whirl.
+    let whirls: Vec<Whirl> = report.modes.iter().map(|m| m.whirl).collect();
+    assert!(
+        whirls.contains(&Whirl::Forward) && whirls.contains(&Whirl::Backward),
+        "{whirls:?}"
+    );
+    for m in &report.modes {
+        assert!((m.whirl_index.abs() - 1.0).abs() < 1e-6, "{m:?}");
+    }
     let zeta = c / (2.0 * (k * m).sqrt());
     let damped = (k / m).sqrt() * (1.0 - zeta * zeta).sqrt() / TAU;
     for mode in &report.modes {
@@ -321,7 +330,7 @@ fn rigid_rotor_modes_are_the_two_dof_closed_form() {
         &format!("bearing.linear_stiffness_n_per_m={k}"),
     ]);
     let k_m = pulled.magnetic.stiffness();
-    let report = motordyn::modal::modes(&pulled).unwrap();
+    let report = motordyn::modal::modes(&pulled, 20).unwrap();
     let undamped = ((k - k_m) / m).sqrt() / TAU;
     for mode in &report.modes {
         assert!(
@@ -342,6 +351,14 @@ fn rigid_rotor_modes_are_the_two_dof_closed_form() {
         "{crossing:?}"
     );
     assert_eq!(campbell.instability_speed_rpm, None);
+    // Undamped: every ζ is zero, none negative, so no instability either.
+    let undamped = model(&[
+        "operating.case=\"linear\"",
+        &format!("bearing.linear_stiffness_n_per_m={k}"),
+        "rotor.damping_ns_per_m=0",
+    ]);
+    let campbell = motordyn::modal::campbell(&undamped, &[0.0, 3000.0, 6000.0], 2).unwrap();
+    assert_eq!(campbell.instability_speed_rpm, None, "{campbell:?}");
 }
 
 #[test]
@@ -355,7 +372,7 @@ fn the_flexible_default_motor_has_five_kilograms_and_lower_modes_than_the_rigid_
         "{}",
         fe.shaft.total_mass
     );
-    let lowest = |m: &Model| motordyn::modal::modes(m).unwrap().modes[0].frequency_hz;
+    let lowest = |m: &Model| motordyn::modal::modes(m, 20).unwrap().modes[0].frequency_hz;
     let (r, f) = (lowest(&rigid), lowest(&flexible));
     assert!(
         f < r,

@@ -71,6 +71,8 @@ pub struct FlexibleSummary {
     pub mode_cutoff_hz: f64,
     /// The lowest fixed-interface mode, Hz.
     pub lowest_interface_mode_hz: f64,
+    /// Whether `fe.modes` gave the count (else the cut-off chose it).
+    pub modes_given: bool,
 }
 
 /// Quality of the joint fit (§7).

@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::keys::{closed, open_closed, Range};
+use super::keys::{closed, Range};
 use crate::error::{number, ConfigError};
 
 /// `[fe]`: the shaft's material and elements, its disks, and its special nodes.
@@ -73,16 +73,20 @@ pub const MAX_REDUCED_DOF: usize = 32;
 
 /// The scalar keys that `--set fe.KEY=VALUE` takes, with their ranges.
 pub(crate) const SCALAR_KEYS: [(&str, Range); 5] = [
-    ("density_kg_m3", open_closed(0.0, 1e5)),
-    ("youngs_modulus_gpa", open_closed(0.0, 1e6)),
-    ("shear_modulus_gpa", open_closed(0.0, 1e6)),
+    ("density_kg_m3", closed(100.0, 1e5)),
+    ("youngs_modulus_gpa", closed(1.0, 1e6)),
+    ("shear_modulus_gpa", closed(0.1, 1e6)),
     ("output_node", closed(0.0, 1000.0)),
-    ("modes", closed(0.0, 24.0)),
+    ("modes", closed(0.0, MAX_REDUCED_DOF as f64)),
 ];
 
-const ELEMENTS: Range = closed(1.0, 1000.0);
-const LENGTH_MM: Range = open_closed(0.0, 1e5);
-const DIAMETER_MM: Range = open_closed(0.0, 1e4);
+// With 100 elements `modes` takes about 2 s and a 61-speed Campbell diagram under 2 min; the
+// eigenvalue solve grows as the cube of the count.
+const ELEMENTS: Range = closed(1.0, 100.0);
+// Below 0.1 mm, or with a shaft lighter or softer than these, its own modes lie so far above the
+// rotor's that double precision cannot resolve both (docs/model.md §10.5).
+const LENGTH_MM: Range = closed(0.1, 1e5);
+const DIAMETER_MM: Range = closed(0.1, 1e4);
 const MASS_KG: Range = closed(0.0, 1e5);
 const INERTIA_KG_M2: Range = closed(0.0, 1e4);
 const UNBALANCE_UM: Range = closed(0.0, 1e4);
@@ -282,15 +286,15 @@ pub(crate) fn init_section(fe: &FeConfig) -> String {
     );
     out += &line(
         format!("density_kg_m3 = {}", f(fe.density_kg_m3)),
-        "kg/m³, shaft density, (0, 1e5]",
+        "kg/m³, shaft density, [100, 1e5]",
     );
     out += &line(
         format!("youngs_modulus_gpa = {}", f(fe.youngs_modulus_gpa)),
-        "GPa, shaft E, (0, 1e6]",
+        "GPa, shaft E, [1, 1e6]",
     );
     out += &line(
         format!("shear_modulus_gpa = {}", f(fe.shear_modulus_gpa)),
-        "GPa, shaft G; ν = E/(2G) - 1 in [0, 0.5)",
+        "GPa, shaft G, [0.1, 1e6]; ν = E/(2G) - 1 in [0, 0.5)",
     );
     let list = |v: &[usize]| {
         v.iter()
@@ -309,6 +313,10 @@ pub(crate) fn init_section(fe: &FeConfig) -> String {
     out += &line(
         format!("output_node = {}", fe.output_node),
         "the node whose x, y are the record",
+    );
+    out += &line(
+        "# modes = 0".into(),
+        "fixed-interface modes kept; default: all below 5 × the highest named line",
     );
     out += "elements = [                       # length_mm, outer_diameter_mm, inner_diameter_mm (mm)\n";
     for e in &fe.elements {
@@ -332,4 +340,13 @@ pub(crate) fn init_section(fe: &FeConfig) -> String {
     }
     out += "]\n";
     out
+}
+
+/// The flexible default motor's `[fe]` as a TOML table, the base a file's or `--set`'s keys
+/// replace one by one.
+pub(crate) fn default_table() -> toml::Table {
+    match toml::Value::try_from(FeConfig::default_motor()) {
+        Ok(toml::Value::Table(t)) => t,
+        _ => toml::Table::new(),
+    }
 }

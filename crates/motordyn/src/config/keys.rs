@@ -271,7 +271,7 @@ macro_rules! operating {
 
 /// Every key, in the order of the file. Names, defaults and ranges are a public contract (§9).
 pub(crate) const KEYS: &[KeySpec] = &[
-    number!(rotor.mass_kg = 5.0, open_closed(0.0, 1e4), "kg", "whole rotor (core, cage, shaft, fan)"),
+    number!(rotor.mass_kg = 5.0, open_closed(0.0, 1e4), "kg", "whole rotor (core, cage, shaft, fan); the rigid rotor's only: the flexible rotor's mass is its [fe] shaft's and disks'"),
     number!(rotor.damping_ns_per_m = 400.0, closed(0.0, 1e7), "N·s/m", "viscous damping per direction"),
     number!(rotor.unbalance_eccentricity_um = 400.0, closed(0.0, 1e4), "µm", "mass eccentricity e_u (the rig's: m e_u ω_r² reaches m g between 1200 and 1800 rpm; 10 is a factory balance)"),
     number!(rotor.unbalance_phase_deg = 0.0, closed(-360.0, 360.0), "degrees", "unbalance phase φ_u"),
@@ -288,7 +288,7 @@ pub(crate) const KEYS: &[KeySpec] = &[
             put: |c, v| c.bearing.designation = v,
         },
     },
-    whole!(bearing.count: u32 = 2, closed(1.0, 8.0), "n_brg identical bearings seeing the same displacement"),
+    whole!(bearing.count: u32 = 2, closed(1.0, 8.0), "n_brg identical bearings; the rigid rotor's all see the same displacement, the flexible rotor's sit at fe.bearing_nodes"),
     whole!(bearing.balls: u32 = 9, closed(3.0, 64.0), "balls per bearing N"),
     number!(bearing.ball_diameter_mm = 7.938, open_closed(0.0, 200.0), "mm", "D_b0 at the reference temperature, below pitch_diameter_mm"),
     number!(bearing.pitch_diameter_mm = 38.5, open_closed(0.0, 2000.0), "mm", "d_m"),
@@ -442,6 +442,7 @@ pub(crate) fn check_group(group: &str, origin: &str) -> Result<(), ConfigError> 
         return Ok(());
     }
     let mut groups: Vec<&str> = KEYS.iter().map(KeySpec::group).collect();
+    groups.push("fe");
     groups.sort_unstable();
     groups.dedup();
     Err(ConfigError::UnknownKey {

@@ -1245,8 +1245,11 @@ pub struct ConfigBuilder {
     /// An assigned key that a whole operating point or thermal state replaced, and what
     /// replaced it: `build` refuses.
     replaced_assignment: Option<(&'static str, &'static str)>,
-    /// `[fe]` as given, with `--set fe.KEY` overrides merged in; read at `build`.
+    /// `[fe]` as given, over the flexible default motor's, with `--set fe.KEY` overrides merged
+    /// in; read at `build`.
     fe: Option<Table>,
+    /// Where `[fe]` came from, for its errors.
+    fe_origin: String,
 }
 
 /// What a whole operating point replaces (the refusal of [`ConfigBuilder::build`]).
@@ -1285,7 +1288,11 @@ impl ConfigBuilder {
                         message: "`fe` must be a table ([fe])".into(),
                     });
                 };
-                self.fe = Some(entries);
+                // Each key given replaces the flexible default motor's (or an earlier layer's).
+                let mut table = self.fe.take().unwrap_or_else(fe::default_table);
+                table.extend(entries);
+                self.fe = Some(table);
+                self.fe_origin = source.into();
                 continue;
             }
             keys::check_group(&group, source)?;
@@ -1382,15 +1389,12 @@ impl ConfigBuilder {
         } else {
             Value::Float(value)
         };
-        let mut table =
-            self.fe
-                .take()
-                .unwrap_or_else(|| match Value::try_from(FeConfig::default_motor()) {
-                    Ok(Value::Table(t)) => t,
-                    _ => Table::new(),
-                });
+        let mut table = self.fe.take().unwrap_or_else(fe::default_table);
         table.insert(name.into(), value);
         self.fe = Some(table);
+        if self.fe_origin.is_empty() {
+            self.fe_origin = assignment.into();
+        }
         Ok(self)
     }
 
@@ -1579,8 +1583,14 @@ impl ConfigBuilder {
         if let Some(table) = self.fe {
             config.fe = Some(FeConfig::deserialize(Value::Table(table)).map_err(|e| {
                 ConfigError::Parse {
-                    origin: "[fe]".into(),
-                    message: e.to_string(),
+                    origin: format!("{} [fe]", self.fe_origin),
+                    message: format!(
+                        "{}; each element is {{ length_mm, outer_diameter_mm, inner_diameter_mm }} \
+                         in mm, each disk {{ node, mass_kg, polar_inertia_kg_m2, \
+                         diametral_inertia_kg_m2 }}, nodes are whole numbers from 0, core_nodes \
+                         holds two of them (`motordyn init --rotor fe` prints a full group)",
+                        e.to_string().trim_end()
+                    ),
                 }
             })?);
         }

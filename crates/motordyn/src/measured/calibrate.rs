@@ -56,6 +56,12 @@ impl FitParameter {
                     .into(),
             ));
         }
+        if key.starts_with("fe.") {
+            return Err(refuse(
+                "the [fe] shaft's keys cannot be fitted; fit the bearing, motor and rotor keys"
+                    .into(),
+            ));
+        }
         if key == "rotor.mass_kg" && config.fe_shaft().is_some() {
             return Err(refuse(
                 "the flexible rotor's mass is its shaft's and disks' ([fe]); rotor.mass_kg is not \

@@ -9,10 +9,13 @@ use crate::modal::{Campbell, ModesReport, Whirl};
 const FORWARD: RGBColor = RGBColor(30, 80, 200);
 const BACKWARD: RGBColor = RGBColor(200, 40, 40);
 
+const PLANAR: RGBColor = RGBColor(110, 110, 110);
+
 fn whirl_colour(w: Whirl) -> RGBColor {
     match w {
         Whirl::Forward => FORWARD,
         Whirl::Backward => BACKWARD,
+        Whirl::Planar => PLANAR,
     }
 }
 
@@ -176,7 +179,11 @@ pub fn campbell_svg(c: &Campbell) -> PlotResult {
                 .label(label)
                 .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], colour));
         }
-        for (label, colour) in [("forward", FORWARD), ("backward", BACKWARD)] {
+        for (label, colour) in [
+            ("forward", FORWARD),
+            ("backward", BACKWARD),
+            ("planar", PLANAR),
+        ] {
             chart
                 .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
                 .label(label)

@@ -742,10 +742,15 @@ pub(crate) fn check(
         ],
         format!(
             "Both forces follow the orbit's radius. A fall with speed needs the response to drop, \
-             as it does past a resonance; the rigid rotor runs far below its bearing modes \
-             (f_n ≈ {} Hz at 1196 rpm), and a flexible rotor's bending mode, which could lie in \
-             this range, is not in the Jeffcott model.",
-            g(physics.mode_hz)
+             as it does past a resonance; the rotor runs far below its lowest vertical mode \
+             (f_n ≈ {} Hz at 1196 rpm{}).",
+            g(physics.mode_hz),
+            if config.fe_shaft().is_some() {
+                ", its flexible shaft's, by `motordyn modes`"
+            } else {
+                "; a flexible rotor's bending mode, which could lie lower, is not in the Jeffcott \
+                 model (rotor.model = \"fe\" has it)"
+            }
         ),
         vec!["fig5_forces_vs_speed"],
         vec![],
@@ -1419,7 +1424,10 @@ impl Physics {
 
     fn of(data: &StudyData, config: &Config) -> Self {
         let r = &config.rotor;
-        let m = r.mass_kg;
+        let flexible = config
+            .fe_shaft()
+            .map(|fe| crate::model::flexible::FlexibleRotor::from_config(&fe, r));
+        let m = flexible.as_ref().map_or(r.mass_kg, |f| f.shaft.total_mass);
         let e = r.unbalance_eccentricity_um * 1e-6;
         let coupled = data.get(SweepPart::Speed, Case::Coupled, MECHANISM_SPEED_RPM, None);
         let v = |c: Column| coupled.and_then(|r| r.value(c)).unwrap_or(f64::NAN);
@@ -1448,7 +1456,10 @@ impl Physics {
             unbalance_force_1196_n: m * e * omega * omega,
             weight_n: m * r.gravity_m_s2,
             lift_off_rpm: (r.gravity_m_s2 / e).sqrt() * 60.0 / std::f64::consts::TAU,
-            mode_hz: (net_stiffness / m).sqrt() / std::f64::consts::TAU,
+            mode_hz: match flexible {
+                None => (net_stiffness / m).sqrt() / std::f64::consts::TAU,
+                Some(_) => flexible_vertical_mode_hz(config).unwrap_or(f64::NAN),
+            },
             rotor_hz_1196: v(Column::RotorHz),
             air_gap_change_um: 1e3
                 * (at(SweepPart::CoreHeated, 30.0, Column::AirGapMm)
@@ -1492,13 +1503,11 @@ pub(crate) fn markdown(findings: &[Finding], sweep: &SweepOutcome, config: &Conf
         },
         g(config.rotor.unbalance_eccentricity_um),
         // The flexible rotor's mass is its shaft's and disks' (docs/model.md §10.2).
-        g(config
-            .fe_shaft()
-            .map_or(config.rotor.mass_kg, |fe| {
-                crate::model::flexible::FlexibleRotor::from_config(&fe, &config.rotor)
-                    .shaft
-                    .total_mass
-            })),
+        g(config.fe_shaft().map_or(config.rotor.mass_kg, |fe| {
+            crate::model::flexible::FlexibleRotor::from_config(&fe, &config.rotor)
+                .shaft
+                .total_mass
+        })),
         g(config.bearing.radial_clearance_um),
         config.solver.method,
         super::solver_totals(sweep, false),
@@ -1600,4 +1609,24 @@ mod tests {
         assert_eq!(g(0.0123456), "0.01235");
         assert_eq!(g(123.456), "123.5");
     }
+}
+
+/// The flexible rotor's lowest mode that moves its record node mostly in y, at 1196 rpm in the
+/// coupled case (docs/model.md §10.5).
+fn flexible_vertical_mode_hz(config: &Config) -> Option<f64> {
+    let mut c = config.clone();
+    c.set_operating(crate::config::OperatingSpec::Speed {
+        speed_rpm: MECHANISM_SPEED_RPM,
+        slip: None,
+    })
+    .ok()?;
+    c.set_case(Case::Coupled);
+    let model = crate::run::Model::prepare(&c).ok()?;
+    let report = crate::modal::modes(&model, 12).ok()?;
+    let node = model.flexible.as_ref()?.rotor.output_node;
+    report
+        .modes
+        .iter()
+        .find(|m| m.shape.get(node).is_some_and(|[x, y]| y.norm() >= x.norm()))
+        .map(|m| m.frequency_hz)
 }

@@ -310,6 +310,15 @@ pub fn check_grid(
     relative_bound: f64,
     threads: usize,
 ) -> Result<Vec<Result<PointCheck, String>>, Error> {
+    if reference == Reference::OtherMethod && points.iter().any(|(_, c)| c.fe_shaft().is_some()) {
+        return Err(crate::error::ConfigError::Inconsistent {
+            keys: "rotor.model, solver.method".into(),
+            message: "the other method is Newmark, which does not integrate the flexible rotor: \
+                      check its convergence against a tighter tolerance (refined)"
+                .into(),
+        }
+        .into());
+    }
     let pool = crate::sweep::thread_pool(threads)?;
     Ok(pool.install(|| {
         points

@@ -1571,6 +1571,26 @@ pub(crate) fn markdown(findings: &[Finding], sweep: &SweepOutcome, config: &Conf
     h
 }
 
+/// The flexible rotor's lowest mode that moves its record node mostly in y, at 1196 rpm in the
+/// coupled case (docs/model.md §10.5).
+fn flexible_vertical_mode_hz(config: &Config) -> Option<f64> {
+    let mut c = config.clone();
+    c.set_operating(crate::config::OperatingSpec::Speed {
+        speed_rpm: MECHANISM_SPEED_RPM,
+        slip: None,
+    })
+    .ok()?;
+    c.set_case(Case::Coupled);
+    let model = crate::run::Model::prepare(&c).ok()?;
+    let report = crate::modal::modes(&model, 12).ok()?;
+    let node = model.flexible.as_ref()?.rotor.output_node;
+    report
+        .modes
+        .iter()
+        .find(|m| m.shape.get(node).is_some_and(|[x, y]| y.norm() >= x.norm()))
+        .map(|m| m.frequency_hz)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1609,24 +1629,4 @@ mod tests {
         assert_eq!(g(0.0123456), "0.01235");
         assert_eq!(g(123.456), "123.5");
     }
-}
-
-/// The flexible rotor's lowest mode that moves its record node mostly in y, at 1196 rpm in the
-/// coupled case (docs/model.md §10.5).
-fn flexible_vertical_mode_hz(config: &Config) -> Option<f64> {
-    let mut c = config.clone();
-    c.set_operating(crate::config::OperatingSpec::Speed {
-        speed_rpm: MECHANISM_SPEED_RPM,
-        slip: None,
-    })
-    .ok()?;
-    c.set_case(Case::Coupled);
-    let model = crate::run::Model::prepare(&c).ok()?;
-    let report = crate::modal::modes(&model, 12).ok()?;
-    let node = model.flexible.as_ref()?.rotor.output_node;
-    report
-        .modes
-        .iter()
-        .find(|m| m.shape.get(node).is_some_and(|[x, y]| y.norm() >= x.norm()))
-        .map(|m| m.frequency_hz)
 }

@@ -171,6 +171,18 @@ fn bad_flexible_input_is_refused_by_name() {
         &["modes", "--config", file.to_str().unwrap()],
         &["fe.elements[0].inner_diameter_mm", "30"],
     );
+    // A mistyped element is named by its index.
+    let typo = dir.path().join("typo.toml");
+    std::fs::write(
+        &typo,
+        "[rotor]\nmodel = \"fe\"\n[fe]\nelements = [ { length_mm = 25.0, outer_diameter_mm = 25.0 }, \
+         { length_mm = \"a\", outer_diameter_mm = 3.0 } ]\n",
+    )
+    .unwrap();
+    assert_clean_error(
+        &["modes", "--config", typo.to_str().unwrap()],
+        &["typo.toml", "fe.elements[1]", "length_mm"],
+    );
     // An [fe] group without rotor.model = "fe" is not silently ignored.
     let file = dir.path().join("forgot.toml");
     let text = stdout(&["init", "--rotor", "fe"]).replace("model = \"fe\"", "model = \"jeffcott\"");

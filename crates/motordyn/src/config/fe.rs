@@ -350,3 +350,48 @@ pub(crate) fn default_table() -> toml::Table {
         _ => toml::Table::new(),
     }
 }
+
+/// Each element and disk of a `[fe]` table read on its own, so that an error names it
+/// (`fe.elements[2]`), with what it expects.
+pub(crate) fn check_entries(table: &toml::Table, origin: &str) -> Result<(), ConfigError> {
+    fn each<T: serde::de::DeserializeOwned>(
+        table: &toml::Table,
+        key: &str,
+        expects: &str,
+        origin: &str,
+    ) -> Result<(), ConfigError> {
+        let Some(value) = table.get(key) else {
+            return Ok(());
+        };
+        let Some(list) = value.as_array() else {
+            return Err(ConfigError::WrongType {
+                key: format!("fe.{key}"),
+                value: value.to_string(),
+                expected: format!("a list of {expects}"),
+            });
+        };
+        for (i, entry) in list.iter().enumerate() {
+            T::deserialize(entry.clone()).map_err(|e| ConfigError::Parse {
+                origin: format!("{origin} [fe]"),
+                message: format!(
+                    "fe.{key}[{i}] = {entry}: {}; expected {expects}",
+                    e.message().trim_end()
+                ),
+            })?;
+        }
+        Ok(())
+    }
+    each::<FeElementConfig>(
+        table,
+        "elements",
+        "{ length_mm, outer_diameter_mm, inner_diameter_mm } (numbers, mm)",
+        origin,
+    )?;
+    each::<FeDiskConfig>(
+        table,
+        "disks",
+        "{ node (a whole number), mass_kg, polar_inertia_kg_m2, diametral_inertia_kg_m2 [, \
+         unbalance_eccentricity_um, unbalance_phase_deg] }",
+        origin,
+    )
+}

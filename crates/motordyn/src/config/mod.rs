@@ -1581,6 +1581,7 @@ impl ConfigBuilder {
             KEYS[i].apply(&mut config, value)?;
         }
         if let Some(table) = self.fe {
+            fe::check_entries(&table, &self.fe_origin)?;
             config.fe = Some(FeConfig::deserialize(Value::Table(table)).map_err(|e| {
                 ConfigError::Parse {
                     origin: format!("{} [fe]", self.fe_origin),

@@ -1,6 +1,6 @@
 //! The `motordyn` command line: a thin layer over the library.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::Context;
@@ -1151,15 +1151,9 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
             condition_number
         );
     }
-    if let Some(dir) = &args.out {
-        let files = motordyn::output::write_run(dir, &result)
-            .with_context(|| format!("writing {}", dir.display()))?;
-        if !args.json {
-            for f in files {
-                eprintln!("wrote {}", f.display());
-            }
-        }
-    }
+    write_out(args.out.as_deref(), args.json, |dir| {
+        motordyn::output::write_run(dir, &result)
+    })?;
     if args.json {
         out!("{}", serde_json::to_string_pretty(&result.summary)?);
     } else {
@@ -1652,20 +1646,33 @@ fn calibrate(args: CalibrateArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Write `--out DIR` by `write` (when given) and list the files on stderr, unless `--json`
+/// keeps the terminal for the JSON.
+fn write_out(
+    dir: Option<&Path>,
+    json: bool,
+    write: impl FnOnce(&Path) -> Result<Vec<PathBuf>, motordyn::Error>,
+) -> anyhow::Result<()> {
+    let Some(dir) = dir else {
+        return Ok(());
+    };
+    let files = write(dir).with_context(|| format!("writing {}", dir.display()))?;
+    if !json {
+        for f in files {
+            eprintln!("wrote {}", f.display());
+        }
+    }
+    Ok(())
+}
+
 fn modes(args: ModesArgs) -> anyhow::Result<()> {
     args.out.as_deref().map(check_folder).transpose()?;
     let config = args.point.apply(args.config.builder()?).build()?;
     let model = motordyn::Model::prepare(&config)?;
     let report = motordyn::modal::modes(&model, args.modes)?;
-    if let Some(dir) = &args.out {
-        let files = motordyn::output::write_modes(dir, &report)
-            .with_context(|| format!("writing {}", dir.display()))?;
-        if !args.json {
-            for f in files {
-                eprintln!("wrote {}", f.display());
-            }
-        }
-    }
+    write_out(args.out.as_deref(), args.json, |dir| {
+        motordyn::output::write_modes(dir, &report)
+    })?;
     if args.json {
         out!("{}", serde_json::to_string_pretty(&report)?);
         return Ok(());
@@ -1726,15 +1733,9 @@ fn campbell(args: CampbellArgs) -> anyhow::Result<()> {
     let config = args.point.apply(args.config.builder()?).build()?;
     let model = motordyn::Model::prepare(&config)?;
     let c = motordyn::modal::campbell(&model, &args.speeds_rpm.0, args.modes)?;
-    if let Some(dir) = &args.out {
-        let files = motordyn::output::write_campbell(dir, &c)
-            .with_context(|| format!("writing {}", dir.display()))?;
-        if !args.json {
-            for f in files {
-                eprintln!("wrote {}", f.display());
-            }
-        }
-    }
+    write_out(args.out.as_deref(), args.json, |dir| {
+        motordyn::output::write_campbell(dir, &c)
+    })?;
     if args.json {
         out!("{}", serde_json::to_string_pretty(&c)?);
         return Ok(());

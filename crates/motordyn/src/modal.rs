@@ -191,12 +191,7 @@ impl LinearSystem {
         let n = shaft.dof();
         let mut stiffness = shaft.stiffness.clone();
         let mut damping = DMatrix::zeros(n, n);
-        let index = |node| {
-            [
-                crate::model::shaft::ShaftModel::translation(node, 0),
-                crate::model::shaft::ShaftModel::translation(node, 1),
-            ]
-        };
+        let index = crate::model::shaft::ShaftModel::translation;
         for &b in &rotor.bearing_nodes {
             let idx = index(b);
             let k = bearing(rotor.displacement(q, b)).1;

@@ -427,7 +427,8 @@ impl Model {
                 let chosen = config.fe.as_ref().and_then(|fe| fe.modes);
                 let fm = FlexibleModel::new(rotor, &system, springs.gravity_sag, highest, chosen)?;
                 let q = fm.reduced.rows(fm.rotor.output_node);
-                let position = [q[0].dot(&fm.start_vector()), q[1].dot(&fm.start_vector())];
+                let start = DVector::from_column_slice(&fm.start);
+                let position = [q[0].dot(&start), q[1].dot(&start)];
                 let equilibrium = StaticEquilibrium {
                     position,
                     residual_n: 0.0,
@@ -885,17 +886,20 @@ impl FlexibleModel {
         highest_hz: f64,
         chosen: Option<usize>,
     ) -> Result<Self, Error> {
-        let all = rotor.reduce(0)?;
-        let modes = chosen.unwrap_or_else(|| {
-            all.interface_frequencies_hz
-                .iter()
-                .filter(|&&f| f < MODE_CUTOFF * highest_hz)
-                .count()
-        });
-        let physical = all.dof();
+        let physical = 2 * rotor.boundary_nodes().len();
         // More modes than the reduced rotor takes: its linear analysis needs no reduction, its
         // integration is refused (`truncation`).
         let room = MAX_REDUCED_DOF.saturating_sub(physical);
+        let mut modes = 0;
+        let reduced = rotor.reduce(|frequencies_hz| {
+            modes = chosen.unwrap_or_else(|| {
+                frequencies_hz
+                    .iter()
+                    .filter(|&&f| f < MODE_CUTOFF * highest_hz)
+                    .count()
+            });
+            modes.min(room)
+        })?;
         let truncation = (modes > room).then(|| ConfigError::Inconsistent {
             keys: "fe.modes, fe.elements".into(),
             message: format!(
@@ -905,12 +909,6 @@ impl FlexibleModel {
                  fe.modes to at most {room} to integrate it anyway, below the criterion)"
             ),
         });
-        let modes = modes.min(room);
-        let reduced = if modes == 0 {
-            all
-        } else {
-            rotor.reduce(modes)?
-        };
         let support = NodeSupport::per_bearing(&system.support, rotor.bearing_nodes.len());
         let full = rotor.static_equilibrium(
             system.gravity,
@@ -950,10 +948,6 @@ impl FlexibleModel {
             start: start.as_slice().to_vec(),
             truncation,
         })
-    }
-
-    fn start_vector(&self) -> DVector<f64> {
-        DVector::from_column_slice(&self.start)
     }
 }
 

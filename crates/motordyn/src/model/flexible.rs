@@ -117,14 +117,6 @@ impl FlexibleRotor {
         }
     }
 
-    /// The x, y of `node` in the state vector.
-    fn translation(node: usize) -> [usize; 2] {
-        [
-            ShaftModel::translation(node, 0),
-            ShaftModel::translation(node, 1),
-        ]
-    }
-
     /// The static equilibrium of the full model under gravity `g` (m/s², along −y) with the
     /// bearing law `bearing` (each bearing's force and Jacobian at its node's displacement,
     /// m → N) and the time-averaged pull `pull` of the whole core at a node's displacement,
@@ -140,7 +132,7 @@ impl FlexibleRotor {
         let n = shaft.dof();
         let unit = |i: usize| DVector::from_fn(n, |j, _| if j == i { 1.0 } else { 0.0 });
         let rows = |node: usize| {
-            let [x, y] = Self::translation(node);
+            let [x, y] = ShaftModel::translation(node);
             [unit(x), unit(y)]
         };
         let problem = StaticProblem {
@@ -159,7 +151,7 @@ impl FlexibleRotor {
     }
 
     fn static_failure(&self, q: &DVector<f64>, residual: f64) -> SolverError {
-        let [x, y] = Self::translation(self.output_node);
+        let [x, y] = ShaftModel::translation(self.output_node);
         SolverError::Static {
             what: "static equilibrium of the flexible rotor (§10.3)".into(),
             detail: format!(
@@ -173,7 +165,7 @@ impl FlexibleRotor {
 
     /// x, y of `node` in `q`, m.
     pub fn displacement(&self, q: &DVector<f64>, node: usize) -> [f64; 2] {
-        let [x, y] = Self::translation(node);
+        let [x, y] = ShaftModel::translation(node);
         [q[x], q[y]]
     }
 }
@@ -295,15 +287,16 @@ impl FlexibleRotor {
         nodes
     }
 
-    /// The Craig-Bampton model with the lowest `modes` fixed-interface modes, each scaled so its
-    /// largest translation is 1 (its coordinate is then in metres).
-    pub fn reduce(&self, modes: usize) -> Result<ReducedRotor, SolverError> {
+    /// The Craig-Bampton model with the lowest `modes(frequencies)` fixed-interface modes, the
+    /// count chosen from all their frequencies (Hz, ascending), each scaled so its largest
+    /// translation is 1 (its coordinate is then in metres).
+    pub fn reduce(&self, modes: impl FnOnce(&[f64]) -> usize) -> Result<ReducedRotor, SolverError> {
         let shaft = &self.shaft;
         let n = shaft.dof();
         let boundary_nodes = self.boundary_nodes();
         let boundary: Vec<usize> = boundary_nodes
             .iter()
-            .flat_map(|&b| Self::translation(b))
+            .flat_map(|&b| ShaftModel::translation(b))
             .collect();
         let interior: Vec<usize> = (0..n).filter(|i| !boundary.contains(i)).collect();
         let fail = |detail: String| SolverError::Static {
@@ -335,11 +328,11 @@ impl FlexibleRotor {
         let eigen = nalgebra::SymmetricEigen::new((&whitened + whitened.transpose()) * 0.5);
         let mut order: Vec<usize> = (0..eigen.eigenvalues.len()).collect();
         order.sort_by(|&a, &b| eigen.eigenvalues[a].total_cmp(&eigen.eigenvalues[b]));
-        let interface_frequencies_hz = order
+        let interface_frequencies_hz: Vec<f64> = order
             .iter()
             .map(|&i| eigen.eigenvalues[i].max(0.0).sqrt() / std::f64::consts::TAU)
             .collect();
-        let modes = modes.min(interior.len());
+        let modes = modes(&interface_frequencies_hz).min(interior.len());
         let lt = l.transpose();
         let (nb, nr) = (boundary.len(), boundary.len() + modes);
         let mut transform = DMatrix::zeros(n, nr);
@@ -383,7 +376,7 @@ impl FlexibleRotor {
 impl ReducedRotor {
     /// The rows of T that give `node`'s x and y from the reduced coordinates.
     pub fn rows(&self, node: usize) -> [DVector<f64>; 2] {
-        let [x, y] = FlexibleRotor::translation(node);
+        let [x, y] = ShaftModel::translation(node);
         [
             self.transform.row(x).transpose(),
             self.transform.row(y).transpose(),

@@ -227,9 +227,9 @@ impl ShaftModel {
         NODE_DOF * self.nodes
     }
 
-    /// The index of node `node`'s x (or y, with `axis` 1) in q.
-    pub fn translation(node: usize, axis: usize) -> usize {
-        NODE_DOF * node + axis
+    /// The indices of node `node`'s x and y in q.
+    pub fn translation(node: usize) -> [usize; 2] {
+        [NODE_DOF * node, NODE_DOF * node + 1]
     }
 
     /// The rigid translation of every node by one metre along `axis` (0 = x, 1 = y): M times it

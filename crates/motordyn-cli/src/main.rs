@@ -107,6 +107,65 @@ enum Command {
     /// The Campbell diagram: the modes against speed, the critical speeds where 1× and 2 f_s
     /// cross them, and the speed where a mode's damping turns negative.
     Campbell(CampbellArgs),
+    /// A run-up (or coast-down) on the inverter's frequency ramp: the streamed record, 1×, 2×
+    /// and f_vc tracked against speed (orders.csv), Bode, polar and order plots, spectrograms.
+    Runup(RunupArgs),
+    /// A cold-start warm-up: the thermal network integrated with the dynamics, the clearance and
+    /// the air gap following the temperatures (thermal.csv), with the tracked lines.
+    Warmup(WarmupArgs),
+}
+
+#[derive(Args)]
+struct TransientOut {
+    /// Write response.csv (streamed), orders.csv, order_spectrum.csv, thermal.csv (warm-up),
+    /// transient.json and the figures (SVG and PNG) into this folder.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Print the summary, with the files written, as JSON on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+struct RunupArgs {
+    #[command(flatten)]
+    config: ConfigArgs,
+    /// Study case: coupled | ump-only | nbb-only | linear.
+    #[arg(long)]
+    case: Option<Case>,
+    /// The ramp's first supply frequency, Hz (default 10, or [transient] from_hz).
+    #[arg(long = "from-hz", value_name = "HZ", allow_hyphen_values = true)]
+    from_hz: Option<f64>,
+    /// The ramp's last supply frequency, Hz (default 45).
+    #[arg(long = "to-hz", value_name = "HZ", allow_hyphen_values = true)]
+    to_hz: Option<f64>,
+    /// The ramp's duration, s (default 60).
+    #[arg(long = "duration-s", value_name = "S", allow_hyphen_values = true)]
+    duration_s: Option<f64>,
+    /// Ramp down, from --to-hz to --from-hz (the inverter holds the flux).
+    #[arg(long)]
+    coast_down: bool,
+    #[command(flatten)]
+    out: TransientOut,
+}
+
+#[derive(Args)]
+struct WarmupArgs {
+    #[command(flatten)]
+    config: ConfigArgs,
+    #[command(flatten)]
+    point: PointArgs,
+    /// The warm-up's duration, s (default 3600).
+    #[arg(long = "duration-s", value_name = "S", allow_hyphen_values = true)]
+    duration_s: Option<f64>,
+    /// The thermal network's step, s (default 10).
+    #[arg(long = "thermal-step-s", value_name = "S", allow_hyphen_values = true)]
+    thermal_step_s: Option<f64>,
+    /// The thermal network alone at the static bearing load: no dynamics, no record.
+    #[arg(long)]
+    no_dynamics: bool,
+    #[command(flatten)]
+    out: TransientOut,
 }
 
 #[derive(Args)]
@@ -855,6 +914,8 @@ fn main() -> ExitCode {
         Command::Convergence(args) => convergence(args),
         Command::Modes(args) => modes(args),
         Command::Campbell(args) => campbell(args),
+        Command::Runup(args) => runup(args),
+        Command::Warmup(args) => warmup(args),
     };
     // Buffered output must reach its destination too.
     if let Err(e) = std::io::Write::flush(&mut std::io::stdout()) {
@@ -897,9 +958,12 @@ fn flag(setting: motordyn::error::Setting) -> &'static str {
 fn settings_with_flags(command: &Command) -> &'static [motordyn::error::Setting] {
     use motordyn::error::Setting::*;
     match command {
-        Command::Run(_) | Command::Convergence(_) | Command::Modes(_) | Command::Campbell(_) => {
-            &[OutputFolder]
-        }
+        Command::Run(_)
+        | Command::Convergence(_)
+        | Command::Modes(_)
+        | Command::Campbell(_)
+        | Command::Runup(_)
+        | Command::Warmup(_) => &[OutputFolder],
         // A shard missing from a merge is rerun by its sweep, with --resume.
         Command::Sweep(SweepCommand::Merge(_)) => &[OutputFolder, Resume],
         Command::Sweep(_) => &[OutputFolder, Resume, Shard],
@@ -1768,5 +1832,141 @@ fn campbell(args: CampbellArgs) -> anyhow::Result<()> {
         Some(rpm) => out!("a mode's damping turns negative at {rpm:.1} rpm"),
         None => out!("every mode is damped over the whole range"),
     }
+    Ok(())
+}
+
+fn runup(args: RunupArgs) -> anyhow::Result<()> {
+    let mut builder = args.config.builder()?;
+    if let Some(c) = args.case {
+        builder = builder.with_case(c);
+    }
+    let config = builder.build()?;
+    let spec = motordyn::transient::TransientSpec::runup_from(
+        &config,
+        args.from_hz,
+        args.to_hz,
+        args.duration_s,
+        args.coast_down,
+    )?;
+    transient(&config, &spec, &args.out)
+}
+
+fn warmup(args: WarmupArgs) -> anyhow::Result<()> {
+    let config = args.point.apply(args.config.builder()?).build()?;
+    let spec = motordyn::transient::TransientSpec::warmup_from(
+        &config,
+        args.duration_s,
+        args.thermal_step_s,
+        !args.no_dynamics,
+    )?;
+    transient(&config, &spec, &args.out)
+}
+
+/// Simulate a transient, streaming its record into `--out`, then write the rest and report.
+fn transient(
+    config: &Config,
+    spec: &motordyn::transient::TransientSpec,
+    out: &TransientOut,
+) -> anyhow::Result<()> {
+    use motordyn::output::ResponseStream;
+    out.out.as_deref().map(check_folder).transpose()?;
+    let mut stream = match (&out.out, spec.dynamics) {
+        (Some(dir), true) => Some(ResponseStream::create(dir)?),
+        _ => None,
+    };
+    let progress = Bar::seconds();
+    progress.start(Some(spec.profile.duration_s().ceil() as u64), 0);
+    let mut shown = 0u64;
+    let result = motordyn::transient::simulate(config, spec, &mut |s| {
+        let seconds = s.t_s.max(0.0) as u64;
+        if seconds > shown {
+            progress.advance(seconds - shown);
+            shown = seconds;
+        }
+        match stream.as_mut() {
+            Some(w) => w.push(s),
+            None => Ok(()),
+        }
+    });
+    progress.finish();
+    let result = result?;
+    let mut files = Vec::new();
+    if let Some(dir) = &out.out {
+        let mut streamed = Vec::new();
+        if let Some(w) = stream.take() {
+            streamed.push(w.finish()?);
+        }
+        files = motordyn::output::write_transient(dir, &result, streamed)
+            .with_context(|| format!("writing {}", dir.display()))?;
+        if !out.json {
+            for f in &files {
+                eprintln!("wrote {}", f.display());
+            }
+        }
+    }
+    let s = &result.summary;
+    if out.json {
+        let names: Vec<String> = files
+            .iter()
+            .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
+            .collect();
+        out!(
+            "{}",
+            serde_json::to_string_pretty(&serde_json::json!({ "summary": s, "files": names }))?
+        );
+        return Ok(());
+    }
+    let f = &s.final_state;
+    out!(
+        "motordyn {} — {} case, {:.1} → {:.1} rpm over {} s, slip {:.4} %",
+        match s.kind {
+            motordyn::transient::TransientKind::Runup => "runup",
+            motordyn::transient::TransientKind::CoastDown => "runup --coast-down",
+            motordyn::transient::TransientKind::Profile => "runup ([transient] table)",
+            motordyn::transient::TransientKind::Warmup => "warmup",
+        },
+        s.case,
+        s.start_speed_rpm,
+        s.end_speed_rpm,
+        motordyn::error::number(s.duration_s),
+        s.slip * 100.0
+    );
+    out!(
+        "  record           {} samples at {} Hz, {} tracking blocks",
+        s.samples,
+        motordyn::error::number(s.sample_rate_hz),
+        s.order_blocks
+    );
+    if let Some([x, y]) = &s.peak_1x {
+        out!(
+            "  1x peak          x {:.4} µm at {:.0} rpm, y {:.4} µm at {:.0} rpm",
+            x.amplitude_um,
+            x.speed_rpm,
+            y.amplitude_um,
+            y.speed_rpm
+        );
+    }
+    out!(
+        "  final state      t = {} s, {:.1} rpm, x = {:.4} µm, y = {:.4} µm",
+        motordyn::error::number(f.t_s),
+        f.speed_rpm,
+        f.x_um,
+        f.y_um
+    );
+    out!(
+        "  temperatures     bearing {:.3} °C, core {:.3} °C, winding {:.3} °C; clearance {:.4} µm per side, air gap {:.5} mm",
+        f.bearing_temperature_c,
+        f.core_temperature_c,
+        f.winding_temperature_c,
+        f.clearance_per_side_um,
+        f.air_gap_mm
+    );
+    out!(
+        "  solver           {} steps ({} rejected), {} force evaluations, {:.2} s wall",
+        s.solver.steps,
+        s.solver.rejected_steps,
+        s.solver.force_evaluations,
+        s.elapsed_s
+    );
     Ok(())
 }

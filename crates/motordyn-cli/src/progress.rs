@@ -38,6 +38,14 @@ impl Bar {
         )
     }
 
+    /// A bar over a transient's simulated seconds.
+    pub fn seconds() -> Observer {
+        Self::observer(
+            "{bar:40} {pos}/{len} s simulated, ETA {eta}",
+            "{spinner} {pos} s simulated, {elapsed}",
+        )
+    }
+
     fn observer(template_known: &'static str, template_unknown: &'static str) -> Observer {
         if !std::io::stderr().is_terminal() {
             return Observer::default();

@@ -102,6 +102,7 @@ pub mod run;
 pub mod solve;
 pub mod study;
 pub mod sweep;
+pub mod transient;
 
 pub use analysis::summary::Summary;
 pub use config::{Case, Config, ConfigBuilder};

@@ -317,3 +317,269 @@ fn write_figure(dir: &Path, name: &str, svg: &str) -> Result<Vec<PathBuf>, Error
     }
     Ok(written)
 }
+
+/// The columns of a transient's `response.csv` (docs/model.md §11.4).
+pub const TRANSIENT_RESPONSE_COLUMNS: [&str; 10] = [
+    "t_s",
+    "speed_rpm",
+    "supply_hz",
+    "shaft_angle_rad",
+    "x_um",
+    "y_um",
+    "fbx_n",
+    "fby_n",
+    "fux_n",
+    "fuy_n",
+];
+
+/// A transient's `response.csv` written as the samples come, into a temporary file in its folder
+/// that [`ResponseStream::finish`] renames into place: whole or not at all, and never held in
+/// memory.
+#[derive(Debug)]
+pub struct ResponseStream {
+    path: PathBuf,
+    tmp: tempfile::NamedTempFile,
+    writer: std::io::BufWriter<std::fs::File>,
+}
+
+impl ResponseStream {
+    /// Start `dir/response.csv` (the folder is created) with its header.
+    pub fn create(dir: &Path) -> Result<Self, Error> {
+        create_dir(dir)?;
+        let path = dir.join("response.csv");
+        let tmp = tempfile::NamedTempFile::new_in(dir).map_err(|e| Error::output(&path, e))?;
+        let file = tmp.reopen().map_err(|e| Error::output(&path, e))?;
+        let mut writer = std::io::BufWriter::with_capacity(1 << 20, file);
+        writeln!(writer, "{}", TRANSIENT_RESPONSE_COLUMNS.join(","))
+            .map_err(|e| Error::output(&path, e))?;
+        Ok(ResponseStream { path, tmp, writer })
+    }
+
+    /// Append one sample.
+    pub fn push(&mut self, s: &crate::transient::TransientSample) -> Result<(), Error> {
+        writeln!(
+            self.writer,
+            "{:.9e},{:.6},{:.6},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}",
+            s.t_s,
+            s.speed_rpm,
+            s.supply_hz,
+            s.shaft_angle_rad,
+            s.q[0] * 1e6,
+            s.q[1] * 1e6,
+            s.bearing[0],
+            s.bearing[1],
+            s.ump[0],
+            s.ump[1]
+        )
+        .map_err(|e| Error::output(&self.path, e))
+    }
+
+    /// Flush, and move the file into place; returns its path.
+    pub fn finish(self) -> Result<PathBuf, Error> {
+        let ResponseStream {
+            path,
+            tmp,
+            mut writer,
+        } = self;
+        writer.flush().map_err(|e| Error::output(&path, e))?;
+        writer
+            .get_ref()
+            .sync_all()
+            .map_err(|e| Error::output(&path, e))?;
+        drop(writer);
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            tmp.as_file()
+                .set_permissions(std::fs::Permissions::from_mode(0o644))
+                .map_err(|e| Error::output(&path, e))?;
+        }
+        tmp.persist(&path)
+            .map_err(|e| Error::output(&path, e.error))?;
+        Ok(path)
+    }
+}
+
+/// The header of `orders.csv`: `t_s, speed_rpm, supply_hz`, then for each tracked order
+/// `x_O_um, x_O_phase_deg, y_O_um, y_O_phase_deg`.
+fn orders_header(t: &crate::analysis::orders::OrderTracking) -> Vec<String> {
+    let mut header: Vec<String> = ["t_s", "speed_rpm", "supply_hz"].map(String::from).to_vec();
+    for o in &t.settings.orders {
+        for axis in ["x", "y"] {
+            header.push(format!("{axis}_{}_um", o.name));
+            header.push(format!("{axis}_{}_phase_deg", o.name));
+        }
+    }
+    header
+}
+
+/// `orders.csv`, `order_spectrum.csv` and the order figures (Bode, polar, orders against speed,
+/// order spectrum) of a tracked record, into `dir`.
+pub fn write_orders(
+    dir: &Path,
+    t: &crate::analysis::orders::OrderTracking,
+    title: &str,
+) -> Result<Vec<PathBuf>, Error> {
+    create_dir(dir)?;
+    let header = orders_header(t);
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    let orders = dir.join("orders.csv");
+    write_csv(
+        &orders,
+        &header,
+        t.rows.iter().map(|r| {
+            let mut row = vec![
+                format!("{:.6}", r.t_s),
+                format!("{:.4}", r.speed_rpm),
+                format!("{:.6}", r.supply_hz),
+            ];
+            for v in &r.values {
+                for a in v {
+                    row.push(format!("{:.9e}", a.amplitude * 1e6));
+                    row.push(format!("{:.4}", a.phase_deg));
+                }
+            }
+            row
+        }),
+    )?;
+    let spectrum = dir.join("order_spectrum.csv");
+    write_csv(
+        &spectrum,
+        &["order", "x_um", "y_um"],
+        t.spectrum_orders.iter().enumerate().map(|(k, o)| {
+            [
+                format!("{o:.6}"),
+                format!("{:.9e}", t.spectrum[0][k] * 1e6),
+                format!("{:.9e}", t.spectrum[1][k] * 1e6),
+            ]
+        }),
+    )?;
+    let mut written = vec![orders, spectrum];
+    if t.rows.is_empty() {
+        return Ok(written);
+    }
+    use crate::plot::transient as p;
+    for (name, svg) in [
+        ("bode_1x", p::bode_svg(t, title)),
+        ("polar_1x", p::polar_svg(t, title)),
+        ("orders", p::orders_svg(t, title)),
+        ("order_spectrum", p::order_spectrum_svg(t, title)),
+    ] {
+        let svg = svg.map_err(|e| Error::output(dir, e))?;
+        written.extend(write_figure(dir, name, &svg)?);
+    }
+    Ok(written)
+}
+
+/// The spectrogram figures of x and y into `dir`, when the record holds a segment.
+pub fn write_spectrogram(
+    dir: &Path,
+    g: &crate::analysis::stft::Spectrogram,
+    title: &str,
+) -> Result<Vec<PathBuf>, Error> {
+    create_dir(dir)?;
+    let mut written = Vec::new();
+    if g.times_s.is_empty() {
+        return Ok(written);
+    }
+    for (axis, name) in [(0, "spectrogram_x"), (1, "spectrogram_y")] {
+        let svg =
+            plot::transient::spectrogram_svg(g, axis, title).map_err(|e| Error::output(dir, e))?;
+        written.extend(write_figure(dir, name, &svg)?);
+    }
+    Ok(written)
+}
+
+/// The files of a transient besides the streamed `response.csv`: `transient.json` (the summary
+/// and the names of the files), `orders.csv`, `order_spectrum.csv`, `thermal.csv` for a warm-up,
+/// and the figures.
+pub fn write_transient(
+    dir: &Path,
+    result: &crate::transient::TransientResult,
+    mut written: Vec<PathBuf>,
+) -> Result<Vec<PathBuf>, Error> {
+    let s = &result.summary;
+    let title = format!(
+        "{} case, {:.0}-{:.0} rpm over {} s",
+        s.case,
+        s.start_speed_rpm,
+        s.end_speed_rpm,
+        crate::error::number(s.duration_s)
+    );
+    written.extend(write_orders(dir, &result.orders, &title)?);
+    written.extend(write_spectrogram(dir, &result.spectrogram, &title)?);
+    if !result.thermal.is_empty() {
+        let names: Vec<String> = result
+            .orders
+            .settings
+            .orders
+            .iter()
+            .map(|o| o.name.clone())
+            .collect();
+        let mut header: Vec<String> = [
+            "t_s",
+            "bearing_temperature_c",
+            "core_temperature_c",
+            "clearance_per_side_um",
+            "air_gap_mm",
+            "friction_heat_w",
+        ]
+        .map(String::from)
+        .to_vec();
+        for n in &names {
+            header.push(format!("x_{n}_um"));
+            header.push(format!("y_{n}_um"));
+        }
+        header.extend(
+            ["speed_rpm", "winding_temperature_c", "bearing_load_n"].map(String::from),
+        );
+        let header: Vec<&str> = header.iter().map(String::as_str).collect();
+        let thermal = dir.join("thermal.csv");
+        write_csv(
+            &thermal,
+            &header,
+            result.thermal.iter().map(|r| {
+                let mut row = vec![
+                    format!("{:.6}", r.t_s),
+                    format!("{:.6}", r.bearing_temperature_c),
+                    format!("{:.6}", r.core_temperature_c),
+                    format!("{:.6}", r.clearance_per_side_um),
+                    format!("{:.9}", r.air_gap_mm),
+                    format!("{:.6}", r.friction_heat_w),
+                ];
+                for i in 0..names.len() {
+                    // Empty before the first tracking block.
+                    for axis in 0..2 {
+                        row.push(
+                            r.lines_um
+                                .get(i)
+                                .map_or(String::new(), |l| format!("{:.9e}", l[axis])),
+                        );
+                    }
+                }
+                row.push(format!("{:.4}", r.speed_rpm));
+                row.push(format!("{:.6}", r.winding_temperature_c));
+                row.push(format!("{:.6}", r.bearing_load_n));
+                row
+            }),
+        )?;
+        written.push(thermal);
+        let svg = plot::transient::warmup_svg(&result.thermal, &names, &title)
+            .map_err(|e| Error::output(dir, e))?;
+        written.extend(write_figure(dir, "warmup", &svg)?);
+    }
+    let json = dir.join("transient.json");
+    written.push(json.clone());
+    let files: Vec<String> = written
+        .iter()
+        .map(|p| {
+            p.file_name()
+                .map_or(String::new(), |n| n.to_string_lossy().into_owned())
+        })
+        .collect();
+    write_json(
+        &json,
+        &serde_json::json!({ "summary": s, "files": files }),
+    )?;
+    Ok(written)
+}

@@ -13,7 +13,7 @@ const LAYERS: &[&[&str]] = &[
     &["solve"],
     &["model"],
     &["analysis"],
-    &["run", "modal"],
+    &["run", "modal", "transient"],
     &["output", "plot"],
     &["measured"],
     &["sweep", "convergence"],

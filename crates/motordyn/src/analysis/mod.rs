@@ -6,7 +6,9 @@
 pub mod diagnosis;
 pub mod envelope;
 pub mod lines;
+pub mod orders;
 pub mod record;
+pub mod stft;
 pub mod summary;
 
 use nalgebra::DMatrix;

@@ -361,6 +361,10 @@ pub(crate) const KEYS: &[KeySpec] = &[
     number!(thermal.r_winding_k_per_w = 1.2, open_closed(0.0, 1e3), "K/W", "R_w, windings to air"),
     number!(thermal.r_core_k_per_w = 0.9, open_closed(0.0, 1e3), "K/W", "R_fe, core to air"),
     number!(thermal.r_winding_core_k_per_w = 0.3, open_closed(0.0, 1e3), "K/W", "R_ic, windings to core"),
+    number!(thermal.winding_heat_capacity_j_per_k = 300.0, open_closed(0.0, 1e8), "J/K", "warm-up: C_w of the cage (≈ 0.33 kg of aluminium, c = 903 J/(kg·K)), docs/model.md §11.2"),
+    number!(thermal.core_heat_capacity_j_per_k = 900.0, open_closed(0.0, 1e8), "J/K", "warm-up: C_fe of the core (≈ 2.0 kg of lamination steel, c = 447 J/(kg·K))"),
+    number!(thermal.bearing_heat_capacity_j_per_k = 55.0, open_closed(0.0, 1e8), "J/K", "warm-up: one bearing (a 6205 is 0.11 kg of AISI 52100, c = 475 J/(kg·K))"),
+    number!(thermal.housing_heat_capacity_j_per_k = 570.0, open_closed(0.0, 1e8), "J/K", "warm-up: one end shield (the D_h × B_h cast-iron annulus round the bearing, 1.24 kg, c = 460 J/(kg·K))"),
     number!(air.conductivity_w_mk = 0.0263, open_closed(0.0, 1.0), "W/(m·K)", "k_air"),
     number!(air.kinematic_viscosity_m2_s = 1.57e-5, open_closed(0.0, 1e-2), "m²/s", "ν_air"),
     operating!(speed_rpm, Speed, Initial::Number(super::DEFAULT_SPEED_RPM), open_closed(0.0, 1e5), "rpm", "rotor speed, the default when supply_frequency_hz is not given either; or supply_frequency_hz (+ slip), docs/model.md §1"),
@@ -443,6 +447,7 @@ pub(crate) fn check_group(group: &str, origin: &str) -> Result<(), ConfigError> 
     }
     let mut groups: Vec<&str> = KEYS.iter().map(KeySpec::group).collect();
     groups.push("fe");
+    groups.push("transient");
     groups.sort_unstable();
     groups.dedup();
     Err(ConfigError::UnknownKey {

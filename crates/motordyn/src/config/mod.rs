@@ -13,8 +13,10 @@ use toml::{Table, Value};
 use crate::error::{number, ConfigError};
 
 mod fe;
+mod transient;
 mod keys;
 pub use fe::{FeConfig, FeDiskConfig, FeElementConfig, MAX_REDUCED_DOF};
+pub use transient::TransientConfig;
 pub use keys::init_text;
 pub(crate) use keys::{KeySpec, OperatingKey, Range, KEYS};
 
@@ -48,6 +50,10 @@ pub struct Config {
     /// default motor (docs/model.md §10.4).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fe: Option<FeConfig>,
+    /// `[transient]`: the profile of a run-up and the settings of a warm-up (docs/model.md §11);
+    /// `None` when the file has none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub transient: Option<TransientConfig>,
 }
 
 fn healthy() -> FaultConfig {
@@ -393,6 +399,14 @@ pub struct ThermalConfig {
     pub r_core_k_per_w: f64,
     /// Thermal resistance R_ic from the winding to the core, K/W (docs/model.md §2.1).
     pub r_winding_core_k_per_w: f64,
+    /// Heat capacity C_w of the winding (cage), J/K: the warm-up's (docs/model.md §11.2).
+    pub winding_heat_capacity_j_per_k: f64,
+    /// Heat capacity C_fe of the core, J/K.
+    pub core_heat_capacity_j_per_k: f64,
+    /// Heat capacity of one bearing, J/K.
+    pub bearing_heat_capacity_j_per_k: f64,
+    /// Heat capacity of one bearing's housing (end shield), J/K.
+    pub housing_heat_capacity_j_per_k: f64,
 }
 
 /// `[air]`: the air inside the bearing, which cools the balls in computed mode
@@ -859,6 +873,10 @@ impl Config {
                 r_winding_k_per_w: 0.0,
                 r_core_k_per_w: 0.0,
                 r_winding_core_k_per_w: 0.0,
+                winding_heat_capacity_j_per_k: 0.0,
+                core_heat_capacity_j_per_k: 0.0,
+                bearing_heat_capacity_j_per_k: 0.0,
+                housing_heat_capacity_j_per_k: 0.0,
             },
             air: AirConfig {
                 conductivity_w_mk: 0.0,
@@ -897,6 +915,7 @@ impl Config {
                 bearing_index: 0,
             },
             fe: None,
+            transient: None,
         }
     }
 
@@ -1248,6 +1267,8 @@ pub struct ConfigBuilder {
     /// `[fe]` as given, over the flexible default motor's, with `--set fe.KEY` overrides merged
     /// in; read at `build`.
     fe: Option<Table>,
+    /// `[transient]` as given, checked at once.
+    transient: Option<TransientConfig>,
     /// Where `[fe]` came from, for its errors.
     fe_origin: String,
 }
@@ -1293,6 +1314,19 @@ impl ConfigBuilder {
                 table.extend(entries);
                 self.fe = Some(table);
                 self.fe_origin = source.into();
+                continue;
+            }
+            if group == "transient" {
+                let parsed = TransientConfig::deserialize(value).map_err(|e| ConfigError::Parse {
+                    origin: format!("{source} [transient]"),
+                    message: format!(
+                        "{}; the keys are {} (numbers; times_s and supply_hz are arrays, \
+                         revolutions_per_block a whole number)",
+                        e.to_string().trim_end(),
+                        transient::KEYS.join(", ")
+                    ),
+                })?;
+                self.transient = Some(parsed);
                 continue;
             }
             keys::check_group(&group, source)?;
@@ -1595,6 +1629,7 @@ impl ConfigBuilder {
                 }
             })?);
         }
+        config.transient = self.transient;
         config.validate()?;
         Ok(config)
     }

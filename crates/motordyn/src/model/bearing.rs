@@ -423,13 +423,13 @@ impl NbbBearing {
     /// δ_j = x cos θ_j + y sin θ_j - γ0 (§3).
     #[inline]
     pub fn force_and_stiffness(&self, q: [f64; 2], cage: [f64; 2]) -> ForceAndStiffness {
-        self.evaluate::<true>(q, cage, None)
+        self.evaluate::<true>(q, cage, None, self.clearance)
     }
 
     /// F_b alone, without the tangent stiffness.
     #[inline]
     pub fn force(&self, q: [f64; 2], cage: [f64; 2]) -> [f64; 2] {
-        self.evaluate::<false>(q, cage, None).0
+        self.evaluate::<false>(q, cage, None, self.clearance).0
     }
 
     /// F_b and ∂F_b/∂q with one ball of the faulty bearing on its defect (§3.6): that ball's
@@ -441,13 +441,31 @@ impl NbbBearing {
         cage: [f64; 2],
         drop: Option<BallDrop>,
     ) -> ForceAndStiffness {
-        self.evaluate::<true>(q, cage, drop)
+        self.evaluate::<true>(q, cage, drop, self.clearance)
     }
 
     /// F_b alone with a ball on the defect.
     #[inline]
     pub fn force_with(&self, q: [f64; 2], cage: [f64; 2], drop: Option<BallDrop>) -> [f64; 2] {
-        self.evaluate::<false>(q, cage, drop).0
+        self.evaluate::<false>(q, cage, drop, self.clearance).0
+    }
+
+    /// F_b and ∂F_b/∂q at the clearance `clearance` (m) instead of the bearing's own: a
+    /// warm-up's clearance of the moment (§11.2).
+    #[inline]
+    pub(crate) fn force_and_stiffness_at(
+        &self,
+        q: [f64; 2],
+        cage: [f64; 2],
+        clearance: f64,
+    ) -> ForceAndStiffness {
+        self.evaluate::<true>(q, cage, None, clearance)
+    }
+
+    /// F_b alone at the clearance `clearance` (m).
+    #[inline]
+    pub(crate) fn force_at(&self, q: [f64; 2], cage: [f64; 2], clearance: f64) -> [f64; 2] {
+        self.evaluate::<false>(q, cage, None, clearance).0
     }
 
     /// Summed in the cage's frame: the shaft position is turned into it once, each ball's
@@ -458,13 +476,14 @@ impl NbbBearing {
         q: [f64; 2],
         cage: [f64; 2],
         drop: Option<BallDrop>,
+        clearance: f64,
     ) -> ForceAndStiffness {
         let [c0, s0] = cage;
         let (qx, qy) = (c0 * q[0] + s0 * q[1], c0 * q[1] - s0 * q[0]);
         let (mut fx, mut fy) = (0.0, 0.0);
         let (mut kxx, mut kxy, mut kyy) = (0.0, 0.0, 0.0);
         for &[c, s] in &self.ball_directions {
-            let delta = qx * c + qy * s - self.clearance;
+            let delta = qx * c + qy * s - clearance;
             if delta > 0.0 {
                 let root = delta.sqrt();
                 let load = delta * root;
@@ -481,7 +500,7 @@ impl NbbBearing {
         // 1/count of the sums, changes from δ^(3/2) to (δ - drop)^(3/2).
         if let Some(BallDrop { ball, drop }) = drop {
             let [c, s] = self.ball_directions[ball];
-            let delta = qx * c + qy * s - self.clearance;
+            let delta = qx * c + qy * s - clearance;
             let (healthy, faulty) = (delta.max(0.0), (delta - drop).max(0.0));
             let (r0, r1) = (healthy.sqrt(), faulty.sqrt());
             let share = 1.0 / self.count;
@@ -522,10 +541,24 @@ impl NbbBearing {
         cage: [f64; 2],
         h: f64,
     ) -> Option<(f64, f64)> {
+        self.next_contact_change_at(q, v, a, cage, self.cage_angular_speed, h)
+    }
+
+    /// [`NbbBearing::next_contact_change`] with the cage turning at `w` (rad/s): a transient's
+    /// speed of the moment (§11.1).
+    #[allow(clippy::too_many_arguments)] // the state, the cage and the step
+    pub(crate) fn next_contact_change_at(
+        &self,
+        q: [f64; 2],
+        v: [f64; 2],
+        a: [f64; 2],
+        cage: [f64; 2],
+        w: f64,
+        h: f64,
+    ) -> Option<(f64, f64)> {
         let [c0, s0] = cage;
         let to_cage = |u: [f64; 2]| [c0 * u[0] + s0 * u[1], c0 * u[1] - s0 * u[0]];
         let (qc, vc, ac) = (to_cage(q), to_cage(v), to_cage(a));
-        let w = self.cage_angular_speed;
         let velocity = [vc[0] + w * qc[1], vc[1] - w * qc[0]];
         let acceleration = [
             ac[0] + 2.0 * w * vc[1] - w * w * qc[0],

@@ -7,6 +7,8 @@ pub mod flexible;
 pub mod hertz;
 pub mod magnetic;
 pub mod operating;
+pub mod profile;
 pub mod rotor;
 pub mod shaft;
 pub mod thermal;
+pub mod transient;

@@ -87,7 +87,7 @@ const ZERO: ForceAndStiffness = ([0.0; 2], [[0.0; 2]; 2]);
 /// θ¹⁷ is exact to round-off (remainder θ¹⁸/18! < 3e-18) and costs a third of libm's `sin_cos`,
 /// which profiling showed to be a fifth of a run. Larger angles go to libm.
 #[inline(always)]
-fn rotation(theta: f64) -> Complex64 {
+pub(crate) fn rotation(theta: f64) -> Complex64 {
     if theta.abs() > 0.8 {
         let (s, c) = theta.sin_cos();
         return Complex64::new(c, s);
@@ -189,6 +189,80 @@ impl RotorSystem {
                 amplitude * unbalance.im - self.mass * self.gravity,
             ],
         }
+    }
+
+    /// The context at a time-varying speed (docs/model.md §11.1): the unbalance force
+    /// m e_u (ω_r² (cos ψ, sin ψ) + α_r (sin ψ, -cos ψ)) at ψ = θ_r + φ_u, from the phasor
+    /// `unbalance` = e^{iψ}, the shaft speed ω_r (rad/s) and its rate α_r (rad/s²); no defect.
+    pub(crate) fn context_at_speed(
+        &self,
+        unbalance: Complex64,
+        dynamic_offset: Complex64,
+        cage: [f64; 2],
+        pulsation: Complex64,
+        shaft_speed: f64,
+        shaft_acceleration: f64,
+    ) -> StepContext {
+        let me = self.mass * self.unbalance_eccentricity;
+        let (w2, alpha) = (me * shaft_speed * shaft_speed, me * shaft_acceleration);
+        StepContext {
+            drop: None,
+            cage,
+            pulsation,
+            unbalance,
+            dynamic_offset,
+            gap_offset: [
+                self.static_eccentricity[0] + dynamic_offset.re,
+                self.static_eccentricity[1] + dynamic_offset.im,
+            ],
+            external: [
+                w2 * unbalance.re + alpha * unbalance.im,
+                w2 * unbalance.im - alpha * unbalance.re - self.mass * self.gravity,
+            ],
+        }
+    }
+
+    /// The predicted next contact change within (0, h) as a [`Kink`], with the cage turning at
+    /// `cage_speed` (rad/s); `None` on linear springs.
+    #[allow(clippy::too_many_arguments)] // the state, its context and the step
+    pub(crate) fn kink_at(
+        &self,
+        q: [f64; 2],
+        v: [f64; 2],
+        a: [f64; 2],
+        cage: [f64; 2],
+        cage_speed: f64,
+        h: f64,
+    ) -> Option<Kink> {
+        match &self.support {
+            // F = n K_n (δ̇ (t - t_e))^(3/2): over the step it moves the rotor by about
+            // (n K_n / m) δ̇^(3/2) h^(7/2).
+            Support::Nbb(b) => b
+                .next_contact_change_at(q, v, a, cage, cage_speed, h)
+                .map(|(tau, rate)| Kink {
+                    after_s: tau,
+                    displacement_m: b.count * b.contact_stiffness / self.mass
+                        * (rate * rate.sqrt())
+                        * (h * h * h * h.sqrt()),
+                }),
+            Support::Linear { .. } => None,
+        }
+    }
+
+    /// The rub check (§4.4, §4.6) on the gap's eccentricity q + e_s e^{iθ_s} + e_d e^{i(θ_r + θ_d)}
+    /// at the shaft angle `shaft_angle`.
+    pub(crate) fn check_rub(
+        &self,
+        t: f64,
+        shaft_angle: f64,
+        state: &State,
+    ) -> Result<(), SolverError> {
+        let d = self.dynamic_offset_at(shaft_angle);
+        let e = [
+            state.q[0] + self.static_eccentricity[0] + d.re,
+            state.q[1] + self.static_eccentricity[1] + d.im,
+        ];
+        self.check_gap(t, e, state)
     }
 
     /// F_b, what the rotor at `q` (m) applies to the bearings (N), and ∂F_b/∂q (N/m).
@@ -536,30 +610,17 @@ impl DynamicSystem for RotorSystem {
         ctx: &StepContext,
         h: f64,
     ) -> Option<Kink> {
-        match &self.support {
-            // F = n K_n (δ̇ (t - t_e))^(3/2): over the step it moves the rotor by about
-            // (n K_n / m) δ̇^(3/2) h^(7/2).
-            Support::Nbb(b) => b
-                .next_contact_change(q, v, a, ctx.cage, h)
-                .map(|(tau, rate)| Kink {
-                    after_s: tau,
-                    displacement_m: b.count * b.contact_stiffness / self.mass
-                        * (rate * rate.sqrt())
-                        * (h * h * h * h.sqrt()),
-                }),
-            Support::Linear { .. } => None,
-        }
+        let cage_speed = match &self.support {
+            Support::Nbb(b) => b.cage_angular_speed,
+            Support::Linear { .. } => return None,
+        };
+        self.kink_at(q, v, a, ctx.cage, cage_speed, h)
     }
 
     /// The rub check on the gap's eccentricity q + e_s e^{iθ_s} + e_d e^{i(θ_r(t) + θ_d)}
     /// (§4.4, §4.6).
     fn check_accepted(&self, t: f64, state: &State) -> Result<(), SolverError> {
-        let d = self.dynamic_offset_at(self.shaft_angle(t));
-        let e = [
-            state.q[0] + self.static_eccentricity[0] + d.re,
-            state.q[1] + self.static_eccentricity[1] + d.im,
-        ];
-        self.check_gap(t, e, state)
+        self.check_rub(t, self.shaft_angle(t), state)
     }
 }
 

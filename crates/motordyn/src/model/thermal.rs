@@ -134,6 +134,35 @@ pub struct BearingHeat {
 }
 
 impl BearingHeatInputs {
+    /// The inputs of one bearing of `config` at `speed_rpm` under the radial load `radial_load_n`
+    /// (N), with no spin heat (§2.2).
+    pub(crate) fn of(
+        config: &Config,
+        geometry: &BearingGeometry,
+        speed_rpm: f64,
+        radial_load_n: f64,
+    ) -> Self {
+        let b = &config.bearing;
+        BearingHeatInputs {
+            speed_rpm,
+            lubricant: Walther::fit(config.lubricant.nu40_cst, config.lubricant.nu100_cst),
+            f0: config.lubricant.f0,
+            pitch_diameter_mm: b.pitch_diameter_mm,
+            ball_diameter: geometry.ball_diameter,
+            balls: b.balls,
+            ball_spin_ratio: geometry.ball_spin_ratio(),
+            radial_load_n,
+            static_rating_n: b.static_rating_n,
+            spin_heat_w: 0.0,
+            housing_diameter: b.housing_diameter_mm * 1e-3,
+            housing_width: b.housing_width_mm * 1e-3,
+            bore_diameter: b.bore_diameter_mm * 1e-3,
+            air_conductivity: config.air.conductivity_w_mk,
+            air_kinematic_viscosity: config.air.kinematic_viscosity_m2_s,
+            reference_temperature_c: config.thermal.reference_temperature_c,
+        }
+    }
+
     fn rotor_angular_speed(&self) -> f64 {
         2.0 * PI * self.speed_rpm / 60.0
     }
@@ -290,6 +319,116 @@ pub fn expansion(
     }
 }
 
+/// Temperature rises above T_ref of the warm-up's network (docs/model.md §11.2), K.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct TemperatureRises {
+    /// θ_w, the winding (cage).
+    pub winding_k: f64,
+    /// θ_fe, the core.
+    pub core_k: f64,
+    /// ΔT_b, each bearing with its housing.
+    pub bearing_k: f64,
+}
+
+/// The rotor network of §2.1 and the bearing balance of §2.3 with heat capacities
+/// (docs/model.md §11.2): C_w θ̇_w = P_w - θ_w/R_w - (θ_w - θ_fe)/R_ic, C_fe θ̇_fe = P_fe -
+/// θ_fe/R_fe - (θ_fe - θ_w)/R_ic, (C_b + C_h) ΔṪ_b = H(ΔT_b, n, P) - (h_o A_h + h_a A_b) ΔT_b.
+/// Its steady state is that of `thermal.mode = "computed"`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ThermalNetwork {
+    /// P_w, W.
+    pub winding_loss_w: f64,
+    /// P_fe, W.
+    pub core_loss_w: f64,
+    /// R_w, R_fe, R_ic, K/W.
+    pub resistances_k_per_w: [f64; 3],
+    /// C_w, C_fe and C_b + C_h (one bearing with its housing), J/K.
+    pub capacities_j_per_k: [f64; 3],
+    /// The bearing heat balance's inputs; its speed and load are those of the moment.
+    pub(crate) bearing: BearingHeatInputs,
+}
+
+/// The longest step of the network's RK4 integration, s: a hundredth of the default motor's
+/// fastest time constant (the winding's, C_w/(1/R_w + 1/R_ic) = 72 s).
+const NETWORK_STEP_S: f64 = 0.5;
+
+impl ThermalNetwork {
+    /// The network of `config`.
+    pub fn from_config(config: &Config, geometry: &BearingGeometry) -> Self {
+        let t = &config.thermal;
+        ThermalNetwork {
+            winding_loss_w: t.winding_loss_w,
+            core_loss_w: t.core_loss_w,
+            resistances_k_per_w: [
+                t.r_winding_k_per_w,
+                t.r_core_k_per_w,
+                t.r_winding_core_k_per_w,
+            ],
+            capacities_j_per_k: [
+                t.winding_heat_capacity_j_per_k,
+                t.core_heat_capacity_j_per_k,
+                t.bearing_heat_capacity_j_per_k + t.housing_heat_capacity_j_per_k,
+            ],
+            bearing: BearingHeatInputs::of(config, geometry, 0.0, 0.0),
+        }
+    }
+
+    /// The friction heat H of one bearing at the rise `bearing_k` (K), the speed `speed_rpm`
+    /// and the radial load `load_n` (N), W (§2.2).
+    pub fn friction_heat_w(&self, bearing_k: f64, speed_rpm: f64, load_n: f64) -> f64 {
+        let mut b = self.bearing.clone();
+        b.speed_rpm = speed_rpm;
+        b.radial_load_n = load_n;
+        b.heat_generated(bearing_k).0
+    }
+
+    /// dθ/dt of each node, K/s.
+    pub fn rates(&self, r: &TemperatureRises, speed_rpm: f64, load_n: f64) -> [f64; 3] {
+        let [r_w, r_fe, r_ic] = self.resistances_k_per_w;
+        let [c_w, c_fe, c_b] = self.capacities_j_per_k;
+        let exchange = (r.winding_k - r.core_k) / r_ic;
+        let mut b = self.bearing.clone();
+        b.speed_rpm = speed_rpm;
+        b.radial_load_n = load_n;
+        let bearing = b.heat_generated(r.bearing_k).0 - b.heat_removed(r.bearing_k);
+        [
+            (self.winding_loss_w - r.winding_k / r_w - exchange) / c_w,
+            (self.core_loss_w - r.core_k / r_fe + exchange) / c_fe,
+            bearing / c_b,
+        ]
+    }
+
+    /// The rises after `dt` (s) from `r` at `t0`, by classical RK4 on steps of at most 0.5 s,
+    /// with the speed `speed_rpm(t)` and the constant load `load_n`.
+    pub fn advance(
+        &self,
+        r: TemperatureRises,
+        t0: f64,
+        dt: f64,
+        speed_rpm: impl Fn(f64) -> f64,
+        load_n: f64,
+    ) -> TemperatureRises {
+        let steps = (dt / NETWORK_STEP_S).ceil().max(1.0) as usize;
+        let h = dt / steps as f64;
+        let add = |r: &TemperatureRises, k: &[f64; 3], s: f64| TemperatureRises {
+            winding_k: r.winding_k + s * k[0],
+            core_k: r.core_k + s * k[1],
+            bearing_k: r.bearing_k + s * k[2],
+        };
+        let mut r = r;
+        for i in 0..steps {
+            let t = t0 + i as f64 * h;
+            let k1 = self.rates(&r, speed_rpm(t), load_n);
+            let k2 = self.rates(&add(&r, &k1, 0.5 * h), speed_rpm(t + 0.5 * h), load_n);
+            let k3 = self.rates(&add(&r, &k2, 0.5 * h), speed_rpm(t + 0.5 * h), load_n);
+            let k4 = self.rates(&add(&r, &k3, h), speed_rpm(t + h), load_n);
+            let k = std::array::from_fn(|j| (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]) / 6.0);
+            r = add(&r, &k, h);
+        }
+        r
+    }
+}
+
 /// The thermal state of one run (§2).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ThermalState {
@@ -360,25 +499,7 @@ impl ThermalState {
         let (bearing_rise, bearing_heat) = match t.mode {
             ThermalMode::Prescribed => (t.bearing_temperature_c - t.reference_temperature_c, None),
             ThermalMode::Computed => {
-                let heat = BearingHeatInputs {
-                    speed_rpm,
-                    lubricant: Walther::fit(config.lubricant.nu40_cst, config.lubricant.nu100_cst),
-                    f0: config.lubricant.f0,
-                    pitch_diameter_mm: b.pitch_diameter_mm,
-                    ball_diameter: geometry.ball_diameter,
-                    balls: b.balls,
-                    ball_spin_ratio: geometry.ball_spin_ratio(),
-                    radial_load_n: radial_load,
-                    static_rating_n: b.static_rating_n,
-                    spin_heat_w: 0.0,
-                    housing_diameter: b.housing_diameter_mm * 1e-3,
-                    housing_width: b.housing_width_mm * 1e-3,
-                    bore_diameter: b.bore_diameter_mm * 1e-3,
-                    air_conductivity: config.air.conductivity_w_mk,
-                    air_kinematic_viscosity: config.air.kinematic_viscosity_m2_s,
-                    reference_temperature_c: t.reference_temperature_c,
-                }
-                .solve()?;
+                let heat = BearingHeatInputs::of(config, geometry, speed_rpm, radial_load).solve()?;
                 let bearing = t.reference_temperature_c + heat.temperature_rise_k;
                 check_derived("thermal.bearing_temperature_c", bearing, "computed")?;
                 (heat.temperature_rise_k, Some(heat))

@@ -10,6 +10,7 @@ use crate::run::RunResult;
 pub mod envelope;
 pub mod modal;
 pub(crate) mod panels;
+pub mod transient;
 
 /// Why a figure could not be drawn or rendered.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

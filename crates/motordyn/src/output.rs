@@ -530,9 +530,7 @@ pub fn write_transient(
             header.push(format!("x_{n}_um"));
             header.push(format!("y_{n}_um"));
         }
-        header.extend(
-            ["speed_rpm", "winding_temperature_c", "bearing_load_n"].map(String::from),
-        );
+        header.extend(["speed_rpm", "winding_temperature_c", "bearing_load_n"].map(String::from));
         let header: Vec<&str> = header.iter().map(String::as_str).collect();
         let thermal = dir.join("thermal.csv");
         write_csv(
@@ -577,9 +575,6 @@ pub fn write_transient(
                 .map_or(String::new(), |n| n.to_string_lossy().into_owned())
         })
         .collect();
-    write_json(
-        &json,
-        &serde_json::json!({ "summary": s, "files": files }),
-    )?;
+    write_json(&json, &serde_json::json!({ "summary": s, "files": files }))?;
     Ok(written)
 }

@@ -88,7 +88,12 @@ impl TransientSpec {
         };
         Ok(TransientSpec {
             kind,
-            profile: SupplyProfile::ramp(a, b, duration_s, "runup (--from-hz, --to-hz, --duration-s)")?,
+            profile: SupplyProfile::ramp(
+                a,
+                b,
+                duration_s,
+                "runup (--from-hz, --to-hz, --duration-s)",
+            )?,
             thermal: ThermalCoupling::Held,
             dynamics: true,
             revolutions_per_block: None,
@@ -106,7 +111,10 @@ impl TransientSpec {
             return Err(ConfigError::OutOfRange {
                 key: "warmup --thermal-step-s".into(),
                 value: thermal_step_s,
-                allowed: format!("(0, {}] s (at most the duration)", crate::error::number(duration_s)),
+                allowed: format!(
+                    "(0, {}] s (at most the duration)",
+                    crate::error::number(duration_s)
+                ),
             });
         }
         Ok(TransientSpec {
@@ -185,7 +193,8 @@ impl TransientSpec {
                 } else {
                     (times.clone(), freqs.clone())
                 };
-                let profile = SupplyProfile::table(times, freqs, "transient.times_s, transient.supply_hz")?;
+                let profile =
+                    SupplyProfile::table(times, freqs, "transient.times_s, transient.supply_hz")?;
                 check_duration("transient.times_s (its last time)", profile.duration_s())?;
                 Some(TransientSpec {
                     kind: TransientKind::Profile,
@@ -689,7 +698,11 @@ pub fn simulate(
             let best = orders
                 .rows
                 .iter()
-                .max_by(|a, b| a.values[0][axis].amplitude.total_cmp(&b.values[0][axis].amplitude))
+                .max_by(|a, b| {
+                    a.values[0][axis]
+                        .amplitude
+                        .total_cmp(&b.values[0][axis].amplitude)
+                })
                 .expect("rows");
             Peak {
                 amplitude_um: best.values[0][axis].amplitude * 1e6,

@@ -11,6 +11,10 @@ use serde::Serialize;
 use std::f64::consts::TAU;
 use std::sync::Arc;
 
+/// Two orders are fitted together when they lie this many blocks' resolutions 1/R apart: the
+/// Rayleigh limit, at which their regressors over R whole revolutions are still well apart.
+const RESOLVED: f64 = 1.0;
+
 /// One order to report.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TrackedOrder {
@@ -30,7 +34,7 @@ pub struct OrderSettings {
     /// The orders reported, in this order.
     pub orders: Vec<TrackedOrder>,
     /// Orders fitted beside them so that they do not leak in (harmonics, sidebands); any within
-    /// 1.5 blocks' resolution of one already fitted is left out.
+    /// one block's resolution 1/R of one already fitted is left out.
     pub nuisance_orders: Vec<f64>,
 }
 
@@ -72,18 +76,19 @@ impl OrderSettings {
         }
     }
 
-    /// The fewest revolutions per block, a power of two from 8 to 1024, that resolve the pull's
-    /// order `pull_order` from 2× by 1.5 blocks' resolution.
+    /// The fewest whole revolutions per block, from 8 to 4096, that resolve the pull's order
+    /// `pull_order` from 2× (one block's resolution apart): the shortest block, which smears
+    /// the least over a changing speed, whose 2× and 1× are free of the pull's lines.
     pub fn resolving_revolutions(pull_order: f64) -> usize {
-        let needed = 1.5 / (pull_order - 2.0).abs().max(1e-9);
-        (needed.min(1024.0).ceil() as usize).next_power_of_two().clamp(8, 1024)
+        let needed = RESOLVED / (pull_order - 2.0).abs().max(1e-9);
+        (needed.min(4096.0).floor() as usize + 1).clamp(8, 4096)
     }
 
     /// The orders of the fit: the reported ones, then each nuisance order that is positive,
     /// below the resampled Nyquist order and resolved from those before it.
     fn fitted(&self) -> Vec<f64> {
         let mut orders: Vec<f64> = self.orders.iter().map(|o| o.order).collect();
-        let resolution = 1.5 / self.revolutions_per_block as f64;
+        let resolution = RESOLVED / self.revolutions_per_block as f64;
         let nyquist = self.samples_per_revolution as f64 / 2.0;
         for &o in &self.nuisance_orders {
             if o > resolution
@@ -111,7 +116,7 @@ pub struct OrderValue {
 pub struct OrderRow {
     /// When the shaft passes the block's middle angle, s.
     pub t_s: f64,
-    /// The mean speed over the block, rpm.
+    /// The speed at `t_s`, rpm.
     pub speed_rpm: f64,
     /// The supply frequency at `t_s`, Hz.
     pub supply_hz: f64,
@@ -286,7 +291,8 @@ impl OrderTracker {
                     self.block[i].3
                 }
             };
-            let rhs = DVector::from_fn(m, |k, _| (0..n).map(|i| self.basis[k][i] * signal(i)).sum());
+            let rhs =
+                DVector::from_fn(m, |k, _| (0..n).map(|i| self.basis[k][i] * signal(i)).sum());
             *fit = &self.gram_inverse * rhs;
             // The block's order spectrum (rectangular window over whole revolutions).
             let mut input: Vec<f64> = (0..n).map(signal).collect();
@@ -302,7 +308,8 @@ impl OrderTracker {
             }
         }
         // The block's first angle θ_0: x = A cos(o (θ - θ_0) + φ_0) = A cos(o θ + φ_0 - o θ_0).
-        let start = TAU * (self.next - n as i64) as f64 / self.settings.samples_per_revolution as f64;
+        let start =
+            TAU * (self.next - n as i64) as f64 / self.settings.samples_per_revolution as f64;
         for (k, tracked) in self.settings.orders.iter().enumerate() {
             values.push(std::array::from_fn(|axis| {
                 let (a, b) = (fits[axis][1 + 2 * k], fits[axis][2 + 2 * k]);
@@ -313,12 +320,13 @@ impl OrderTracker {
                 }
             }));
         }
-        let (first, last, middle) = (self.block[0], self.block[n - 1], self.block[n / 2]);
-        // The block spans R revolutions less one resampling interval.
-        let revolutions = (n - 1) as f64 / self.settings.samples_per_revolution as f64;
+        let middle = self.block[n / 2];
+        // The speed at the middle angle, from the resampled points either side.
+        let (before, after) = (self.block[n / 2 - 1], self.block[n / 2 + 1]);
+        let per_revolution = self.settings.samples_per_revolution as f64;
         self.rows.push(OrderRow {
             t_s: middle.0,
-            speed_rpm: 60.0 * revolutions / (last.0 - first.0),
+            speed_rpm: 60.0 * 2.0 / per_revolution / (after.0 - before.0),
             supply_hz: middle.1,
             values,
         });
@@ -349,13 +357,17 @@ impl OrderTracker {
 }
 
 /// The shaft angle at each sample time from a once-per-revolution tacho signal: the rising
-/// crossings of the level midway between its extremes, located by linear interpolation, are
-/// whole turns 2π k; between them the angle is linear in time, and before the first and after
-/// the last it continues at the nearest interval's speed. `None` with fewer than three pulses.
+/// crossings of the level midway between its extremes, located by linear interpolation between
+/// samples, are whole turns 2π k; between them the angle is the quadratic through three
+/// successive crossings (exact at a constant acceleration), and before the first and after the
+/// last it continues that of the nearest ones. `None` with fewer than three crossings. A sharp
+/// pulse is located only to within a sample: a key-phasor of a few samples' rise is better.
 pub fn angle_from_tacho(t: &[f64], tacho: &[f64]) -> Option<Vec<f64>> {
     let (lo, hi) = tacho
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
     if !(hi > lo) {
         return None;
     }
@@ -374,9 +386,15 @@ pub fn angle_from_tacho(t: &[f64], tacho: &[f64]) -> Option<Vec<f64>> {
     Some(
         t.iter()
             .map(|&ti| {
+                // The interval [p_k, p_k+1] holding ti, and the three crossings around it.
                 let k = pulses.partition_point(|&p| p <= ti).clamp(1, last) - 1;
-                let (a, b) = (pulses[k], pulses[k + 1]);
-                TAU * (k as f64 + (ti - a) / (b - a))
+                let j = k.saturating_sub(1).min(last - 2);
+                let (a, b, c) = (pulses[j], pulses[j + 1], pulses[j + 2]);
+                // Lagrange through (a, j), (b, j + 1), (c, j + 2) turns.
+                let turns = j as f64 * (ti - b) * (ti - c) / ((a - b) * (a - c))
+                    + (j + 1) as f64 * (ti - a) * (ti - c) / ((b - a) * (b - c))
+                    + (j + 2) as f64 * (ti - a) * (ti - b) / ((c - a) * (c - b));
+                TAU * turns
             })
             .collect(),
     )

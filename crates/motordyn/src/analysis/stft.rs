@@ -76,7 +76,8 @@ impl StftBuilder {
     /// A builder for a record sampled at `sample_rate_hz`.
     pub fn new(settings: StftSettings, sample_rate_hz: f64) -> Self {
         let n = settings.segment;
-        let bins = (n / 2 + 1).min((settings.max_hz * n as f64 / sample_rate_hz).floor() as usize + 1);
+        let bins =
+            (n / 2 + 1).min((settings.max_hz * n as f64 / sample_rate_hz).floor() as usize + 1);
         let mut planner = RealFftPlanner::<f64>::new();
         StftBuilder {
             settings,
@@ -90,7 +91,9 @@ impl StftBuilder {
             out: Spectrogram {
                 settings,
                 times_s: Vec::new(),
-                frequency_hz: (0..bins).map(|k| k as f64 * sample_rate_hz / n as f64).collect(),
+                frequency_hz: (0..bins)
+                    .map(|k| k as f64 * sample_rate_hz / n as f64)
+                    .collect(),
                 amplitudes: [Vec::new(), Vec::new()],
             },
         }

@@ -13,12 +13,12 @@ use toml::{Table, Value};
 use crate::error::{number, ConfigError};
 
 mod fe;
-mod transient;
 mod keys;
+mod transient;
 pub use fe::{FeConfig, FeDiskConfig, FeElementConfig, MAX_REDUCED_DOF};
-pub use transient::TransientConfig;
 pub use keys::init_text;
 pub(crate) use keys::{KeySpec, OperatingKey, Range, KEYS};
+pub use transient::TransientConfig;
 
 /// The whole input: one field per TOML group (docs/model.md §8, §9.1).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -1317,15 +1317,16 @@ impl ConfigBuilder {
                 continue;
             }
             if group == "transient" {
-                let parsed = TransientConfig::deserialize(value).map_err(|e| ConfigError::Parse {
-                    origin: format!("{source} [transient]"),
-                    message: format!(
-                        "{}; the keys are {} (numbers; times_s and supply_hz are arrays, \
+                let parsed =
+                    TransientConfig::deserialize(value).map_err(|e| ConfigError::Parse {
+                        origin: format!("{source} [transient]"),
+                        message: format!(
+                            "{}; the keys are {} (numbers; times_s and supply_hz are arrays, \
                          revolutions_per_block a whole number)",
-                        e.to_string().trim_end(),
-                        transient::KEYS.join(", ")
-                    ),
-                })?;
+                            e.to_string().trim_end(),
+                            transient::KEYS.join(", ")
+                        ),
+                    })?;
                 self.transient = Some(parsed);
                 continue;
             }

@@ -121,8 +121,8 @@ impl SupplyProfile {
             return (self.supply_hz[last], 0.0);
         }
         let i = self.piece(t);
-        let slope = (self.supply_hz[i + 1] - self.supply_hz[i])
-            / (self.times_s[i + 1] - self.times_s[i]);
+        let slope =
+            (self.supply_hz[i + 1] - self.supply_hz[i]) / (self.times_s[i + 1] - self.times_s[i]);
         (self.supply_hz[i] + slope * (t - self.times_s[i]), slope)
     }
 
@@ -245,9 +245,18 @@ mod tests {
         }
         // Hand value: 40 + 75 + 2 · 20 cycles.
         assert!((p.cycles(7.0) - 155.0).abs() < 1e-12);
-        for (t0, dt) in [(1.9, 0.2), (0.5, 0.01), (4.99, 0.02), (-0.1, 0.3), (6.0, 1.0)] {
+        for (t0, dt) in [
+            (1.9, 0.2),
+            (0.5, 0.01),
+            (4.99, 0.02),
+            (-0.1, 0.3),
+            (6.0, 1.0),
+        ] {
             let exact = p.cycles(t0 + dt) - p.cycles(t0);
-            assert!((p.cycles_between(t0, dt) - exact).abs() < 1e-12, "{t0} {dt}");
+            assert!(
+                (p.cycles_between(t0, dt) - exact).abs() < 1e-12,
+                "{t0} {dt}"
+            );
         }
     }
 

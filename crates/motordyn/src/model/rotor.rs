@@ -237,14 +237,15 @@ impl RotorSystem {
         match &self.support {
             // F = n K_n (δ̇ (t - t_e))^(3/2): over the step it moves the rotor by about
             // (n K_n / m) δ̇^(3/2) h^(7/2).
-            Support::Nbb(b) => b
-                .next_contact_change_at(q, v, a, cage, cage_speed, h)
-                .map(|(tau, rate)| Kink {
-                    after_s: tau,
-                    displacement_m: b.count * b.contact_stiffness / self.mass
-                        * (rate * rate.sqrt())
-                        * (h * h * h * h.sqrt()),
-                }),
+            Support::Nbb(b) => {
+                b.next_contact_change_at(q, v, a, cage, cage_speed, h)
+                    .map(|(tau, rate)| Kink {
+                        after_s: tau,
+                        displacement_m: b.count * b.contact_stiffness / self.mass
+                            * (rate * rate.sqrt())
+                            * (h * h * h * h.sqrt()),
+                    })
+            }
             Support::Linear { .. } => None,
         }
     }

@@ -499,7 +499,8 @@ impl ThermalState {
         let (bearing_rise, bearing_heat) = match t.mode {
             ThermalMode::Prescribed => (t.bearing_temperature_c - t.reference_temperature_c, None),
             ThermalMode::Computed => {
-                let heat = BearingHeatInputs::of(config, geometry, speed_rpm, radial_load).solve()?;
+                let heat =
+                    BearingHeatInputs::of(config, geometry, speed_rpm, radial_load).solve()?;
                 let bearing = t.reference_temperature_c + heat.temperature_rise_k;
                 check_derived("thermal.bearing_temperature_c", bearing, "computed")?;
                 (heat.temperature_rise_k, Some(heat))

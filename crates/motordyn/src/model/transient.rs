@@ -6,8 +6,8 @@ use num_complex::Complex64;
 use std::f64::consts::TAU;
 
 use crate::error::SolverError;
-use crate::model::profile::SpeedSchedule;
 use crate::model::magnetic::MagneticPull;
+use crate::model::profile::SpeedSchedule;
 use crate::model::rotor::{rotation, RotorSystem, StepContext, Support};
 use crate::solve::{DynamicSystem, ForceAndStiffness, Kink, State};
 
@@ -120,7 +120,10 @@ impl TransientRotor<'_> {
                     Support::Nbb(b) => b.force(q, ctx.step.cage),
                     Support::Linear { stiffness: k } => [k * q[0], k * q[1]],
                 };
-                ((fb, [[0.0; 2]; 2]), (r.ump_force(q, &ctx.step).0, [[0.0; 2]; 2]))
+                (
+                    (fb, [[0.0; 2]; 2]),
+                    (r.ump_force(q, &ctx.step).0, [[0.0; 2]; 2]),
+                )
             };
         };
         let w = ctx.weight;
@@ -150,7 +153,10 @@ impl TransientRotor<'_> {
                 if STIFFNESS {
                     blend(a.force_and_stiffness(at, p), b.force_and_stiffness(at, p))
                 } else {
-                    blend((a.force(at, p), [[0.0; 2]; 2]), (b.force(at, p), [[0.0; 2]; 2]))
+                    blend(
+                        (a.force(at, p), [[0.0; 2]; 2]),
+                        (b.force(at, p), [[0.0; 2]; 2]),
+                    )
                 }
             }
             None => ([0.0; 2], [[0.0; 2]; 2]),
@@ -235,7 +241,6 @@ impl DynamicSystem for TransientRotor<'_> {
     }
 
     fn check_accepted(&self, t: f64, state: &State) -> Result<(), SolverError> {
-        self.rotor
-            .check_rub(t, self.schedule.shaft_angle(t), state)
+        self.rotor.check_rub(t, self.schedule.shaft_angle(t), state)
     }
 }

@@ -158,7 +158,10 @@ pub fn polar_svg(t: &OrderTracking, title: &str) -> PlotResult {
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour));
             // Mark the start and the end.
             if let (Some(a), Some(b)) = (points.first(), points.last()) {
-                chart.draw_series([Circle::new(*a, 4, colour.filled()), Circle::new(*b, 6, colour)])?;
+                chart.draw_series([
+                    Circle::new(*a, 4, colour.filled()),
+                    Circle::new(*b, 6, colour),
+                ])?;
             }
         }
         // The speed at a few points along the y trace.
@@ -188,7 +191,13 @@ pub fn orders_svg(t: &OrderTracking, title: &str) -> PlotResult {
             .orders
             .iter()
             .enumerate()
-            .map(|(i, o)| (o.name.clone(), colours[i % 3], against_speed(t, i, axis, false)))
+            .map(|(i, o)| {
+                (
+                    o.name.clone(),
+                    colours[i % 3],
+                    against_speed(t, i, axis, false),
+                )
+            })
             .collect()
     };
     check(&curves(0))?;
@@ -201,7 +210,13 @@ pub fn orders_svg(t: &OrderTracking, title: &str) -> PlotResult {
             "amplitude (µm)",
             &curves(0),
         )?;
-        panel(&areas[1], "Tracked orders, y", "speed (rpm)", "amplitude (µm)", &curves(1))
+        panel(
+            &areas[1],
+            "Tracked orders, y",
+            "speed (rpm)",
+            "amplitude (µm)",
+            &curves(1),
+        )
     })
 }
 
@@ -270,7 +285,10 @@ pub fn spectrogram_svg(g: &Spectrogram, axis: usize, title: &str) -> PlotResult 
     render_sized((1000, 650), |root| {
         let (plot, bar) = root.split_horizontally(900);
         let mut chart = ChartBuilder::on(&plot)
-            .caption(format!("Spectrogram of {name} — {title}"), ("sans-serif", 17))
+            .caption(
+                format!("Spectrogram of {name} — {title}"),
+                ("sans-serif", 17),
+            )
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(65)
@@ -324,16 +342,20 @@ pub fn warmup_svg(rows: &[ThermalRow], names: &[String], title: &str) -> PlotRes
         rows.iter().map(|r| (r.t_s / 60.0, f(r))).collect()
     };
     let temperatures: Vec<Curve> = vec![
-        ("bearing".into(), Y_COLOUR, minutes(|r| r.bearing_temperature_c)),
+        (
+            "bearing".into(),
+            Y_COLOUR,
+            minutes(|r| r.bearing_temperature_c),
+        ),
         ("core".into(), X_COLOUR, minutes(|r| r.core_temperature_c)),
-        ("winding".into(), THIRD, minutes(|r| r.winding_temperature_c)),
+        (
+            "winding".into(),
+            THIRD,
+            minutes(|r| r.winding_temperature_c),
+        ),
     ];
     check(&temperatures)?;
-    let clearance: Vec<Curve> = vec![(
-        "γ0".into(),
-        Y_COLOUR,
-        minutes(|r| r.clearance_per_side_um),
-    )];
+    let clearance: Vec<Curve> = vec![("γ0".into(), Y_COLOUR, minutes(|r| r.clearance_per_side_um))];
     let gap: Vec<Curve> = vec![("δ0".into(), X_COLOUR, minutes(|r| r.air_gap_mm))];
     let colours = [BLACK, X_COLOUR, THIRD];
     let lines: Vec<Curve> = names
@@ -358,10 +380,22 @@ pub fn warmup_svg(rows: &[ThermalRow], names: &[String], title: &str) -> PlotRes
             "temperature (°C)",
             &temperatures,
         )?;
-        panel(&areas[1], "Clearance per side", "time (min)", "γ0 (µm)", &clearance)?;
+        panel(
+            &areas[1],
+            "Clearance per side",
+            "time (min)",
+            "γ0 (µm)",
+            &clearance,
+        )?;
         panel(&areas[2], "Mean air gap", "time (min)", "δ0 (mm)", &gap)?;
         if lines.iter().any(|c| !c.2.is_empty()) {
-            panel(&areas[3], "Tracked lines, y", "time (min)", "amplitude (µm)", &lines)?;
+            panel(
+                &areas[3],
+                "Tracked lines, y",
+                "time (min)",
+                "amplitude (µm)",
+                &lines,
+            )?;
         }
         Ok(())
     })

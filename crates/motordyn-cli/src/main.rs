@@ -393,12 +393,24 @@ struct AnalyzeArgs {
     #[command(flatten)]
     band: BandArgs,
     /// Write analysis.json, spectrum.csv, envelope_spectrum.csv, kurtogram.csv (unless --band-hz
-    /// is given) and their figures into this folder.
+    /// is given) and their figures into this folder; with --nonstationary, nonstationary.json,
+    /// orders.csv, order_spectrum.csv and the order and spectrogram figures.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Print the analysis as JSON.
     #[arg(long)]
     json: bool,
+    /// A run-up, coast-down or warm-up: track 1×, 2× and f_vc against speed on the record's
+    /// shaft_angle_rad column or its tacho column, and take the STFT.
+    #[arg(long)]
+    nonstationary: bool,
+    /// With --nonstationary: whole revolutions per tracking block (default 8).
+    #[arg(
+        long = "revolutions-per-block",
+        value_name = "N",
+        requires = "nonstationary"
+    )]
+    revolutions_per_block: Option<usize>,
 }
 
 #[derive(Args)]
@@ -1544,6 +1556,47 @@ fn analyze(args: AnalyzeArgs) -> anyhow::Result<()> {
     args.out.as_deref().map(check_folder).transpose()?;
     let config = with_band(args.config.builder()?, args.band.band_hz)?.build()?;
     let record = motordyn::measured::load(&args.file, &args.record.flags(None))?;
+    if args.nonstationary {
+        use motordyn::measured::nonstationary as ns;
+        let a = ns::analyze_nonstationary(&record, &config, args.revolutions_per_block)?;
+        write_out(args.out.as_deref(), args.json, |dir| {
+            ns::write_nonstationary(dir, &a)
+        })?;
+        if args.json {
+            out!("{}", serde_json::to_string_pretty(&ns::report(&a))?);
+            return Ok(());
+        }
+        let rows = &a.orders.rows;
+        out!(
+            "{}: {} tracking blocks of {} revolutions, {:.1} → {:.1} rpm (angle from {})",
+            args.file.display(),
+            rows.len(),
+            a.orders.settings.revolutions_per_block,
+            rows.first().map_or(0.0, |r| r.speed_rpm),
+            rows.last().map_or(0.0, |r| r.speed_rpm),
+            match a.angle_source {
+                ns::AngleSource::Column => "shaft_angle_rad",
+                ns::AngleSource::Tacho => "the tacho",
+            }
+        );
+        for (axis, name) in [(0, "x"), (1, "y")].into_iter().filter(|(i, _)| a.axes[*i]) {
+            let best = rows
+                .iter()
+                .max_by(|p, q| {
+                    p.values[0][axis]
+                        .amplitude
+                        .total_cmp(&q.values[0][axis].amplitude)
+                })
+                .expect("at least one block");
+            out!(
+                "  1x peak {name}: {:.4} µm at {:.0} rpm (t = {:.2} s)",
+                best.values[0][axis].amplitude * 1e6,
+                best.speed_rpm,
+                best.t_s
+            );
+        }
+        return Ok(());
+    }
     let a = motordyn::measured::compare::analyze(&record, &config, args.record.resolution_hz)?;
     if let Some(dir) = &args.out {
         motordyn::measured::files::write_analysis(dir, &a)?;

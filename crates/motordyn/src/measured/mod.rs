@@ -6,6 +6,7 @@ pub mod calibrate;
 pub mod compare;
 pub mod diagnose;
 pub mod files;
+pub mod nonstationary;
 
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -153,6 +154,11 @@ pub struct MeasuredRecord {
     pub column_name: String,
     /// The record's metadata after flags overrode the sidecar.
     pub meta: Sidecar,
+    /// The shaft angle of each sample, rad: a `shaft_angle_rad` column (a simulated
+    /// transient's), for order tracking (docs/model.md §11.3).
+    pub shaft_angle_rad: Option<Vec<f64>>,
+    /// A once-per-revolution tacho column (`tacho…`, `keyphasor…`), in its own unit.
+    pub tacho: Option<Vec<f64>>,
 }
 
 /// Whether a column of that name is horizontal: its name starts with `x`, or with `fbx` for the
@@ -664,7 +670,7 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
     let names = table.names.take();
     // The analysed column, the x column paired with a vertical one, the unit, and the two
     // columns' names.
-    let (t, analysed, paired, unit, names_of) = match &names {
+    let (t, analysed, paired, unit, names_of, shaft) = match &names {
         Some(names) => {
             let n: Vec<String> = names.iter().map(|s| normalized(s)).collect();
             // The column of that name; else the one that is it with a unit (`y` finds `y_um`);
@@ -767,6 +773,18 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
                 }
             }
             let unit = named.or(flag_unit);
+            // The shaft's angle or a tacho, for order tracking.
+            let free = |i: &usize| Some(*i) != ti && *i != yi && Some(*i) != xi;
+            let angle_i = (0..n.len())
+                .filter(free)
+                .find(|&i| n[i] == "shaft_angle_rad");
+            let tacho_i = (0..n.len())
+                .filter(free)
+                .find(|&i| n[i].starts_with("tacho") || n[i].starts_with("keyphasor"));
+            let shaft = (
+                angle_i.map(|i| std::mem::take(&mut table.columns[i])),
+                tacho_i.map(|i| std::mem::take(&mut table.columns[i])),
+            );
             let time = ti.map(|i| {
                 let scale = if n[i].ends_with("ms") { 1e-3 } else { 1.0 };
                 let mut t = std::mem::take(&mut table.columns[i]);
@@ -782,6 +800,7 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
                     names[yi].clone(),
                     xi.map_or_else(String::new, |i| names[i].clone()),
                 ),
+                shaft,
             )
         }
         None => {
@@ -819,6 +838,7 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
                 x,
                 flag_unit,
                 (wanted.clone(), "x".to_string()),
+                (None, None),
             )
         }
     };
@@ -958,6 +978,8 @@ fn record_of(path: &Path, table: Table, meta: &Sidecar) -> Result<MeasuredRecord
         quantity,
         column_name,
         meta,
+        shaft_angle_rad: shaft.0,
+        tacho: shaft.1,
     })
 }
 

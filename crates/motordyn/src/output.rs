@@ -413,17 +413,17 @@ fn orders_header(t: &crate::analysis::orders::OrderTracking) -> Vec<String> {
     header
 }
 
-/// `orders.csv`, `order_spectrum.csv` and the order figures (Bode, polar, orders against speed,
-/// order spectrum) of a tracked record, into `dir`.
-pub fn write_orders(
+/// `orders.csv` and `order_spectrum.csv` of a tracked record, into `dir`, each name after
+/// `prefix`.
+pub fn write_orders_csv(
     dir: &Path,
+    prefix: &str,
     t: &crate::analysis::orders::OrderTracking,
-    title: &str,
 ) -> Result<Vec<PathBuf>, Error> {
     create_dir(dir)?;
     let header = orders_header(t);
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
-    let orders = dir.join("orders.csv");
+    let orders = dir.join(format!("{prefix}orders.csv"));
     write_csv(
         &orders,
         &header,
@@ -442,7 +442,7 @@ pub fn write_orders(
             row
         }),
     )?;
-    let spectrum = dir.join("order_spectrum.csv");
+    let spectrum = dir.join(format!("{prefix}order_spectrum.csv"));
     write_csv(
         &spectrum,
         &["order", "x_um", "y_um"],
@@ -454,7 +454,17 @@ pub fn write_orders(
             ]
         }),
     )?;
-    let mut written = vec![orders, spectrum];
+    Ok(vec![orders, spectrum])
+}
+
+/// `orders.csv`, `order_spectrum.csv` and the order figures (Bode, polar, orders against speed,
+/// order spectrum) of a tracked record, into `dir`.
+pub fn write_orders(
+    dir: &Path,
+    t: &crate::analysis::orders::OrderTracking,
+    title: &str,
+) -> Result<Vec<PathBuf>, Error> {
+    let mut written = write_orders_csv(dir, "", t)?;
     if t.rows.is_empty() {
         return Ok(written);
     }
@@ -509,59 +519,8 @@ pub fn write_transient(
     written.extend(write_orders(dir, &result.orders, &title)?);
     written.extend(write_spectrogram(dir, &result.spectrogram, &title)?);
     if !result.thermal.is_empty() {
-        let names: Vec<String> = result
-            .orders
-            .settings
-            .orders
-            .iter()
-            .map(|o| o.name.clone())
-            .collect();
-        let mut header: Vec<String> = [
-            "t_s",
-            "bearing_temperature_c",
-            "core_temperature_c",
-            "clearance_per_side_um",
-            "air_gap_mm",
-            "friction_heat_w",
-        ]
-        .map(String::from)
-        .to_vec();
-        for n in &names {
-            header.push(format!("x_{n}_um"));
-            header.push(format!("y_{n}_um"));
-        }
-        header.extend(["speed_rpm", "winding_temperature_c", "bearing_load_n"].map(String::from));
-        let header: Vec<&str> = header.iter().map(String::as_str).collect();
-        let thermal = dir.join("thermal.csv");
-        write_csv(
-            &thermal,
-            &header,
-            result.thermal.iter().map(|r| {
-                let mut row = vec![
-                    format!("{:.6}", r.t_s),
-                    format!("{:.6}", r.bearing_temperature_c),
-                    format!("{:.6}", r.core_temperature_c),
-                    format!("{:.6}", r.clearance_per_side_um),
-                    format!("{:.9}", r.air_gap_mm),
-                    format!("{:.6}", r.friction_heat_w),
-                ];
-                for i in 0..names.len() {
-                    // Empty before the first tracking block.
-                    for axis in 0..2 {
-                        row.push(
-                            r.lines_um
-                                .get(i)
-                                .map_or(String::new(), |l| format!("{:.9e}", l[axis])),
-                        );
-                    }
-                }
-                row.push(format!("{:.4}", r.speed_rpm));
-                row.push(format!("{:.6}", r.winding_temperature_c));
-                row.push(format!("{:.6}", r.bearing_load_n));
-                row
-            }),
-        )?;
-        written.push(thermal);
+        let names = order_names(result);
+        written.push(write_thermal_csv(dir, "", result)?);
         let svg = plot::transient::warmup_svg(&result.thermal, &names, &title)
             .map_err(|e| Error::output(dir, e))?;
         written.extend(write_figure(dir, "warmup", &svg)?);
@@ -577,4 +536,71 @@ pub fn write_transient(
         .collect();
     write_json(&json, &serde_json::json!({ "summary": s, "files": files }))?;
     Ok(written)
+}
+
+/// The names of the tracked orders: `1x`, `2x`, `fvc`.
+fn order_names(result: &crate::transient::TransientResult) -> Vec<String> {
+    result
+        .orders
+        .settings
+        .orders
+        .iter()
+        .map(|o| o.name.clone())
+        .collect()
+}
+
+/// A warm-up's `thermal.csv` into `dir` (docs/model.md §11.4), its name after `prefix`.
+pub fn write_thermal_csv(
+    dir: &Path,
+    prefix: &str,
+    result: &crate::transient::TransientResult,
+) -> Result<PathBuf, Error> {
+    create_dir(dir)?;
+    let names = order_names(result);
+    let mut header: Vec<String> = [
+        "t_s",
+        "bearing_temperature_c",
+        "core_temperature_c",
+        "clearance_per_side_um",
+        "air_gap_mm",
+        "friction_heat_w",
+    ]
+    .map(String::from)
+    .to_vec();
+    for n in &names {
+        header.push(format!("x_{n}_um"));
+        header.push(format!("y_{n}_um"));
+    }
+    header.extend(["speed_rpm", "winding_temperature_c", "bearing_load_n"].map(String::from));
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    let thermal = dir.join(format!("{prefix}thermal.csv"));
+    write_csv(
+        &thermal,
+        &header,
+        result.thermal.iter().map(|r| {
+            let mut row = vec![
+                format!("{:.6}", r.t_s),
+                format!("{:.6}", r.bearing_temperature_c),
+                format!("{:.6}", r.core_temperature_c),
+                format!("{:.6}", r.clearance_per_side_um),
+                format!("{:.9}", r.air_gap_mm),
+                format!("{:.6}", r.friction_heat_w),
+            ];
+            for i in 0..names.len() {
+                // Empty before the first tracking block.
+                for axis in 0..2 {
+                    row.push(
+                        r.lines_um
+                            .get(i)
+                            .map_or(String::new(), |l| format!("{:.9e}", l[axis])),
+                    );
+                }
+            }
+            row.push(format!("{:.4}", r.speed_rpm));
+            row.push(format!("{:.6}", r.winding_temperature_c));
+            row.push(format!("{:.6}", r.bearing_load_n));
+            row
+        }),
+    )?;
+    Ok(thermal)
 }

@@ -234,7 +234,8 @@ mod tests {
     #[test]
     fn cycles_are_the_exact_integral_of_the_table() {
         let p = SupplyProfile::table(vec![0.0, 2.0, 5.0], vec![10.0, 30.0, 20.0], "t").unwrap();
-        let n = 50_000;
+        // A grid through both breakpoints (2 s, 5 s).
+        let n = 70_000;
         let dt = 7.0 / n as f64;
         let mut sum = 0.0;
         for i in 0..n {

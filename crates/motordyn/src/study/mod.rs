@@ -12,6 +12,7 @@ pub(crate) mod orbit;
 pub(crate) mod plots;
 pub(crate) mod report;
 mod tables;
+mod transients;
 
 use rayon::prelude::*;
 use std::path::Path;
@@ -353,18 +354,20 @@ pub fn run_study(
     };
     let sweep = run_sweep(base, &study_points(), out, &options)?;
     let interactions = interaction::interactions(base, &config, &sweep.records)?;
+    let transients = transients::Transients::run(&config, options.threads)?;
     let data = StudyData {
         records: &sweep.records,
     };
     let mut findings = findings::check(&data, &interactions, &config);
-    let figures = figures(&data, &interactions).map_err(|e| Error::output(out, e))?;
+    let mut figures = figures(&data, &interactions).map_err(|e| Error::output(out, e))?;
+    figures.extend(transients.figures().map_err(|e| Error::output(out, e))?);
     for f in &mut findings {
         f.figures
             .retain(|name| figures.iter().any(|g| g.name == *name));
     }
     // The folders are the study's own (the sweep refused a foreign folder): clear them, so that
     // no figure or table of an earlier run is left beside this run's.
-    for dir in ["figures", "tables"] {
+    for dir in ["figures", "tables", "transients"] {
         let path = out.join(dir);
         if path.is_dir() {
             std::fs::remove_dir_all(&path).map_err(|e| Error::output(&path, e))?;
@@ -381,7 +384,9 @@ pub fn run_study(
         })
     })?;
     let mut tables = tables(&data, &interactions);
+    tables.push(transients.table());
     tables.push(solver_table(&sweep));
+    transients.write(out)?;
     for t in &tables {
         let path = out.join("tables").join(format!("{}.csv", t.name));
         let bytes = t.csv().map_err(|e| Error::output(&path, e))?;

@@ -151,7 +151,10 @@ pub(crate) fn index_html(
         "<p>Case 1, the eight speeds of the study's table at the prescribed temperatures (bearing {} °C, core {} °C); case 2, 30-50 °C at \
          1196, 1795 and 2394 rpm; each for the linear, ump-only, nbb-only and coupled cases. Beside \
          them, the core and the bearing heated alone at 1196 rpm, and a computed-thermal speed \
-         sweep. {}.</p>",
+         sweep. {}. Then two transients of the coupled rig (docs/model.md §11): a run-up of the \
+         inverter from 10 to 45 Hz in 60 s, and a one-hour cold-start warm-up at the configured \
+         speed; their figures are the runup_* and warmup figures, their figures in the table \
+         transients, their tracked orders and thermal steps in transients/.</p>",
         config.thermal.bearing_temperature_c,
         config.thermal.core_temperature_c,
         escape(&crate::study::solver_totals(sweep, true))

@@ -104,7 +104,7 @@ fn rk4_linear(
     let add = |s: [f64; 4], k: [f64; 4], a: f64| std::array::from_fn(|i| s[i] + a * k[i]);
     for n in 0..start + (samples - 1) * sub + 1 {
         let t = (n as f64 - start as f64) * h;
-        if n >= start && (n - start) % sub == 0 {
+        if n >= start && (n - start).is_multiple_of(sub) {
             out.push([s[0], s[1]]);
         }
         let k1 = rhs(t, s);

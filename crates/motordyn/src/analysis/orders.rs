@@ -368,7 +368,8 @@ pub fn angle_from_tacho(t: &[f64], tacho: &[f64]) -> Option<Vec<f64>> {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
             (a.min(v), b.max(v))
         });
-    if !(hi > lo) {
+    // Also None for a NaN or a flat signal.
+    if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
         return None;
     }
     let level = 0.5 * (lo + hi);

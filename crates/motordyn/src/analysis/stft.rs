@@ -172,6 +172,6 @@ mod tests {
         assert!(g.amplitudes[1][5].iter().all(|a| a.abs() < 1e-9));
         // A long record keeps at most MAX_FRAMES frames.
         let long = StftSettings::for_record(2049.0, 7_376_400, 225.0);
-        assert!((7_376_400 - long.segment as u64) / long.hop as u64 + 1 <= MAX_FRAMES);
+        assert!((7_376_400 - long.segment as u64) / (long.hop as u64) < MAX_FRAMES);
     }
 }

@@ -88,7 +88,9 @@ pub fn analyze_nonstationary(
         ))
         .into());
     }
-    if let Some(i) = (1..n).find(|&i| !(angle[i] > angle[i - 1])) {
+    if let Some(i) =
+        (1..n).find(|&i| angle[i].partial_cmp(&angle[i - 1]) != Some(std::cmp::Ordering::Greater))
+    {
         return Err(format(format!(
             "the shaft angle does not increase at sample {i} ({} then {} rad): the shaft must \
              turn one way, faster than zero",

@@ -51,7 +51,7 @@ impl SupplyProfile {
             )));
         }
         for (i, w) in times_s.windows(2).enumerate() {
-            if !(w[1] > w[0]) || !w[1].is_finite() {
+            if w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater) || !w[1].is_finite() {
                 return Err(bad(format!(
                     "times_s must increase strictly: times_s[{}] = {} follows {}",
                     i + 1,

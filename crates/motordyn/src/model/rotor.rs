@@ -167,28 +167,19 @@ impl RotorSystem {
         cage: [f64; 2],
         pulsation: Complex64,
     ) -> StepContext {
-        let amplitude = self.mass
-            * self.unbalance_eccentricity
-            * self.rotor_angular_speed
-            * self.rotor_angular_speed;
-        StepContext {
-            drop: match &self.support {
-                Support::Nbb(b) => b.ball_drop(t),
-                Support::Linear { .. } => None,
-            },
-            cage,
-            pulsation,
+        let mut ctx = self.context_at_speed(
             unbalance,
             dynamic_offset,
-            gap_offset: [
-                self.static_eccentricity[0] + dynamic_offset.re,
-                self.static_eccentricity[1] + dynamic_offset.im,
-            ],
-            external: [
-                amplitude * unbalance.re,
-                amplitude * unbalance.im - self.mass * self.gravity,
-            ],
-        }
+            cage,
+            pulsation,
+            self.rotor_angular_speed,
+            0.0,
+        );
+        ctx.drop = match &self.support {
+            Support::Nbb(b) => b.ball_drop(t),
+            Support::Linear { .. } => None,
+        };
+        ctx
     }
 
     /// The context at a time-varying speed (docs/model.md §11.1): the unbalance force

@@ -19,6 +19,9 @@ Quick start::
   them cleanly.
 - :func:`fault_dataset`: a labelled fault dataset in parallel in Rust, as ``motordyn sweep
   faults`` → :class:`Dataset`, the arrays of its ``dataset.npz``.
+- :func:`runup` and :func:`warmup`: a VFD run-up or coast-down, and a cold-start warm-up, as
+  ``motordyn runup`` and ``motordyn warmup`` → :class:`Transient`: the tracked orders, the
+  thermal steps and the record as numpy arrays.
 - :func:`bearing`: the bearing calculator.
 - :func:`analyze`: a measured record (a file or an array) analysed as a simulated one →
   :class:`Analysis`.
@@ -36,6 +39,7 @@ from ._errors import ConfigError, InternalError, MotordynError, RecordError, Sol
 from ._measured import Analysis, analyze, diagnose
 from ._run import Result, bearing, run
 from ._sweep import Dataset, Table, fault_dataset, sweep
+from ._transient import Transient, runup, warmup
 
 __version__: str = _core.__version__
 
@@ -51,6 +55,9 @@ __all__ = [
     "analyze",
     "diagnose",
     "Analysis",
+    "runup",
+    "warmup",
+    "Transient",
     "MotordynError",
     "ConfigError",
     "SolveError",

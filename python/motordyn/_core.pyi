@@ -35,6 +35,27 @@ class NativeAnalysis:
     def diagnosis_json(self) -> Optional[str]: ...
     def spectrum(self) -> Tuple[Array, Array, Optional[Array]]: ...
 
+class NativeTransient:
+    def summary_json(self) -> str: ...
+    def orders(self) -> Dict[str, Array]: ...
+    def thermal(self) -> Dict[str, Array]: ...
+    def record(self) -> Optional[Dict[str, Array]]: ...
+
+def transient(
+    kind: str,
+    config: Optional[NativeConfig] = None,
+    set: Sequence[Tuple[str, Any]] = ...,
+    case: Optional[str] = None,
+    speed_rpm: Optional[float] = None,
+    supply_hz: Optional[float] = None,
+    from_hz: Optional[float] = None,
+    to_hz: Optional[float] = None,
+    duration_s: Optional[float] = None,
+    coast_down: bool = False,
+    thermal_step_s: Optional[float] = None,
+    dynamics: bool = True,
+    keep_record: bool = False,
+) -> NativeTransient: ...
 def run(
     config: Optional[NativeConfig] = None,
     case: Optional[str] = None,

@@ -13,6 +13,8 @@
 //!   released; Ctrl-C stops it through the library's cancellation hook.
 //! - `measured.rs`, `bearing`, `analyze_file` and `analyze_samples`:
 //!   `motordyn bearing` and `motordyn analyze`.
+//! - `transient.rs`, `transient`: `motordyn runup` and `motordyn warmup`, with the GIL
+//!   released; `NativeTransient` holds the tracked orders, the thermal steps and the record.
 //!
 //! Errors become the package's exceptions (`errors.rs`): `ConfigError` names the key, the value and
 //! the allowed range, `SolveError` the time and the state. A panic is caught at the boundary and
@@ -25,6 +27,7 @@ mod errors;
 mod measured;
 mod run;
 mod sweep;
+mod transient;
 
 /// The native core of the motordyn package; use the `motordyn` package, not this module.
 #[pymodule(name = "_core")]
@@ -37,6 +40,8 @@ mod core {
     use crate::run::{run, runs_in_progress, time_library_run, NativeRun};
     #[pymodule_export]
     use crate::sweep::{fault_dataset, sweep};
+    #[pymodule_export]
+    use crate::transient::{transient, NativeTransient};
 
     use pyo3::prelude::*;
 

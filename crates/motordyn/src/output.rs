@@ -89,12 +89,14 @@ where
     w.into_inner().map_err(|e| e.into_error().into())
 }
 
+/// A number in scientific notation with ten significant digits, as every CSV of numbers has it.
+fn sci(v: f64) -> String {
+    format!("{v:.9e}")
+}
+
 /// A CSV table of numbers in scientific notation with ten significant digits.
 fn csv_bytes(header: &[&str], rows: impl Iterator<Item = Vec<f64>>) -> Result<Vec<u8>, csv::Error> {
-    csv_table(
-        header,
-        rows.map(|row| row.into_iter().map(|v| format!("{v:.9e}"))),
-    )
+    csv_table(header, rows.map(|row| row.into_iter().map(sci)))
 }
 
 /// Write a JSON file, pretty-printed, atomically.
@@ -402,7 +404,7 @@ impl ResponseStream {
 
 /// The header of `orders.csv`: `t_s, speed_rpm, supply_hz`, then for each tracked order
 /// `x_O_um, x_O_phase_deg, y_O_um, y_O_phase_deg`.
-fn orders_header(t: &crate::analysis::orders::OrderTracking) -> Vec<String> {
+pub fn orders_header(t: &crate::analysis::orders::OrderTracking) -> Vec<String> {
     let mut header: Vec<String> = ["t_s", "speed_rpm", "supply_hz"].map(String::from).to_vec();
     for o in &t.settings.orders {
         for axis in ["x", "y"] {
@@ -428,15 +430,11 @@ pub fn write_orders_csv(
         &orders,
         &header,
         t.rows.iter().map(|r| {
-            let mut row = vec![
-                format!("{:.6}", r.t_s),
-                format!("{:.4}", r.speed_rpm),
-                format!("{:.6}", r.supply_hz),
-            ];
+            let mut row = vec![sci(r.t_s), sci(r.speed_rpm), sci(r.supply_hz)];
             for v in &r.values {
                 for a in v {
-                    row.push(format!("{:.9e}", a.amplitude * 1e6));
-                    row.push(format!("{:.4}", a.phase_deg));
+                    row.push(sci(a.amplitude * 1e6));
+                    row.push(sci(a.phase_deg));
                 }
             }
             row
@@ -448,9 +446,9 @@ pub fn write_orders_csv(
         &["order", "x_um", "y_um"],
         t.spectrum_orders.iter().enumerate().map(|(k, o)| {
             [
-                format!("{o:.6}"),
-                format!("{:.9e}", t.spectrum[0][k] * 1e6),
-                format!("{:.9e}", t.spectrum[1][k] * 1e6),
+                sci(*o),
+                sci(t.spectrum[0][k] * 1e6),
+                sci(t.spectrum[1][k] * 1e6),
             ]
         }),
     )?;
@@ -557,6 +555,38 @@ pub fn write_thermal_csv(
 ) -> Result<PathBuf, Error> {
     create_dir(dir)?;
     let names = order_names(result);
+    let header = thermal_header(&names);
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    let thermal = dir.join(format!("{prefix}thermal.csv"));
+    write_csv(
+        &thermal,
+        &header,
+        result.thermal.iter().map(|r| {
+            let mut row: Vec<String> = [
+                r.t_s,
+                r.bearing_temperature_c,
+                r.core_temperature_c,
+                r.clearance_per_side_um,
+                r.air_gap_mm,
+                r.friction_heat_w,
+            ]
+            .map(sci)
+            .to_vec();
+            for i in 0..names.len() {
+                // Empty before the first tracking block.
+                for axis in 0..2 {
+                    row.push(r.lines_um.get(i).map_or(String::new(), |l| sci(l[axis])));
+                }
+            }
+            row.extend([r.speed_rpm, r.winding_temperature_c, r.bearing_load_n].map(sci));
+            row
+        }),
+    )?;
+    Ok(thermal)
+}
+
+/// The header of `thermal.csv` for the tracked orders `names` (docs/model.md §11.4).
+pub fn thermal_header(names: &[String]) -> Vec<String> {
     let mut header: Vec<String> = [
         "t_s",
         "bearing_temperature_c",
@@ -567,40 +597,10 @@ pub fn write_thermal_csv(
     ]
     .map(String::from)
     .to_vec();
-    for n in &names {
+    for n in names {
         header.push(format!("x_{n}_um"));
         header.push(format!("y_{n}_um"));
     }
     header.extend(["speed_rpm", "winding_temperature_c", "bearing_load_n"].map(String::from));
-    let header: Vec<&str> = header.iter().map(String::as_str).collect();
-    let thermal = dir.join(format!("{prefix}thermal.csv"));
-    write_csv(
-        &thermal,
-        &header,
-        result.thermal.iter().map(|r| {
-            let mut row = vec![
-                format!("{:.6}", r.t_s),
-                format!("{:.6}", r.bearing_temperature_c),
-                format!("{:.6}", r.core_temperature_c),
-                format!("{:.6}", r.clearance_per_side_um),
-                format!("{:.9}", r.air_gap_mm),
-                format!("{:.6}", r.friction_heat_w),
-            ];
-            for i in 0..names.len() {
-                // Empty before the first tracking block.
-                for axis in 0..2 {
-                    row.push(
-                        r.lines_um
-                            .get(i)
-                            .map_or(String::new(), |l| format!("{:.9e}", l[axis])),
-                    );
-                }
-            }
-            row.push(format!("{:.4}", r.speed_rpm));
-            row.push(format!("{:.6}", r.winding_temperature_c));
-            row.push(format!("{:.6}", r.bearing_load_n));
-            row
-        }),
-    )?;
-    Ok(thermal)
+    header
 }

@@ -1558,6 +1558,22 @@ fn analyze(args: AnalyzeArgs) -> anyhow::Result<()> {
     let record = motordyn::measured::load(&args.file, &args.record.flags(None))?;
     if args.nonstationary {
         use motordyn::measured::nonstationary as ns;
+        for (flag, given) in [
+            ("--speed-rpm", args.record.speed_rpm.is_some()),
+            ("--supply-hz", args.record.supply_hz.is_some()),
+            ("--resolution-hz", args.record.resolution_hz.is_some()),
+        ] {
+            if given {
+                return Err(motordyn::ConfigError::Inconsistent {
+                    keys: format!("{flag}, --nonstationary"),
+                    message: "order tracking takes the speed from the record's shaft angle \
+                              (its supply_hz column follows from it with the configuration's \
+                              slip and pole pairs): leave the flag out"
+                        .into(),
+                }
+                .into());
+            }
+        }
         let a = ns::analyze_nonstationary(&record, &config, args.revolutions_per_block)?;
         write_out(args.out.as_deref(), args.json, |dir| {
             ns::write_nonstationary(dir, &a)
@@ -1905,6 +1921,17 @@ fn runup(args: RunupArgs) -> anyhow::Result<()> {
 }
 
 fn warmup(args: WarmupArgs) -> anyhow::Result<()> {
+    if let Some(t) = args.point.temperature_c {
+        return Err(motordyn::ConfigError::Inconsistent {
+            keys: "--temperature-c".into(),
+            message: format!(
+                "{} °C: a warm-up starts cold, every part at thermal.reference_temperature_c \
+                 (set that key for another ambient)",
+                motordyn::error::number(t)
+            ),
+        }
+        .into());
+    }
     let config = args.point.apply(args.config.builder()?).build()?;
     let spec = motordyn::transient::TransientSpec::warmup_from(
         &config,
@@ -1943,6 +1970,13 @@ fn transient(
     });
     progress.finish();
     let result = result?;
+    if spec.dynamics && result.orders.rows.is_empty() {
+        eprintln!(
+            "warning: no tracking block: the record spans fewer than {} revolutions, so \
+             orders.csv is empty and there are no order figures",
+            result.summary.revolutions_per_block
+        );
+    }
     let mut files = Vec::new();
     if let Some(dir) = &out.out {
         let mut streamed = Vec::new();
@@ -1990,7 +2024,7 @@ fn transient(
         motordyn::error::number(s.sample_rate_hz),
         s.order_blocks
     );
-    if let Some([x, y]) = &s.peak_1x {
+    if let Some(motordyn::transient::AxisPeaks { x, y }) = &s.peak_1x {
         out!(
             "  1x peak          x {:.4} µm at {:.0} rpm, y {:.4} µm at {:.0} rpm",
             x.amplitude_um,
@@ -2000,11 +2034,13 @@ fn transient(
         );
     }
     out!(
-        "  final state      t = {} s, {:.1} rpm, x = {:.4} µm, y = {:.4} µm",
+        "  final state      t = {} s, {:.1} rpm{}",
         motordyn::error::number(f.t_s),
         f.speed_rpm,
-        f.x_um,
-        f.y_um
+        match (f.x_um, f.y_um) {
+            (Some(x), Some(y)) => format!(", x = {x:.4} µm, y = {y:.4} µm"),
+            _ => String::new(),
+        }
     );
     out!(
         "  temperatures     bearing {:.3} °C, core {:.3} °C, winding {:.3} °C; clearance {:.4} µm per side, air gap {:.5} mm",

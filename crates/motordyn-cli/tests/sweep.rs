@@ -425,8 +425,9 @@ fn the_study_writes_every_figure_table_and_finding() {
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
     let svgs = figures.iter().filter(|f| f.ends_with(".svg")).count();
-    // Figure 1 per speed, figures 2-5, two waterfalls per case, 7, 8a, 8b, 9, 10 and 11.
-    assert_eq!(svgs, 8 + 4 + 6 + 3 + 3, "{figures:?}");
+    // Figure 1 per speed, figures 2-5, two waterfalls per case, 7, 8a, 8b, 9, 10 and 11, and
+    // the run-up's Bode, polar, orders and spectrogram and the warm-up's course.
+    assert_eq!(svgs, 8 + 4 + 6 + 3 + 3 + 5, "{figures:?}");
     for f in figures.iter().filter(|f| f.ends_with(".svg")) {
         let png = dir.path().join("figures").join(f.replace(".svg", ".png"));
         let bytes = std::fs::read(&png).unwrap();

@@ -104,6 +104,9 @@ fn a_runup_writes_its_record_orders_and_figures_and_analyze_tracks_the_record_al
         rows(&out.join("orders.csv")),
         rows(&again.join("orders.csv")),
     );
+    // The first block starts at the record's first sample: its middle, 4 revolutions in at
+    // about 20 rev/s.
+    assert!(a[0][0] < 0.25, "first block at {} s", a[0][0]);
     assert_eq!(a.len(), b.len());
     for (ra, rb) in a.iter().zip(&b) {
         for c in [3, 5, 7, 9] {
@@ -227,11 +230,67 @@ fn bad_transients_are_refused_by_name_and_leave_no_partial_record() {
         .map(|d| d.map(|e| e.unwrap().file_name()).collect())
         .unwrap_or_default();
     assert!(left.is_empty(), "left behind: {left:?}");
+    // A ramp runs upward, and a table is not overridden by a ramp's flags.
+    assert_clean_error(
+        &["runup", "--from-hz", "45", "--to-hz", "10"],
+        &["--from-hz", "--coast-down"],
+    );
+    std::fs::write(
+        &file,
+        "[transient]\ntimes_s = [0.0, 1.0]\nsupply_hz = [10.0, 20.0]\n",
+    )
+    .unwrap();
+    assert_clean_error(
+        &[
+            "runup",
+            "--config",
+            file.to_str().unwrap(),
+            "--duration-s",
+            "2",
+        ],
+        &["table or the ramp"],
+    );
+    // A warm-up runs at the operating point, from cold.
+    assert_clean_error(
+        &["warmup", "--config", file.to_str().unwrap()],
+        &["transient.times_s"],
+    );
+    assert_clean_error(
+        &["warmup", "--temperature-c", "80"],
+        &["--temperature-c", "reference_temperature_c"],
+    );
+    // Too few samples a revolution for order tracking.
+    assert_clean_error(
+        &[
+            "runup",
+            "--from-hz",
+            "900",
+            "--to-hz",
+            "1000",
+            "--duration-s",
+            "0.5",
+        ],
+        &["solver.sample_rate_hz", "samples a revolution"],
+    );
     // Order tracking needs an angle.
     let record = dir.path().join("r.csv");
     std::fs::write(&record, "t_s,y_um\n0,1\n0.001,2\n0.002,1\n").unwrap();
     assert_clean_error(
         &["analyze", record.to_str().unwrap(), "--nonstationary"],
         &["shaft_angle_rad", "tacho"],
+    );
+    // A tacho with a missed pulse gives no angle.
+    let mut text = String::from("t_s,y_um,tacho\n");
+    for i in 0..4000 {
+        let t = i as f64 / 2000.0;
+        let turn = (t * 20.0).fract();
+        let missed = (t * 20.0) as i64 == 30;
+        let pulse = if turn < 0.1 && !missed { 1.0 } else { 0.0 };
+        text += &format!("{t},{},{pulse}\n", (std::f64::consts::TAU * 20.0 * t).cos());
+    }
+    std::fs::write(&record, text).unwrap();
+    assert_clean_error(
+        &["analyze", record.to_str().unwrap(), "--nonstationary"],
+        &["tacho", "missed pulse"],
     );
 }

@@ -94,6 +94,51 @@ fn sci(v: f64) -> String {
     format!("{v:.9e}")
 }
 
+/// [`sci`], or an empty cell for a value that is not there (NaN: an axis the record lacks).
+fn cell(v: f64) -> String {
+    if v.is_finite() {
+        sci(v)
+    } else {
+        String::new()
+    }
+}
+
+/// Every file a transient or a non-stationary analysis can write into its folder.
+const TRANSIENT_FILES: [&str; 20] = [
+    "response.csv",
+    "orders.csv",
+    "order_spectrum.csv",
+    "thermal.csv",
+    "transient.json",
+    "nonstationary.json",
+    "bode_1x.svg",
+    "bode_1x.png",
+    "polar_1x.svg",
+    "polar_1x.png",
+    "orders.svg",
+    "orders.png",
+    "order_spectrum.svg",
+    "order_spectrum.png",
+    "spectrogram_x.svg",
+    "spectrogram_x.png",
+    "spectrogram_y.svg",
+    "spectrogram_y.png",
+    "warmup.svg",
+    "warmup.png",
+];
+
+/// Remove the files of an earlier transient in `dir` that this one did not write (`written`),
+/// so that none is mistaken for its own.
+pub fn remove_stale(dir: &Path, written: &[PathBuf]) -> Result<(), Error> {
+    for name in TRANSIENT_FILES {
+        let path = dir.join(name);
+        if path.is_file() && !written.iter().any(|w| w.file_name() == path.file_name()) {
+            std::fs::remove_file(&path).map_err(|e| Error::output(&path, e))?;
+        }
+    }
+    Ok(())
+}
+
 /// A CSV table of numbers in scientific notation with ten significant digits.
 fn csv_bytes(header: &[&str], rows: impl Iterator<Item = Vec<f64>>) -> Result<Vec<u8>, csv::Error> {
     csv_table(header, rows.map(|row| row.into_iter().map(sci)))
@@ -349,7 +394,12 @@ impl ResponseStream {
     pub fn create(dir: &Path) -> Result<Self, Error> {
         create_dir(dir)?;
         let path = dir.join("response.csv");
-        let tmp = tempfile::NamedTempFile::new_in(dir).map_err(|e| Error::output(&path, e))?;
+        // A name that says what it is, should a killed run leave it behind.
+        let tmp = tempfile::Builder::new()
+            .prefix(".response.csv.")
+            .suffix(".partial")
+            .tempfile_in(dir)
+            .map_err(|e| Error::output(&path, e))?;
         let file = tmp.reopen().map_err(|e| Error::output(&path, e))?;
         let mut writer = std::io::BufWriter::with_capacity(1 << 20, file);
         writeln!(writer, "{}", TRANSIENT_RESPONSE_COLUMNS.join(","))
@@ -433,13 +483,16 @@ pub fn write_orders_csv(
             let mut row = vec![sci(r.t_s), sci(r.speed_rpm), sci(r.supply_hz)];
             for v in &r.values {
                 for a in v {
-                    row.push(sci(a.amplitude * 1e6));
-                    row.push(sci(a.phase_deg));
+                    row.push(cell(a.amplitude * 1e6));
+                    row.push(cell(a.phase_deg));
                 }
             }
             row
         }),
     )?;
+    if t.rows.is_empty() {
+        return Ok(vec![orders]);
+    }
     let spectrum = dir.join(format!("{prefix}order_spectrum.csv"));
     write_csv(
         &spectrum,
@@ -447,8 +500,8 @@ pub fn write_orders_csv(
         t.spectrum_orders.iter().enumerate().map(|(k, o)| {
             [
                 sci(*o),
-                sci(t.spectrum[0][k] * 1e6),
-                sci(t.spectrum[1][k] * 1e6),
+                cell(t.spectrum[0][k] * 1e6),
+                cell(t.spectrum[1][k] * 1e6),
             ]
         }),
     )?;
@@ -487,7 +540,8 @@ pub fn write_spectrogram(
 ) -> Result<Vec<PathBuf>, Error> {
     create_dir(dir)?;
     let mut written = Vec::new();
-    if g.times_s.is_empty() {
+    // One frame is no picture of a course in time.
+    if g.times_s.len() < 2 {
         return Ok(written);
     }
     for (axis, name) in [(0, "spectrogram_x"), (1, "spectrogram_y")] {
@@ -514,8 +568,12 @@ pub fn write_transient(
         s.end_speed_rpm,
         crate::error::number(s.duration_s)
     );
-    written.extend(write_orders(dir, &result.orders, &title)?);
-    written.extend(write_spectrogram(dir, &result.spectrogram, &title)?);
+    create_dir(dir)?;
+    // Without the dynamics there is no record to track.
+    if s.samples > 0 {
+        written.extend(write_orders(dir, &result.orders, &title)?);
+        written.extend(write_spectrogram(dir, &result.spectrogram, &title)?);
+    }
     if !result.thermal.is_empty() {
         let names = order_names(result);
         written.push(write_thermal_csv(dir, "", result)?);
@@ -533,6 +591,7 @@ pub fn write_transient(
         })
         .collect();
     write_json(&json, &serde_json::json!({ "summary": s, "files": files }))?;
+    remove_stale(dir, &written)?;
     Ok(written)
 }
 

@@ -69,8 +69,11 @@ pub struct TransientSpec {
     pub revolutions_per_block: Option<usize>,
 }
 
-/// The default thermal step of a warm-up, s.
+/// The default thermal step of a warm-up, s (the duration, when shorter).
 pub const DEFAULT_THERMAL_STEP_S: f64 = 10.0;
+
+/// The shortest thermal step, s: a day of warm-up is then at most 864,000 rows.
+pub const MIN_THERMAL_STEP_S: f64 = 0.1;
 
 impl TransientSpec {
     /// A VFD ramp from `from_hz` to `to_hz` over `duration_s`, or back down with `coast_down`,
@@ -81,6 +84,18 @@ impl TransientSpec {
         duration_s: f64,
         coast_down: bool,
     ) -> Result<Self, ConfigError> {
+        if from_hz.partial_cmp(&to_hz) != Some(std::cmp::Ordering::Less) {
+            return Err(ConfigError::Inconsistent {
+                keys: "--from-hz, --to-hz (transient.from_hz, transient.to_hz)".into(),
+                message: format!(
+                    "from {} Hz to {} Hz: a ramp runs from a lower to a higher supply \
+                     frequency (--coast-down runs it back down); a constant speed is `motordyn \
+                     run` or `motordyn warmup`",
+                    crate::error::number(from_hz),
+                    crate::error::number(to_hz)
+                ),
+            });
+        }
         let (a, b, kind) = if coast_down {
             (to_hz, from_hz, TransientKind::CoastDown)
         } else {
@@ -107,13 +122,14 @@ impl TransientSpec {
         duration_s: f64,
         thermal_step_s: f64,
     ) -> Result<Self, ConfigError> {
-        if !(thermal_step_s > 0.0 && thermal_step_s <= duration_s) {
+        let longest = duration_s.max(MIN_THERMAL_STEP_S);
+        if !(MIN_THERMAL_STEP_S..=longest).contains(&thermal_step_s) {
             return Err(ConfigError::OutOfRange {
-                key: "warmup --thermal-step-s".into(),
+                key: "--thermal-step-s (transient.thermal_step_s)".into(),
                 value: thermal_step_s,
                 allowed: format!(
-                    "(0, {}] s (at most the duration)",
-                    crate::error::number(duration_s)
+                    "[{MIN_THERMAL_STEP_S}, {}] s (at most the duration)",
+                    crate::error::number(longest)
                 ),
             });
         }
@@ -204,7 +220,16 @@ impl TransientSpec {
                     revolutions_per_block: None,
                 })
             }
-            (Some(_), Some(_)) => None,
+            (Some(_), Some(_)) => {
+                return Err(ConfigError::Inconsistent {
+                    keys:
+                        "--from-hz, --to-hz, --duration-s, transient.times_s, transient.supply_hz"
+                            .into(),
+                    message: "the configuration's [transient] table is the profile; a ramp's \
+                              flags would replace it: give the table or the ramp, not both"
+                        .into(),
+                });
+            }
             _ => {
                 return Err(ConfigError::Inconsistent {
                     keys: "transient.times_s, transient.supply_hz".into(),
@@ -226,6 +251,18 @@ impl TransientSpec {
         }
         let mut spec = spec.expect("set above");
         check_blocks(&mut spec, t.revolutions_per_block)?;
+        // The warm-up's key, checked here too: a file is refused for it whichever command reads
+        // it.
+        if let Some(step) = t
+            .thermal_step_s
+            .filter(|s| s.is_nan() || *s < MIN_THERMAL_STEP_S)
+        {
+            return Err(ConfigError::OutOfRange {
+                key: "transient.thermal_step_s".into(),
+                value: step,
+                allowed: format!("[{MIN_THERMAL_STEP_S}, ∞) s"),
+            });
+        }
         Ok(spec)
     }
 
@@ -239,6 +276,16 @@ impl TransientSpec {
         dynamics: bool,
     ) -> Result<Self, ConfigError> {
         let t = config.transient.clone().unwrap_or_default();
+        if t.from_hz.is_some() || t.to_hz.is_some() || t.times_s.is_some() || t.supply_hz.is_some()
+        {
+            return Err(ConfigError::Inconsistent {
+                keys: "transient.from_hz, transient.to_hz, transient.times_s, transient.supply_hz"
+                    .into(),
+                message: "a warm-up runs at the configuration's operating point (--speed-rpm, \
+                          --supply-hz); these keys give a run-up's profile"
+                    .into(),
+            });
+        }
         let op = OperatingPoint::from_config(&config.operating.point, config.motor.pole_pairs)?;
         let duration = check_duration(
             "--duration-s (transient.duration_s)",
@@ -249,7 +296,7 @@ impl TransientSpec {
             duration,
             thermal_step_s
                 .or(t.thermal_step_s)
-                .unwrap_or(DEFAULT_THERMAL_STEP_S),
+                .unwrap_or(DEFAULT_THERMAL_STEP_S.min(duration)),
         )?;
         spec.dynamics = dynamics;
         check_blocks(&mut spec, t.revolutions_per_block)?;
@@ -309,10 +356,10 @@ pub struct FinalState {
     pub t_s: f64,
     /// rpm.
     pub speed_rpm: f64,
+    /// µm, at the last sample (`None` without the dynamics).
+    pub x_um: Option<f64>,
     /// µm.
-    pub x_um: f64,
-    /// µm.
-    pub y_um: f64,
+    pub y_um: Option<f64>,
     /// °C.
     pub bearing_temperature_c: f64,
     /// °C.
@@ -323,6 +370,15 @@ pub struct FinalState {
     pub clearance_per_side_um: f64,
     /// mm.
     pub air_gap_mm: f64,
+}
+
+/// The 1× peaks of x and y.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct AxisPeaks {
+    /// Of x.
+    pub x: Peak,
+    /// Of y.
+    pub y: Peak,
 }
 
 /// The largest 1× amplitude of the tracked record and where it is.
@@ -362,7 +418,9 @@ pub struct TransientSummary {
     /// The end.
     pub final_state: FinalState,
     /// The largest 1× amplitude in x and in y (`None` without dynamics or blocks).
-    pub peak_1x: Option<[Peak; 2]>,
+    pub peak_1x: Option<AxisPeaks>,
+    /// Whole revolutions per tracking block.
+    pub revolutions_per_block: usize,
     /// Tracking blocks.
     pub order_blocks: usize,
     /// The integrator's statistics over the whole record.
@@ -493,6 +551,9 @@ pub fn simulate(
         supply_frequency_hz: f0,
         slip: Some(op.slip),
     })?;
+    // The model's own step budget is checked for its stationary record: the shortest one, so
+    // that only the transient's own check below applies.
+    start.solver.samples = 64;
     let model = Model::prepare(&start)?;
     let Integrator::Dop853(mut settings) = model.integrator else {
         unreachable!("newmark is refused above")
@@ -514,6 +575,29 @@ pub fn simulate(
 
     let rate = config.solver.sample_rate_hz;
     let duration = spec.profile.duration_s();
+    let fastest_rpm = 60.0 * highest_hz * schedule.rotor_per_supply();
+    crate::config::check_key_range(
+        "operating.speed_rpm",
+        "the profile's highest speed",
+        fastest_rpm,
+    )?;
+    // The order tracking's cubic resampling and the ball pass order want this many samples a
+    // revolution at the highest speed (docs/model.md §11.3).
+    let per_revolution = rate / (fastest_rpm / 60.0);
+    let needed = crate::analysis::orders::MIN_SAMPLES_PER_REVOLUTION;
+    if spec.dynamics && per_revolution < needed {
+        return Err(ConfigError::Inconsistent {
+            keys: "solver.sample_rate_hz".into(),
+            message: format!(
+                "{} Hz gives {per_revolution:.1} samples a revolution at the profile's highest \
+                 speed, {fastest_rpm:.0} rpm; order tracking needs at least {needed}: raise \
+                 solver.sample_rate_hz to {:.0} Hz or more",
+                crate::error::number(rate),
+                (needed * fastest_rpm / 60.0).ceil()
+            ),
+        }
+        .into());
+    }
     let samples = if spec.dynamics {
         (duration * rate).floor() as u64 + 1
     } else {
@@ -576,8 +660,8 @@ pub fn simulate(
             (rises, rises)
         } else {
             (
-                network.advance(rises, t0, 0.5 * (t1 - t0), speed_at, load),
-                network.advance(rises, t0, t1 - t0, speed_at, load),
+                network.advance(rises, t0, 0.5 * (t1 - t0), speed_at, load)?,
+                network.advance(rises, t0, t1 - t0, speed_at, load)?,
             )
         };
         // The pull at the step's middle geometry; the clearance moving linearly from the
@@ -694,7 +778,7 @@ pub fn simulate(
     }
     let orders = tracker.finish();
     let peak_1x = (!orders.rows.is_empty()).then(|| {
-        std::array::from_fn(|axis| {
+        let [x, y]: [Peak; 2] = std::array::from_fn(|axis| {
             let best = orders
                 .rows
                 .iter()
@@ -709,15 +793,22 @@ pub fn simulate(
                 speed_rpm: best.speed_rpm,
                 t_s: best.t_s,
             }
-        })
+        });
+        AxisPeaks { x, y }
     });
     let thermal_state = &model.thermal;
     let held = spec.thermal == ThermalCoupling::Held;
+    // The last sample's time: the record's end, or the profile's without the dynamics.
+    let t_last = if samples > 0 {
+        (samples - 1) as f64 / rate
+    } else {
+        duration
+    };
     let final_state = FinalState {
-        t_s: duration,
-        speed_rpm: speed_at(duration),
-        x_um: q[0] * 1e6,
-        y_um: q[1] * 1e6,
+        t_s: t_last,
+        speed_rpm: speed_at(t_last),
+        x_um: (samples > 0).then_some(q[0] * 1e6),
+        y_um: (samples > 0).then_some(q[1] * 1e6),
         bearing_temperature_c: if held {
             thermal_state.bearing_temperature_c
         } else {
@@ -752,6 +843,7 @@ pub fn simulate(
             unbalance_eccentricity_um: config.rotor.unbalance_eccentricity_um,
             final_state,
             peak_1x,
+            revolutions_per_block: orders.settings.revolutions_per_block,
             order_blocks: orders.rows.len(),
             solver: stats,
             elapsed_s: started.elapsed().as_secs_f64(),

@@ -11,6 +11,11 @@ use serde::Serialize;
 use std::f64::consts::TAU;
 use std::sync::Arc;
 
+/// The fewest samples a revolution that order tracking takes: the ball pass order (3.6 for a
+/// 6205) and its upper sideband below the record's Nyquist order with room for the cubic
+/// resampling, whose error at 10 samples a period is 0.3 % of the amplitude.
+pub const MIN_SAMPLES_PER_REVOLUTION: f64 = 10.0;
+
 /// Two orders are fitted together when they lie this many blocks' resolutions 1/R apart: the
 /// Rayleigh limit, at which their regressors over R whole revolutions are still well apart.
 const RESOLVED: f64 = 1.0;
@@ -80,7 +85,11 @@ impl OrderSettings {
     /// `pull_order` from 2× (one block's resolution apart): the shortest block, which smears
     /// the least over a changing speed, whose 2× and 1× are free of the pull's lines.
     pub fn resolving_revolutions(pull_order: f64) -> usize {
-        let needed = RESOLVED / (pull_order - 2.0).abs().max(1e-9);
+        // At zero slip the pull's line is 2× itself: nothing to resolve.
+        if (pull_order - 2.0).abs() < 1e-9 {
+            return 8;
+        }
+        let needed = RESOLVED / (pull_order - 2.0).abs();
         (needed.min(4096.0).floor() as usize + 1).clamp(8, 4096)
     }
 
@@ -227,15 +236,15 @@ impl OrderTracker {
             if self.raw.len() < 2 {
                 return;
             }
-            // The first whole block whose first angle lies past the second sample.
-            let first = (self.raw[1].angle * s / TAU).ceil() as i64;
+            // The first whole block whose first angle is at or past the first sample.
+            let first = (self.raw[0].angle * s / TAU).ceil() as i64;
             self.next = first.div_euclid(per_block) * per_block;
             if self.next < first {
                 self.next += per_block;
             }
         }
-        // Resample every θ_j that has two samples on each side: raw[i-1..=i+2] with
-        // θ_i ≤ θ_j < θ_{i+1}.
+        // Resample every θ_j with θ_i ≤ θ_j < θ_{i+1} on the four samples around it,
+        // raw[i-1..=i+2] (raw[0..=3] at the record's start).
         loop {
             let target = TAU * self.next as f64 / s;
             let len = self.raw.len();
@@ -243,22 +252,24 @@ impl OrderTracker {
                 break;
             }
             let i = self.raw.partition_point(|r| r.angle <= target);
-            if i < 2 {
-                // Before the record's second sample: not a full neighbourhood.
+            if i == 0 {
+                // Before the record's first sample.
                 self.next += 1;
                 continue;
             }
             let i = i - 1;
             let (a, b) = (self.raw[i], self.raw[i + 1]);
             let u = (target - a.angle) / (b.angle - a.angle);
-            // Cubic Lagrange weights at u on the nodes -1, 0, 1, 2.
+            // Cubic Lagrange weights on the nodes k0 … k0 + 3 at the position p from k0.
+            let k0 = i.saturating_sub(1);
+            let p = (i - k0) as f64 + u;
             let w = [
-                -u * (u - 1.0) * (u - 2.0) / 6.0,
-                (u + 1.0) * (u - 1.0) * (u - 2.0) / 2.0,
-                -(u + 1.0) * u * (u - 2.0) / 2.0,
-                (u + 1.0) * u * (u - 1.0) / 6.0,
+                -(p - 1.0) * (p - 2.0) * (p - 3.0) / 6.0,
+                p * (p - 2.0) * (p - 3.0) / 2.0,
+                -p * (p - 1.0) * (p - 3.0) / 2.0,
+                p * (p - 1.0) * (p - 2.0) / 6.0,
             ];
-            let nodes = &self.raw[i - 1..=i + 2];
+            let nodes = &self.raw[k0..k0 + 4];
             let at = |f: fn(&Raw) -> f64| nodes.iter().zip(&w).map(|(r, w)| w * f(r)).sum::<f64>();
             self.block.push((
                 a.t + u * (b.t - a.t),
@@ -360,8 +371,10 @@ impl OrderTracker {
 /// crossings of the level midway between its extremes, located by linear interpolation between
 /// samples, are whole turns 2π k; between them the angle is the quadratic through three
 /// successive crossings (exact at a constant acceleration), and before the first and after the
-/// last it continues that of the nearest ones. `None` with fewer than three crossings. A sharp
-/// pulse is located only to within a sample: a key-phasor of a few samples' rise is better.
+/// last it continues that of the nearest ones. `None` with fewer than three crossings, or when
+/// one interval between crossings differs from the one before by more than a factor 1/0.6 (an
+/// extra or a missed pulse, or noise). A sharp pulse is located only to within a sample: a
+/// key-phasor of a few samples' rise is better.
 pub fn angle_from_tacho(t: &[f64], tacho: &[f64]) -> Option<Vec<f64>> {
     let (lo, hi) = tacho
         .iter()
@@ -381,6 +394,15 @@ pub fn angle_from_tacho(t: &[f64], tacho: &[f64]) -> Option<Vec<f64>> {
         })
         .collect();
     if pulses.len() < 3 {
+        return None;
+    }
+    // A glitch (an extra pulse) or a missed pulse makes one interval half or twice its
+    // neighbours'; so does a tacho of noise.
+    let glitch = pulses.windows(3).position(|w| {
+        let ratio = (w[2] - w[1]) / (w[1] - w[0]);
+        !(0.6..=1.0 / 0.6).contains(&ratio)
+    });
+    if glitch.is_some() {
         return None;
     }
     let last = pulses.len() - 1;

@@ -427,8 +427,21 @@ pub fn init_text() -> String {
         };
         out.push_str(&format!("{line:<34} # {}\n", k.comment()));
     }
+    out.push_str(TRANSIENT_SECTION);
     out
 }
+
+/// `[transient]`, commented out: every key is optional (docs/model.md §11).
+const TRANSIENT_SECTION: &str = "
+# [transient]                      # motordyn runup and warmup (docs/model.md §11); every key optional
+# from_hz = 10.0                   # Hz: the run-up ramp's first supply frequency
+# to_hz = 45.0                     # Hz: its last, above from_hz
+# duration_s = 60.0                # s: the ramp's (a warm-up's default: 3600)
+# times_s = [0.0, 30.0, 60.0]      # s: a piecewise-linear profile instead of the ramp, from 0
+# supply_hz = [10.0, 45.0, 45.0]   # Hz: the supply frequency at each time, in (0, 5000]
+# thermal_step_s = 10.0            # s: the warm-up's thermal step, at least 0.1
+# revolutions_per_block = 8        # order tracking: whole revolutions a block, 1-4096
+";
 
 /// A float as TOML writes it back exactly: shortest digits, always with a point or exponent.
 pub(crate) fn float_text(v: f64) -> String {

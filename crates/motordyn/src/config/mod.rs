@@ -1376,6 +1376,9 @@ impl ConfigBuilder {
         if group.trim() == "fe" {
             return self.with_fe_scalar(name.trim(), raw, assignment);
         }
+        if group.trim() == "transient" {
+            return self.with_transient_key(name.trim(), raw, assignment);
+        }
         let k = keys::key(&format!("{}.{}", group.trim(), name.trim()), assignment)?;
         let mut builder = self;
         builder.assigned.extend(index(k.path));
@@ -1386,6 +1389,40 @@ impl ConfigBuilder {
             .filter(|v| !k.is_text() || v.is_str())
             .unwrap_or_else(|| Value::String(raw.to_string()));
         builder.with_checked(k, value)
+    }
+
+    /// `--set transient.NAME=RAW`: one key of `[transient]` (an array as `[0, 10, 20]`), over
+    /// the file's group.
+    fn with_transient_key(
+        mut self,
+        name: &str,
+        raw: &str,
+        assignment: &str,
+    ) -> Result<Self, ConfigError> {
+        let mut table = match Value::try_from(self.transient.take().unwrap_or_default()) {
+            Ok(Value::Table(t)) => t,
+            _ => Table::new(),
+        };
+        let value = format!("v = {raw}")
+            .parse::<Table>()
+            .ok()
+            .and_then(|mut t| t.remove("v"))
+            .ok_or_else(|| ConfigError::BadOverride {
+                text: assignment.into(),
+                reason: "the value is no TOML number or array".into(),
+            })?;
+        table.insert(name.into(), value);
+        let parsed =
+            TransientConfig::deserialize(Value::Table(table)).map_err(|e| ConfigError::Parse {
+                origin: assignment.into(),
+                message: format!(
+                    "{}; the keys of [transient] are {}",
+                    e.to_string().trim_end(),
+                    transient::KEYS.join(", ")
+                ),
+            })?;
+        self.transient = Some(parsed);
+        Ok(self)
     }
 
     /// `--set fe.NAME=RAW`: one scalar key of `[fe]`, over the file's `[fe]` or the flexible

@@ -70,13 +70,19 @@ pub fn analyze_nonstationary(
             (Some(a), _) => (a.clone(), AngleSource::Column),
             (None, Some(tacho)) => (
                 angle_from_tacho(&times, tacho).ok_or_else(|| {
-                    format("the tacho column has fewer than three rising crossings".into())
+                    format(
+                        "the tacho column gives no shaft angle: it has fewer than three rising \
+                         crossings of its mid level, or one interval between them is under 0.6 \
+                         or over 1/0.6 times the one before (an extra or a missed pulse, or noise)"
+                            .into(),
+                    )
                 })?,
                 AngleSource::Tacho,
             ),
             (None, None) => return Err(format(
                 "order tracking needs the shaft angle: a `shaft_angle_rad` column (a simulated \
-                 transient's response.csv has one) or a once-per-revolution `tacho` column"
+                 transient's response.csv has one) or a once-per-revolution `tacho…` or \
+                 `keyphasor…` column"
                     .into(),
             )
             .into()),
@@ -110,17 +116,43 @@ pub fn analyze_nonstationary(
     let op = OperatingPoint::from_config(&config.operating.point, config.motor.pole_pairs)?;
     let geometry = BearingGeometry::from_config(&config.bearing)?;
     let per_supply = (1.0 - op.slip) / op.pole_pairs as f64;
-    let mut tracker = OrderTracker::new(OrderSettings::standard(
-        geometry.ball_pass_ratio(),
-        2.0 / per_supply,
-        revolutions.unwrap_or(8),
-    ));
     // The speed of each sample from the angle's central difference, for the supply column.
     let speed_hz = |i: usize| {
         let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
         (angle[b] - angle[a]) / (times[b] - times[a]) / std::f64::consts::TAU
     };
-    let highest = (0..n).map(speed_hz).fold(0.0, f64::max);
+    let (lowest, highest) = (0..n)
+        .map(speed_hz)
+        .fold((f64::INFINITY, 0.0_f64), |(lo, hi), f| {
+            (lo.min(f), hi.max(f))
+        });
+    let needed = crate::analysis::orders::MIN_SAMPLES_PER_REVOLUTION;
+    // (NaN or infinite samples a revolution are no record to track either.)
+    if (rate / highest).partial_cmp(&needed) == Some(std::cmp::Ordering::Less)
+        || !(rate / highest).is_finite()
+    {
+        return Err(format(format!(
+            "the shaft reaches {:.0} rpm, {:.2} samples a revolution at {} Hz; order tracking \
+             needs at least {needed}",
+            highest * 60.0,
+            rate / highest,
+            crate::error::number(rate)
+        ))
+        .into());
+    }
+    // A constant speed resolves the pull's order from 2× (as a warm-up does), a changing one
+    // takes 8 revolutions (docs/model.md §11.3).
+    let pull_order = 2.0 / per_supply;
+    let steady = highest <= 1.001 * lowest;
+    let mut tracker = OrderTracker::new(OrderSettings::standard(
+        geometry.ball_pass_ratio(),
+        pull_order,
+        revolutions.unwrap_or(if steady {
+            OrderSettings::resolving_revolutions(pull_order)
+        } else {
+            8
+        }),
+    ));
     let mut stft = StftBuilder::new(
         StftSettings::for_record(rate, n as u64, 5.0 * highest / per_supply),
         rate,
@@ -130,7 +162,21 @@ pub fn analyze_nonstationary(
         tracker.push(times[i], angle[i], speed_hz(i) / per_supply, xi, yi);
         stft.push(times[i], xi, yi);
     }
-    let orders = tracker.finish();
+    let mut orders = tracker.finish();
+    // A missing axis is no signal: NaN, written as empty cells and left out of the figures.
+    for (axis, present) in [x.is_some(), y.is_some()].into_iter().enumerate() {
+        if !present {
+            for r in &mut orders.rows {
+                for v in &mut r.values {
+                    v[axis] = crate::analysis::orders::OrderValue {
+                        amplitude: f64::NAN,
+                        phase_deg: f64::NAN,
+                    };
+                }
+            }
+            orders.spectrum[axis].iter_mut().for_each(|a| *a = f64::NAN);
+        }
+    }
     if orders.rows.is_empty() {
         return Err(RecordError::TooShort {
             path,
@@ -169,6 +215,7 @@ pub fn write_nonstationary(
     let json = dir.join("nonstationary.json");
     crate::output::write_json(&json, &report(a))?;
     written.push(json);
+    crate::output::remove_stale(dir, &written)?;
     Ok(written)
 }
 
@@ -183,10 +230,36 @@ pub fn report(a: &NonstationaryAnalysis) -> serde_json::Value {
         "revolutions_per_block": a.orders.settings.revolutions_per_block,
         "orders": a.orders.settings.orders,
         "blocks": rows.len(),
+        "peak_1x": peak_1x(a),
         "speed_rpm": {
             "first": rows.first().map(|r| r.speed_rpm),
             "last": rows.last().map(|r| r.speed_rpm),
         },
         "stft": a.spectrogram.settings,
     })
+}
+
+/// Each present axis's largest 1× amplitude (µm) with its speed (rpm) and time (s).
+fn peak_1x(a: &NonstationaryAnalysis) -> serde_json::Value {
+    let mut peaks = serde_json::Map::new();
+    for (axis, name) in [(0, "x"), (1, "y")] {
+        if !a.axes[axis] {
+            continue;
+        }
+        if let Some(best) = a.orders.rows.iter().max_by(|p, q| {
+            p.values[0][axis]
+                .amplitude
+                .total_cmp(&q.values[0][axis].amplitude)
+        }) {
+            peaks.insert(
+                name.into(),
+                serde_json::json!({
+                    "amplitude_um": best.values[0][axis].amplitude * 1e6,
+                    "speed_rpm": best.speed_rpm,
+                    "t_s": best.t_s,
+                }),
+            );
+        }
+    }
+    serde_json::Value::Object(peaks)
 }

@@ -348,9 +348,13 @@ pub struct ThermalNetwork {
     pub(crate) bearing: BearingHeatInputs,
 }
 
-/// The longest step of the network's RK4 integration, s: a hundredth of the default motor's
-/// fastest time constant (the winding's, C_w/(1/R_w + 1/R_ic) = 72 s).
+/// The longest step of the network's RK4 integration, s: under a hundredth of the default
+/// motor's fastest time constant (the winding's, C_w/(1/R_w + 1/R_ic) = 72 s); shorter for a
+/// faster network, at most a fifth of its fastest time constant (RK4 is stable to 2.8 of them).
 const NETWORK_STEP_S: f64 = 0.5;
+
+/// The most RK4 steps one thermal step may take.
+const MAX_NETWORK_STEPS: f64 = 1e7;
 
 impl ThermalNetwork {
     /// The network of `config`.
@@ -398,8 +402,29 @@ impl ThermalNetwork {
         ]
     }
 
-    /// The rises after `dt` (s) from `r` at `t0`, by classical RK4 on steps of at most 0.5 s,
-    /// with the speed `speed_rpm(t)` and the constant load `load_n`.
+    /// The network's fastest time constant at `r`, s: of the winding and the core with their
+    /// resistances, and of the bearing with the slope of its heat balance.
+    fn fastest_time_constant(&self, r: &TemperatureRises, speed_rpm: f64, load_n: f64) -> f64 {
+        let [r_w, r_fe, r_ic] = self.resistances_k_per_w;
+        let [c_w, c_fe, _] = self.capacities_j_per_k;
+        let delta = 1e-3 + 1e-6 * r.bearing_k.abs();
+        let rate =
+            |b: f64| self.rates(&TemperatureRises { bearing_k: b, ..*r }, speed_rpm, load_n)[2];
+        let slope = ((rate(r.bearing_k) - rate(r.bearing_k + delta)) / delta).abs();
+        let bearing = if slope > 0.0 {
+            1.0 / slope
+        } else {
+            f64::INFINITY
+        };
+        (c_w / (1.0 / r_w + 1.0 / r_ic))
+            .min(c_fe / (1.0 / r_fe + 1.0 / r_ic))
+            .min(bearing)
+    }
+
+    /// The rises after `dt` (s) from `r` at `t0`, by classical RK4 on steps of at most 0.5 s
+    /// and a fifth of the network's fastest time constant, with the speed `speed_rpm(t)` and the
+    /// constant load `load_n`; an error when the network needs more than 10⁷ steps or leaves
+    /// finite values.
     pub fn advance(
         &self,
         r: TemperatureRises,
@@ -407,8 +432,22 @@ impl ThermalNetwork {
         dt: f64,
         speed_rpm: impl Fn(f64) -> f64,
         load_n: f64,
-    ) -> TemperatureRises {
-        let steps = (dt / NETWORK_STEP_S).ceil().max(1.0) as usize;
+    ) -> Result<TemperatureRises, SolverError> {
+        let tau = self.fastest_time_constant(&r, speed_rpm(t0), load_n);
+        let longest = NETWORK_STEP_S.min(0.2 * tau);
+        let fail = |detail: String| SolverError::Static {
+            what: "the warm-up's thermal network (§11.2)".into(),
+            detail,
+        };
+        let steps = (dt / longest).ceil().max(1.0);
+        if steps.is_nan() || steps > MAX_NETWORK_STEPS {
+            return Err(fail(format!(
+                "its fastest time constant is {tau:.3e} s, which needs {steps:.3e} RK4 steps for \
+                 {dt} s: raise the heat capacities (thermal.*_heat_capacity_j_per_k) or the \
+                 thermal resistances"
+            )));
+        }
+        let steps = steps as usize;
         let h = dt / steps as f64;
         let add = |r: &TemperatureRises, k: &[f64; 3], s: f64| TemperatureRises {
             winding_k: r.winding_k + s * k[0],
@@ -425,7 +464,16 @@ impl ThermalNetwork {
             let k = std::array::from_fn(|j| (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]) / 6.0);
             r = add(&r, &k, h);
         }
-        r
+        if [r.winding_k, r.core_k, r.bearing_k]
+            .iter()
+            .any(|v| !v.is_finite())
+        {
+            return Err(fail(format!(
+                "the temperatures left finite values between t = {t0} s and {} s",
+                t0 + dt
+            )));
+        }
+        Ok(r)
     }
 }
 

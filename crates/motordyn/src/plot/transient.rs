@@ -70,14 +70,31 @@ fn panel(
     Ok(())
 }
 
-/// Order `index`'s amplitude (µm) or phase (degrees) of axis `axis` against speed (rpm).
+/// Whether the record's speed changes by less than 1 %: its orders are then drawn against time.
+fn steady(t: &OrderTracking) -> bool {
+    let (lo, hi) = min_max(t.rows.iter().map(|r| r.speed_rpm));
+    hi <= 1.01 * lo
+}
+
+/// The abscissa of the order figures: speed (rpm), or time (s) at a steady speed.
+fn abscissa(t: &OrderTracking) -> &'static str {
+    if steady(t) {
+        "time (s)"
+    } else {
+        "speed (rpm)"
+    }
+}
+
+/// Order `index`'s amplitude (µm) or phase (degrees) of axis `axis` against speed (rpm), or
+/// time (s) at a steady speed; a missing axis (NaN) has no points.
 fn against_speed(t: &OrderTracking, index: usize, axis: usize, phase: bool) -> Vec<(f64, f64)> {
+    let by_time = steady(t);
     t.rows
         .iter()
         .map(|r| {
             let v = r.values[index][axis];
             (
-                r.speed_rpm,
+                if by_time { r.t_s } else { r.speed_rpm },
                 if phase {
                     v.phase_deg
                 } else {
@@ -85,6 +102,7 @@ fn against_speed(t: &OrderTracking, index: usize, axis: usize, phase: bool) -> V
                 },
             )
         })
+        .filter(|p| p.1.is_finite())
         .collect()
 }
 
@@ -97,19 +115,20 @@ pub fn bode_svg(t: &OrderTracking, title: &str) -> PlotResult {
         ]
     };
     check(&curves(false))?;
+    let along = abscissa(t);
     render_sized((900, 800), |root| {
         let areas = root.split_evenly((2, 1));
         panel(
             &areas[0],
             &format!("1× amplitude — {title}"),
-            "speed (rpm)",
+            along,
             "1× amplitude (µm)",
             &curves(false),
         )?;
         panel(
             &areas[1],
             "1× phase: x = A cos(θ_r + φ)",
-            "speed (rpm)",
+            along,
             "φ (degrees)",
             &curves(true),
         )
@@ -126,6 +145,7 @@ pub fn polar_svg(t: &OrderTracking, title: &str) -> PlotResult {
                 let phi = v.phase_deg.to_radians();
                 (v.amplitude * 1e6 * phi.cos(), v.amplitude * 1e6 * phi.sin())
             })
+            .filter(|p| p.0.is_finite())
             .collect()
     };
     let curves: Vec<Curve> = vec![
@@ -164,10 +184,13 @@ pub fn polar_svg(t: &OrderTracking, title: &str) -> PlotResult {
                 ])?;
             }
         }
-        // The speed at a few points along the y trace.
+        // The speed at a few points along the trace of y, or of x without y.
+        let labelled = if curves[1].2.is_empty() { 0 } else { 1 };
         let step = (t.rows.len() / 6).max(1);
         for (i, r) in t.rows.iter().enumerate().step_by(step) {
-            let p = curves[1].2[i];
+            let Some(&p) = curves[labelled].2.get(i) else {
+                break;
+            };
             chart.draw_series(std::iter::once(Text::new(
                 format!("{:.0} rpm", r.speed_rpm),
                 p,
@@ -200,23 +223,27 @@ pub fn orders_svg(t: &OrderTracking, title: &str) -> PlotResult {
             })
             .collect()
     };
-    check(&curves(0))?;
+    let along = abscissa(t);
+    let (x, y) = (curves(0), curves(1));
+    if x.iter().all(|c| c.2.is_empty()) {
+        check(&y)?;
+    } else {
+        check(&x)?;
+    }
     render_sized((900, 800), |root| {
         let areas = root.split_evenly((2, 1));
-        panel(
-            &areas[0],
-            &format!("Tracked orders, x — {title}"),
-            "speed (rpm)",
-            "amplitude (µm)",
-            &curves(0),
-        )?;
-        panel(
-            &areas[1],
-            "Tracked orders, y",
-            "speed (rpm)",
-            "amplitude (µm)",
-            &curves(1),
-        )
+        for (area, name, curves) in [(&areas[0], "x", &x), (&areas[1], "y", &y)] {
+            if curves.iter().any(|c| !c.2.is_empty()) {
+                panel(
+                    area,
+                    &format!("Tracked orders, {name} — {title}"),
+                    along,
+                    "amplitude (µm)",
+                    curves,
+                )?;
+            }
+        }
+        Ok(())
     })
 }
 
@@ -227,7 +254,7 @@ pub fn order_spectrum_svg(t: &OrderTracking, title: &str) -> PlotResult {
         t.spectrum_orders
             .iter()
             .zip(&t.spectrum[axis])
-            .filter(|(o, _)| **o <= max_order)
+            .filter(|(o, a)| **o <= max_order && a.is_finite())
             .map(|(o, a)| (*o, a * 1e6))
             .collect()
     };
@@ -324,6 +351,8 @@ pub fn spectrogram_svg(g: &Spectrogram, axis: usize, title: &str) -> PlotResult 
             .disable_mesh()
             .disable_x_axis()
             .y_desc("dB")
+            .y_label_style(("sans-serif", 13))
+            .axis_desc_style(("sans-serif", 14))
             .draw()?;
         scale.draw_series((0..60).map(|k| {
             let db = -60.0 + k as f64;

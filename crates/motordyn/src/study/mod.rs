@@ -354,13 +354,16 @@ pub fn run_study(
     };
     let sweep = run_sweep(base, &study_points(), out, &options)?;
     let interactions = interaction::interactions(base, &config, &sweep.records)?;
-    let transients = transients::Transients::run(&config, options.threads)?;
+    // A failed transient is reported in its table, as a failed point is in its row.
+    let transients = transients::Transients::run(&config, options.threads);
     let data = StudyData {
         records: &sweep.records,
     };
     let mut findings = findings::check(&data, &interactions, &config);
     let mut figures = figures(&data, &interactions).map_err(|e| Error::output(out, e))?;
-    figures.extend(transients.figures().map_err(|e| Error::output(out, e))?);
+    if let Ok(t) = &transients {
+        figures.extend(t.figures().map_err(|e| Error::output(out, e))?);
+    }
     for f in &mut findings {
         f.figures
             .retain(|name| figures.iter().any(|g| g.name == *name));
@@ -384,9 +387,11 @@ pub fn run_study(
         })
     })?;
     let mut tables = tables(&data, &interactions);
-    tables.push(transients.table());
+    tables.push(transients::table(&transients));
     tables.push(solver_table(&sweep));
-    transients.write(out)?;
+    if let Ok(t) = &transients {
+        t.write(out)?;
+    }
     for t in &tables {
         let path = out.join("tables").join(format!("{}.csv", t.name));
         let bytes = t.csv().map_err(|e| Error::output(&path, e))?;

@@ -84,8 +84,8 @@ impl Transients {
         ])
     }
 
-    /// The table of the transients' figures.
-    pub(crate) fn table(&self) -> Table {
+    /// The rows of the transients' table.
+    fn rows(&self) -> Vec<Vec<String>> {
         let mut rows = Vec::new();
         let mut row = |what: &str, value: String, unit: &str| {
             rows.push(vec![what.to_string(), value, unit.to_string()]);
@@ -96,7 +96,7 @@ impl Transients {
             format!("{:.1} → {:.1}", up.start_speed_rpm, up.end_speed_rpm),
             "rpm",
         );
-        if let Some([x, y]) = up.peak_1x {
+        if let Some(crate::transient::AxisPeaks { x, y }) = up.peak_1x {
             row(
                 "run-up 1× peak, x",
                 format!("{:.4} at {:.0} rpm", x.amplitude_um, x.speed_rpm),
@@ -171,12 +171,7 @@ impl Transients {
                 }
             }
         }
-        Table {
-            name: "transients".into(),
-            title: "Transients: the run-up's 1× peak and the warm-up's drift".into(),
-            header: vec!["quantity".into(), "value".into(), "unit".into()],
-            rows,
-        }
+        rows
     }
 
     /// `transients/runup_orders.csv`, `runup_order_spectrum.csv` and the warm-up's
@@ -190,5 +185,23 @@ impl Transients {
             }
         }
         Ok(())
+    }
+}
+
+/// The table of the transients' figures, or of why they failed.
+pub(crate) fn table(transients: &Result<Transients, Error>) -> Table {
+    let rows = match transients {
+        Ok(t) => t.rows(),
+        Err(e) => vec![vec![
+            "the transients failed".into(),
+            e.to_string(),
+            String::new(),
+        ]],
+    };
+    Table {
+        name: "transients".into(),
+        title: "Transients: the run-up's 1× peak and the warm-up's drift".into(),
+        header: vec!["quantity".into(), "value".into(), "unit".into()],
+        rows,
     }
 }

@@ -66,7 +66,7 @@ def test_a_warmup_equals_the_command_line_and_warms(cli, tmp_path):
 
 
 def test_bad_transients_raise_config_errors_by_name():
-    with pytest.raises(motordyn.ConfigError, match="supply_hz"):
+    with pytest.raises(motordyn.ConfigError, match="from-hz"):
         motordyn.runup(from_hz=-5, duration_s=1)
     with pytest.raises(motordyn.ConfigError, match="rotor.model"):
         motordyn.runup(duration_s=1, set={"rotor.model": "fe"})

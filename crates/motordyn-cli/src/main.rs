@@ -1583,6 +1583,12 @@ fn analyze(args: AnalyzeArgs) -> anyhow::Result<()> {
             return Ok(());
         }
         let rows = &a.orders.rows;
+        if rows.is_empty() {
+            eprintln!(
+                "warning: no tracking block: the record spans fewer than {} revolutions",
+                a.orders.settings.revolutions_per_block
+            );
+        }
         out!(
             "{}: {} tracking blocks of {} revolutions, {:.1} → {:.1} rpm (angle from {})",
             args.file.display(),
@@ -1596,14 +1602,12 @@ fn analyze(args: AnalyzeArgs) -> anyhow::Result<()> {
             }
         );
         for (axis, name) in [(0, "x"), (1, "y")].into_iter().filter(|(i, _)| a.axes[*i]) {
-            let best = rows
-                .iter()
-                .max_by(|p, q| {
-                    p.values[0][axis]
-                        .amplitude
-                        .total_cmp(&q.values[0][axis].amplitude)
-                })
-                .expect("at least one block");
+            let best = rows.iter().max_by(|p, q| {
+                p.values[0][axis]
+                    .amplitude
+                    .total_cmp(&q.values[0][axis].amplitude)
+            });
+            let Some(best) = best else { continue };
             out!(
                 "  1x peak {name}: {:.4} µm at {:.0} rpm (t = {:.2} s)",
                 best.values[0][axis].amplitude * 1e6,
@@ -2034,8 +2038,8 @@ fn transient(
         );
     }
     out!(
-        "  final state      t = {} s, {:.1} rpm{}",
-        motordyn::error::number(f.t_s),
+        "  final state      t = {:.4} s, {:.1} rpm{}",
+        f.t_s,
         f.speed_rpm,
         match (f.x_um, f.y_um) {
             (Some(x), Some(y)) => format!(", x = {x:.4} µm, y = {y:.4} µm"),

@@ -168,7 +168,7 @@ fn a_warmup_writes_thermal_csv_with_rising_temperatures() {
 
 #[test]
 fn bad_transients_are_refused_by_name_and_leave_no_partial_record() {
-    assert_clean_error(&["runup", "--from-hz", "-5"], &["supply_hz", "(0, 5000]"]);
+    assert_clean_error(&["runup", "--from-hz", "-5"], &["--from-hz", "(0, 5000]"]);
     assert_clean_error(&["runup", "--duration-s", "0"], &["duration", "(0, 86400]"]);
     assert_clean_error(&["warmup", "--thermal-step-s", "0"], &["thermal-step-s"]);
     assert_clean_error(

@@ -545,6 +545,10 @@ pub fn write_spectrogram(
         return Ok(written);
     }
     for (axis, name) in [(0, "spectrogram_x"), (1, "spectrogram_y")] {
+        // An axis the record lacks (NaN) has no figure.
+        if g.amplitudes[axis].iter().flatten().any(|a| a.is_nan()) {
+            continue;
+        }
         let svg =
             plot::transient::spectrogram_svg(g, axis, title).map_err(|e| Error::output(dir, e))?;
         written.extend(write_figure(dir, name, &svg)?);
@@ -556,6 +560,17 @@ pub fn write_spectrogram(
 /// and the names of the files), `orders.csv`, `order_spectrum.csv`, `thermal.csv` for a warm-up,
 /// and the figures.
 pub fn write_transient(
+    dir: &Path,
+    result: &crate::transient::TransientResult,
+    written: Vec<PathBuf>,
+) -> Result<Vec<PathBuf>, Error> {
+    // The files are a set: when one cannot be written, none of the transient's stays.
+    write_transient_files(dir, result, written).inspect_err(|_| {
+        let _ = remove_stale(dir, &[]);
+    })
+}
+
+fn write_transient_files(
     dir: &Path,
     result: &crate::transient::TransientResult,
     mut written: Vec<PathBuf>,

@@ -72,8 +72,12 @@ pub struct TransientSpec {
 /// The default thermal step of a warm-up, s (the duration, when shorter).
 pub const DEFAULT_THERMAL_STEP_S: f64 = 10.0;
 
-/// The shortest thermal step, s: a day of warm-up is then at most 864,000 rows.
+/// The shortest thermal step, s, and so the shortest warm-up: a day of warm-up is then at most
+/// 864,000 rows.
 pub const MIN_THERMAL_STEP_S: f64 = 0.1;
+
+/// The highest speed, rpm (that of `operating.speed_rpm`).
+const MAX_SPEED_RPM: f64 = 100_000.0;
 
 impl TransientSpec {
     /// A VFD ramp from `from_hz` to `to_hz` over `duration_s`, or back down with `coast_down`,
@@ -103,12 +107,7 @@ impl TransientSpec {
         };
         Ok(TransientSpec {
             kind,
-            profile: SupplyProfile::ramp(
-                a,
-                b,
-                duration_s,
-                "runup (--from-hz, --to-hz, --duration-s)",
-            )?,
+            profile: SupplyProfile::ramp(a, b, duration_s, "runup")?,
             thermal: ThermalCoupling::Held,
             dynamics: true,
             revolutions_per_block: None,
@@ -221,10 +220,16 @@ impl TransientSpec {
                 })
             }
             (Some(_), Some(_)) => {
+                let given: Vec<&str> = [
+                    ("--from-hz", from_hz.is_some()),
+                    ("--to-hz", to_hz.is_some()),
+                    ("--duration-s", duration_s.is_some()),
+                ]
+                .into_iter()
+                .filter_map(|(f, g)| g.then_some(f))
+                .collect();
                 return Err(ConfigError::Inconsistent {
-                    keys:
-                        "--from-hz, --to-hz, --duration-s, transient.times_s, transient.supply_hz"
-                            .into(),
+                    keys: format!("{}, transient.times_s", given.join(", ")),
                     message: "the configuration's [transient] table is the profile; a ramp's \
                               flags would replace it: give the table or the ramp, not both"
                         .into(),
@@ -291,6 +296,13 @@ impl TransientSpec {
             "--duration-s (transient.duration_s)",
             duration_s.or(t.duration_s).unwrap_or(3600.0),
         )?;
+        if duration < MIN_THERMAL_STEP_S {
+            return Err(ConfigError::OutOfRange {
+                key: "--duration-s (transient.duration_s) of a warm-up".into(),
+                value: duration,
+                allowed: format!("[{MIN_THERMAL_STEP_S}, 86400] s (one thermal step or more)"),
+            });
+        }
         let mut spec = Self::warmup(
             op.supply_hz,
             duration,
@@ -551,13 +563,15 @@ pub fn simulate(
         supply_frequency_hz: f0,
         slip: Some(op.slip),
     })?;
-    // The model's own step budget is checked for its stationary record: the shortest one, so
-    // that only the transient's own check below applies.
+    // The model's own step budget is of its stationary record, which the transient never makes:
+    // out of the way, so that only the transient's own check below applies.
     start.solver.samples = 64;
+    start.solver.max_steps = 1_000_000_000_000;
     let model = Model::prepare(&start)?;
     let Integrator::Dop853(mut settings) = model.integrator else {
         unreachable!("newmark is refused above")
     };
+    settings.max_steps = config.solver.max_steps;
     let schedule = SpeedSchedule {
         profile: spec.profile.clone(),
         slip: op.slip,
@@ -576,11 +590,17 @@ pub fn simulate(
     let rate = config.solver.sample_rate_hz;
     let duration = spec.profile.duration_s();
     let fastest_rpm = 60.0 * highest_hz * schedule.rotor_per_supply();
-    crate::config::check_key_range(
-        "operating.speed_rpm",
-        "the profile's highest speed",
-        fastest_rpm,
-    )?;
+    if fastest_rpm > MAX_SPEED_RPM {
+        return Err(ConfigError::Inconsistent {
+            keys: "--to-hz, transient.supply_hz".into(),
+            message: format!(
+                "the profile reaches {fastest_rpm:.0} rpm at {} Hz, above operating.speed_rpm's \
+                 limit of 100000 rpm",
+                crate::error::number(highest_hz)
+            ),
+        }
+        .into());
+    }
     // The order tracking's cubic resampling and the ball pass order want this many samples a
     // revolution at the highest speed (docs/model.md §11.3).
     let per_revolution = rate / (fastest_rpm / 60.0);
@@ -589,7 +609,7 @@ pub fn simulate(
         return Err(ConfigError::Inconsistent {
             keys: "solver.sample_rate_hz".into(),
             message: format!(
-                "{} Hz gives {per_revolution:.1} samples a revolution at the profile's highest \
+                "{} Hz gives {per_revolution:.2} samples a revolution at the profile's highest \
                  speed, {fastest_rpm:.0} rpm; order tracking needs at least {needed}: raise \
                  solver.sample_rate_hz to {:.0} Hz or more",
                 crate::error::number(rate),
@@ -610,9 +630,11 @@ pub fn simulate(
                 estimated_steps: format!("at least {fewest}"),
                 max_steps: settings.max_steps,
                 hint: format!(
-                    "steps of at most {:.3e} s cover the {duration} s transient: raise \
-                     solver.max_steps or shorten it",
-                    settings.max_step
+                    "steps of at most {:.3e} s cover the {duration} s transient and the {} s \
+                     of solver.transient_s that settles it: raise solver.max_steps, or shorten \
+                     the transient or solver.transient_s",
+                    settings.max_step,
+                    crate::error::number(config.solver.transient_s)
                 ),
             }
             .into());

@@ -99,7 +99,8 @@ pub fn analyze_nonstationary(
     {
         return Err(format(format!(
             "the shaft angle does not increase at sample {i} ({} then {} rad): the shaft must \
-             turn one way, faster than zero",
+             turn one way, faster than zero, and an angle that wraps at 2π must be unwrapped \
+             first (numpy.unwrap)",
             angle[i - 1],
             angle[i]
         ))
@@ -177,15 +178,14 @@ pub fn analyze_nonstationary(
             orders.spectrum[axis].iter_mut().for_each(|a| *a = f64::NAN);
         }
     }
-    if orders.rows.is_empty() {
-        return Err(RecordError::TooShort {
-            path,
-            message: format!(
-                "the record spans fewer than one tracking block of {} revolutions",
-                orders.settings.revolutions_per_block
-            ),
+    let mut spectrogram = stft.finish();
+    for (axis, present) in [x.is_some(), y.is_some()].into_iter().enumerate() {
+        if !present {
+            spectrogram.amplitudes[axis]
+                .iter_mut()
+                .flatten()
+                .for_each(|a| *a = f32::NAN);
         }
-        .into());
     }
     Ok(NonstationaryAnalysis {
         path,
@@ -193,7 +193,7 @@ pub fn analyze_nonstationary(
         angle_source: source,
         axes: [x.is_some(), y.is_some()],
         orders,
-        spectrogram: stft.finish(),
+        spectrogram,
     })
 }
 

@@ -85,6 +85,15 @@ impl SupplyProfile {
 
     /// A linear ramp from `from_hz` to `to_hz` over `duration_s`.
     pub fn ramp(from_hz: f64, to_hz: f64, duration_s: f64, key: &str) -> Result<Self, ConfigError> {
+        for (name, f) in [("from_hz", from_hz), ("to_hz", to_hz)] {
+            if !(f > SUPPLY_RANGE_HZ.0 && f <= SUPPLY_RANGE_HZ.1) {
+                return Err(ConfigError::OutOfRange {
+                    key: format!("{key}: --{} (transient.{name})", name.replace('_', "-")),
+                    value: f,
+                    allowed: "(0, 5000] Hz".into(),
+                });
+            }
+        }
         if !(duration_s > 0.0 && duration_s.is_finite()) {
             return Err(ConfigError::OutOfRange {
                 key: format!("{key}: duration_s"),

@@ -353,8 +353,9 @@ pub struct ThermalNetwork {
 /// faster network, at most a fifth of its fastest time constant (RK4 is stable to 2.8 of them).
 const NETWORK_STEP_S: f64 = 0.5;
 
-/// The most RK4 steps one thermal step may take.
-const MAX_NETWORK_STEPS: f64 = 1e7;
+/// The most RK4 steps one thermal step may take (an hour of 10 s steps then takes at most
+/// about a minute).
+const MAX_NETWORK_STEPS: f64 = 1e5;
 
 impl ThermalNetwork {
     /// The network of `config`.
@@ -442,9 +443,9 @@ impl ThermalNetwork {
         let steps = (dt / longest).ceil().max(1.0);
         if steps.is_nan() || steps > MAX_NETWORK_STEPS {
             return Err(fail(format!(
-                "its fastest time constant is {tau:.3e} s, which needs {steps:.3e} RK4 steps for \
-                 {dt} s: raise the heat capacities (thermal.*_heat_capacity_j_per_k) or the \
-                 thermal resistances"
+                "its fastest time constant is {tau:.3e} s, which needs {steps:.3e} RK4 steps to \
+                 advance {dt} s (at most 1e5): raise the heat capacities \
+                 (thermal.*_heat_capacity_j_per_k) or the thermal resistances"
             )));
         }
         let steps = steps as usize;

@@ -41,7 +41,11 @@ fn panel(
 ) -> DrawResult {
     let all = || curves.iter().flat_map(|c| c.2.iter());
     let (x0, x1) = min_max(all().map(|p| p.0));
-    let (y0, y1) = padded(min_max(all().map(|p| p.1)).0, min_max(all().map(|p| p.1)).1);
+    // A flat curve still gets a readable axis: at least 1 % of its value.
+    let (lo, hi) = min_max(all().map(|p| p.1));
+    let half = 0.5 * (hi - lo).max(0.01 * lo.abs().max(hi.abs())).max(1e-12);
+    let middle = 0.5 * (lo + hi);
+    let (y0, y1) = padded(middle - half, middle + half);
     let (x0, x1) = if x1 > x0 { (x0, x1) } else { padded(x0, x1) };
     let mut chart = ChartBuilder::on(area)
         .caption(title, ("sans-serif", 17))
@@ -54,7 +58,8 @@ fn panel(
         .x_desc(x_desc)
         .y_desc(y_desc)
         .draw()?;
-    for (label, colour, points) in curves {
+    // A curve without points (an axis the record lacks) has no legend either.
+    for (label, colour, points) in curves.iter().filter(|c| !c.2.is_empty()) {
         let colour = *colour;
         chart
             .draw_series(LineSeries::new(points.clone(), colour.stroke_width(2)))?
@@ -170,7 +175,7 @@ pub fn polar_svg(t: &OrderTracking, title: &str) -> PlotResult {
             .x_desc("A cos φ (µm)")
             .y_desc("A sin φ (µm)")
             .draw()?;
-        for (label, colour, points) in &curves {
+        for (label, colour, points) in curves.iter().filter(|c| !c.2.is_empty()) {
             let colour = *colour;
             chart
                 .draw_series(LineSeries::new(points.clone(), colour.stroke_width(2)))?

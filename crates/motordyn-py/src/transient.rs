@@ -145,19 +145,7 @@ pub fn transient(
             let mut record: Option<Vec<Vec<f64>>> = keep_record.then(|| vec![Vec::new(); 10]);
             let result = simulate(&built, &spec, &mut |s| {
                 if let Some(r) = record.as_mut() {
-                    let values = [
-                        s.t_s,
-                        s.speed_rpm,
-                        s.supply_hz,
-                        s.shaft_angle_rad,
-                        s.q[0] * 1e6,
-                        s.q[1] * 1e6,
-                        s.bearing[0],
-                        s.bearing[1],
-                        s.ump[0],
-                        s.ump[1],
-                    ];
-                    for (column, v) in r.iter_mut().zip(values) {
+                    for (column, v) in r.iter_mut().zip(s.response_row()) {
                         column.push(v);
                     }
                 }

@@ -409,21 +409,18 @@ impl ResponseStream {
 
     /// Append one sample.
     pub fn push(&mut self, s: &crate::transient::TransientSample) -> Result<(), Error> {
-        writeln!(
-            self.writer,
-            "{:.9e},{:.6},{:.6},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}",
-            s.t_s,
-            s.speed_rpm,
-            s.supply_hz,
-            s.shaft_angle_rad,
-            s.q[0] * 1e6,
-            s.q[1] * 1e6,
-            s.bearing[0],
-            s.bearing[1],
-            s.ump[0],
-            s.ump[1]
-        )
-        .map_err(|e| Error::output(&self.path, e))
+        // Straight into the buffer, as `sci` formats: no allocation per value of a long record.
+        let w = &mut self.writer;
+        let mut write = || -> std::io::Result<()> {
+            for (i, v) in s.response_row().iter().enumerate() {
+                if i > 0 {
+                    w.write_all(b",")?;
+                }
+                write!(w, "{v:.9e}")?;
+            }
+            w.write_all(b"\n")
+        };
+        write().map_err(|e| Error::output(&self.path, e))
     }
 
     /// Flush, and move the file into place; returns its path.

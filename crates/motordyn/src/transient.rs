@@ -335,6 +335,25 @@ pub struct TransientSample {
     pub ump: [f64; 2],
 }
 
+impl TransientSample {
+    /// The row of `response.csv`, in the order of its columns
+    /// ([`crate::output::TRANSIENT_RESPONSE_COLUMNS`]): displacements in µm, forces in N.
+    pub fn response_row(&self) -> [f64; 10] {
+        [
+            self.t_s,
+            self.speed_rpm,
+            self.supply_hz,
+            self.shaft_angle_rad,
+            self.q[0] * 1e6,
+            self.q[1] * 1e6,
+            self.bearing[0],
+            self.bearing[1],
+            self.ump[0],
+            self.ump[1],
+        ]
+    }
+}
+
 /// One step of the warm-up's network (`thermal.csv`), at its end.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ThermalRow {

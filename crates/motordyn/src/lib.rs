@@ -92,6 +92,7 @@ pub mod progress;
 pub mod analysis;
 pub mod config;
 pub mod convergence;
+pub mod dynamics;
 pub mod measured;
 pub mod modal;
 pub mod model;

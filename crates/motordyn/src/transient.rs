@@ -337,7 +337,7 @@ pub struct TransientSample {
 
 impl TransientSample {
     /// The row of `response.csv`, in the order of its columns
-    /// ([`crate::output::TRANSIENT_RESPONSE_COLUMNS`]): displacements in µm, forces in N.
+    /// (`TRANSIENT_RESPONSE_COLUMNS` of the output module): displacements in µm, forces in N.
     pub fn response_row(&self) -> [f64; 10] {
         [
             self.t_s,

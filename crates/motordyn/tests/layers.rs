@@ -13,7 +13,7 @@ const LAYERS: &[&[&str]] = &[
     &["solve"],
     &["model"],
     &["analysis"],
-    &["run", "modal", "transient"],
+    &["run", "modal", "transient", "dynamics"],
     &["output", "plot"],
     &["measured"],
     &["sweep", "convergence"],

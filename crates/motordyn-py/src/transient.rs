@@ -20,6 +20,17 @@ pub struct NativeTransient {
     record: Option<Vec<(String, Vec<f64>)>>,
 }
 
+/// The columns named `header` of `rows`, each row in the header's order.
+fn transpose(header: Vec<String>, rows: impl Iterator<Item = Vec<f64>>) -> Vec<(String, Vec<f64>)> {
+    let mut out: Vec<(String, Vec<f64>)> = header.into_iter().map(|h| (h, Vec::new())).collect();
+    for row in rows {
+        for (column, v) in out.iter_mut().zip(row) {
+            column.1.push(v);
+        }
+    }
+    out
+}
+
 /// `{name: array}` of `columns`.
 fn columns<'py>(py: Python<'py>, columns: Vec<(String, Vec<f64>)>) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
@@ -40,56 +51,16 @@ impl NativeTransient {
     fn orders<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let t = &self.result.orders;
         let header = motordyn::output::orders_header(t);
-        let mut out: Vec<(String, Vec<f64>)> =
-            header.into_iter().map(|h| (h, Vec::new())).collect();
-        for r in &t.rows {
-            let mut values = vec![r.t_s, r.speed_rpm, r.supply_hz];
-            for v in &r.values {
-                for a in v {
-                    values.push(a.amplitude * 1e6);
-                    values.push(a.phase_deg);
-                }
-            }
-            for (column, v) in out.iter_mut().zip(values) {
-                column.1.push(v);
-            }
-        }
-        columns(py, out)
+        columns(py, transpose(header, t.rows.iter().map(|r| r.csv_row())))
     }
 
     /// The warm-up's thermal steps, one array per column of `thermal.csv` (NaN for a line
     /// before the first tracking block); empty for held temperatures.
     fn thermal<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let names: Vec<String> = self
-            .result
-            .orders
-            .settings
-            .orders
-            .iter()
-            .map(|o| o.name.clone())
-            .collect();
+        let names = self.result.orders.names();
         let header = motordyn::output::thermal_header(&names);
-        let mut out: Vec<(String, Vec<f64>)> =
-            header.into_iter().map(|h| (h, Vec::new())).collect();
-        for r in &self.result.thermal {
-            let mut values = vec![
-                r.t_s,
-                r.bearing_temperature_c,
-                r.core_temperature_c,
-                r.clearance_per_side_um,
-                r.air_gap_mm,
-                r.friction_heat_w,
-            ];
-            for i in 0..names.len() {
-                let line = r.lines_um.get(i).copied().unwrap_or([f64::NAN; 2]);
-                values.extend(line);
-            }
-            values.extend([r.speed_rpm, r.winding_temperature_c, r.bearing_load_n]);
-            for (column, v) in out.iter_mut().zip(values) {
-                column.1.push(v);
-            }
-        }
-        columns(py, out)
+        let rows = self.result.thermal.iter().map(|r| r.csv_row(names.len()));
+        columns(py, transpose(header, rows))
     }
 
     /// The record, one array per column of `response.csv`; `None` unless it was kept.

@@ -476,16 +476,9 @@ pub fn write_orders_csv(
     write_csv(
         &orders,
         &header,
-        t.rows.iter().map(|r| {
-            let mut row = vec![sci(r.t_s), sci(r.speed_rpm), sci(r.supply_hz)];
-            for v in &r.values {
-                for a in v {
-                    row.push(cell(a.amplitude * 1e6));
-                    row.push(cell(a.phase_deg));
-                }
-            }
-            row
-        }),
+        t.rows
+            .iter()
+            .map(|r| r.csv_row().into_iter().map(cell).collect::<Vec<_>>()),
     )?;
     if t.rows.is_empty() {
         return Ok(vec![orders]);
@@ -587,7 +580,7 @@ fn write_transient_files(
         written.extend(write_spectrogram(dir, &result.spectrogram, &title)?);
     }
     if !result.thermal.is_empty() {
-        let names = order_names(result);
+        let names = result.orders.names();
         written.push(write_thermal_csv(dir, "", result)?);
         let svg = plot::transient::warmup_svg(&result.thermal, &names, &title)
             .map_err(|e| Error::output(dir, e))?;
@@ -607,17 +600,6 @@ fn write_transient_files(
     Ok(written)
 }
 
-/// The names of the tracked orders: `1x`, `2x`, `fvc`.
-fn order_names(result: &crate::transient::TransientResult) -> Vec<String> {
-    result
-        .orders
-        .settings
-        .orders
-        .iter()
-        .map(|o| o.name.clone())
-        .collect()
-}
-
 /// A warm-up's `thermal.csv` into `dir` (docs/model.md §11.4), its name after `prefix`.
 pub fn write_thermal_csv(
     dir: &Path,
@@ -625,7 +607,7 @@ pub fn write_thermal_csv(
     result: &crate::transient::TransientResult,
 ) -> Result<PathBuf, Error> {
     create_dir(dir)?;
-    let names = order_names(result);
+    let names = result.orders.names();
     let header = thermal_header(&names);
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
     let thermal = dir.join(format!("{prefix}thermal.csv"));
@@ -633,24 +615,11 @@ pub fn write_thermal_csv(
         &thermal,
         &header,
         result.thermal.iter().map(|r| {
-            let mut row: Vec<String> = [
-                r.t_s,
-                r.bearing_temperature_c,
-                r.core_temperature_c,
-                r.clearance_per_side_um,
-                r.air_gap_mm,
-                r.friction_heat_w,
-            ]
-            .map(sci)
-            .to_vec();
-            for i in 0..names.len() {
-                // Empty before the first tracking block.
-                for axis in 0..2 {
-                    row.push(r.lines_um.get(i).map_or(String::new(), |l| sci(l[axis])));
-                }
-            }
-            row.extend([r.speed_rpm, r.winding_temperature_c, r.bearing_load_n].map(sci));
-            row
+            // Empty cells for the lines before the first tracking block.
+            r.csv_row(names.len())
+                .into_iter()
+                .map(cell)
+                .collect::<Vec<_>>()
         }),
     )?;
     Ok(thermal)

@@ -380,6 +380,30 @@ pub struct ThermalRow {
     pub lines_um: Vec<[f64; 2]>,
 }
 
+impl ThermalRow {
+    /// The row of `thermal.csv` for `orders` tracked orders (docs/model.md §11.4): NaN for a
+    /// line before the first tracking block.
+    pub fn csv_row(&self, orders: usize) -> Vec<f64> {
+        let mut row = vec![
+            self.t_s,
+            self.bearing_temperature_c,
+            self.core_temperature_c,
+            self.clearance_per_side_um,
+            self.air_gap_mm,
+            self.friction_heat_w,
+        ];
+        for i in 0..orders {
+            row.extend(self.lines_um.get(i).copied().unwrap_or([f64::NAN; 2]));
+        }
+        row.extend([
+            self.speed_rpm,
+            self.winding_temperature_c,
+            self.bearing_load_n,
+        ]);
+        row
+    }
+}
+
 /// The last state of a transient.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct FinalState {

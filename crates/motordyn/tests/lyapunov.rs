@@ -61,9 +61,11 @@ fn the_lorenz_systems_exponents() {
         (sum / -(10.0 + 1.0 + 8.0 / 3.0) - 1.0).abs() < 5e-3,
         "{sum}"
     );
-    // The history converges toward the result.
-    let last = spectrum.history.last().unwrap();
-    assert_eq!(&last.1, l);
+    // One estimate per interval after the transient, already within 5 % at half the run.
+    assert_eq!(spectrum.history.len(), 2000);
+    let (t_half, half) = &spectrum.history[999];
+    assert!((t_half - 520.0).abs() < 1e-9, "{t_half}");
+    assert!((half[0] / 0.9056 - 1.0).abs() < 0.05, "{half:?}");
 }
 
 /// On linear springs, without the pull, the rotor is linear: all four exponents are the real

@@ -133,6 +133,31 @@ pub struct OrderRow {
     pub values: Vec<[OrderValue; 2]>,
 }
 
+impl OrderRow {
+    /// The row of `orders.csv`: `t_s, speed_rpm, supply_hz`, then for each order x's amplitude
+    /// (µm) and phase (degrees), then y's; NaN for an axis the record lacks.
+    pub fn csv_row(&self) -> Vec<f64> {
+        let mut row = vec![self.t_s, self.speed_rpm, self.supply_hz];
+        for v in &self.values {
+            for a in v {
+                row.extend([a.amplitude * 1e6, a.phase_deg]);
+            }
+        }
+        row
+    }
+}
+
+impl OrderTracking {
+    /// The names of the tracked orders: `1x`, `2x`, `fvc`.
+    pub fn names(&self) -> Vec<String> {
+        self.settings
+            .orders
+            .iter()
+            .map(|o| o.name.clone())
+            .collect()
+    }
+}
+
 /// One raw sample.
 #[derive(Debug, Clone, Copy)]
 struct Raw {

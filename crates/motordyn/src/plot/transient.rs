@@ -31,6 +31,25 @@ fn check(curves: &[Curve]) -> Result<(), PlotError> {
     Ok(())
 }
 
+type Chart<'a, 'b> = ChartContext<
+    'a,
+    SVGBackend<'b>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// Each curve with points, with its legend entry: a curve without points (an axis the record
+/// lacks) has no legend either.
+fn draw_curves(chart: &mut Chart<'_, '_>, curves: &[Curve]) -> DrawResult {
+    for (label, colour, points) in curves.iter().filter(|c| !c.2.is_empty()) {
+        let colour = *colour;
+        chart
+            .draw_series(LineSeries::new(points.clone(), colour.stroke_width(2)))?
+            .label(label.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour));
+    }
+    Ok(())
+}
+
 /// Curves against a common x on one panel of `area`.
 fn panel(
     area: &DrawingArea<SVGBackend, Shift>,
@@ -58,14 +77,7 @@ fn panel(
         .x_desc(x_desc)
         .y_desc(y_desc)
         .draw()?;
-    // A curve without points (an axis the record lacks) has no legend either.
-    for (label, colour, points) in curves.iter().filter(|c| !c.2.is_empty()) {
-        let colour = *colour;
-        chart
-            .draw_series(LineSeries::new(points.clone(), colour.stroke_width(2)))?
-            .label(label.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour));
-    }
+    draw_curves(&mut chart, curves)?;
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::UpperLeft)
@@ -175,12 +187,9 @@ pub fn polar_svg(t: &OrderTracking, title: &str) -> PlotResult {
             .x_desc("A cos φ (µm)")
             .y_desc("A sin φ (µm)")
             .draw()?;
-        for (label, colour, points) in curves.iter().filter(|c| !c.2.is_empty()) {
+        draw_curves(&mut chart, &curves)?;
+        for (_, colour, points) in &curves {
             let colour = *colour;
-            chart
-                .draw_series(LineSeries::new(points.clone(), colour.stroke_width(2)))?
-                .label(label.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour));
             // Mark the start and the end.
             if let (Some(a), Some(b)) = (points.first(), points.last()) {
                 chart.draw_series([

@@ -38,14 +38,7 @@ impl Transients {
     pub(crate) fn figures(&self) -> Result<Vec<Figure>, crate::plot::PlotError> {
         let up = &self.runup;
         let title = format!("run-up {}-{} Hz in {} s", RUNUP.0, RUNUP.1, RUNUP.2);
-        let names: Vec<String> = self
-            .warmup
-            .orders
-            .settings
-            .orders
-            .iter()
-            .map(|o| o.name.clone())
-            .collect();
+        let names = self.warmup.orders.names();
         let warm_title = format!(
             "cold-start warm-up at {:.0} rpm",
             self.warmup.summary.start_speed_rpm
